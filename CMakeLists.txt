@@ -1,0 +1,45 @@
+cmake_minimum_required(VERSION 3.18)
+project(sortlast VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the simulator and its benchmarks are meant to be fast out of the box.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SORTLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SORTLAST_BUILD_BENCH "Build the Google Benchmark binary sortlast-bench" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SORTLAST_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SIMGRID REQUIRED IMPORTED_TARGET simgrid>=3.32)
+find_package(fmt REQUIRED)
+find_package(Boost REQUIRED)            # Boost.Graph is header-only
+find_package(Catch2 2 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(kernels)
+add_subdirectory(tools)
+
+if(SORTLAST_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+include(CTest)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()

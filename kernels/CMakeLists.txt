@@ -1,0 +1,16 @@
+# Pure pixel and image code: no SimGrid here, so every kernel is unit-testable in isolation.
+add_library(sortlast_kernels STATIC
+  bounding.cpp
+  compositor.cpp
+  footprint.cpp
+  image.cpp
+  inprocess.cpp
+  method.cpp
+  reference.cpp
+  region.cpp
+  rle.cpp
+  schedule.cpp
+  synthetic.cpp
+)
+target_include_directories(sortlast_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sortlast_kernels PUBLIC fmt::fmt)

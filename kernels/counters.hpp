@@ -1,0 +1,35 @@
+#pragma once
+// Work counters: what each kernel call did, in units the cost model charges time for.
+// The simulator turns these into seconds; the kernels never look at a clock.
+#include <cstdint>
+
+namespace sortlast {
+
+struct WorkCounters {
+  std::uint64_t scanned = 0;     // pixels examined for blankness (BR/MBR build, RLE encode)
+  std::uint64_t copied = 0;      // pixels copied into a send buffer
+  std::uint64_t runs_encoded = 0;
+  std::uint64_t composited = 0;  // pixels passed through the over operator
+  std::uint64_t runs_decoded = 0;
+  std::uint64_t rows_updated = 0; // scanline spans touched by an MBR/BR update
+  std::uint64_t bytes_produced = 0; // bytes written into messages
+
+  WorkCounters& operator+=(const WorkCounters& o) {
+    scanned += o.scanned;
+    copied += o.copied;
+    runs_encoded += o.runs_encoded;
+    composited += o.composited;
+    runs_decoded += o.runs_decoded;
+    rows_updated += o.rows_updated;
+    bytes_produced += o.bytes_produced;
+    return *this;
+  }
+};
+
+inline bool operator==(const WorkCounters& x, const WorkCounters& y) {
+  return x.scanned == y.scanned && x.copied == y.copied && x.runs_encoded == y.runs_encoded &&
+         x.composited == y.composited && x.runs_decoded == y.runs_decoded &&
+         x.rows_updated == y.rows_updated && x.bytes_produced == y.bytes_produced;
+}
+
+} // namespace sortlast

@@ -1,0 +1,50 @@
+#pragma once
+// A W x H row-major image of premultiplied pixels, any size from 1 x 1 to 16384 x 16384.
+#include "pixel.hpp"
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace sortlast {
+
+constexpr int kMaxImageSide = 16384;
+
+class Image {
+public:
+  Image() = default;
+  // Throws std::invalid_argument if a side is outside [1, kMaxImageSide].
+  Image(int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  std::size_t area() const { return pixels_.size(); }
+
+  Pixel& at(int x, int y) { return pixels_[index(x, y)]; }
+  const Pixel& at(int x, int y) const { return pixels_[index(x, y)]; }
+  Pixel* row(int y) { return pixels_.data() + index(0, y); }
+  const Pixel* row(int y) const { return pixels_.data() + index(0, y); }
+  std::vector<Pixel>& pixels() { return pixels_; }
+  const std::vector<Pixel>& pixels() const { return pixels_; }
+
+  std::size_t count_nonblank() const;
+
+private:
+  std::size_t index(int x, int y) const {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
+           static_cast<std::size_t>(x);
+  }
+  int width_ = 0;
+  int height_ = 0;
+  std::vector<Pixel> pixels_;
+};
+
+// Checks that every pixel is finite, has opacity in [0, 1] and premultiplied colour in
+// [0, alpha] (a relative slack of kPremultipliedSlack absorbs rounding of earlier composites).
+// Throws std::invalid_argument naming `what`, the pixel and the violated rule.
+void validate_image(const Image& image, const std::string& what);
+// The rule a pixel breaks, or nullptr if it is a valid premultiplied pixel.
+const char* pixel_problem(const Pixel& p);
+constexpr float kPremultipliedSlack = 1e-5f;
+
+} // namespace sortlast

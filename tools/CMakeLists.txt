@@ -1,0 +1,17 @@
+# Code version recorded in results (results must be traceable to the code that made them).
+execute_process(COMMAND git describe --always --dirty --abbrev=12
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE SORTLAST_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT SORTLAST_GIT)
+  set(SORTLAST_GIT "unknown")
+endif()
+
+add_executable(sortlast
+  main.cpp
+  cli/demo_command.cpp
+)
+target_compile_definitions(sortlast PRIVATE
+  SORTLAST_VERSION="${PROJECT_VERSION}" SORTLAST_GIT="${SORTLAST_GIT}")
+target_link_libraries(sortlast PRIVATE sortlast_kernels CLI11::CLI11 fmt::fmt)
+# The contract: the program is build/sortlast.
+set_target_properties(sortlast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,29 @@
+// sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
+#include "cli/commands.hpp"
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <fmt/format.h>
+#include <string>
+
+int main(int argc, char** argv) {
+  CLI::App app{"sortlast: simulate sort-last image compositing (binary swap and its variants) "
+               "on cluster networks"};
+  app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
+                                        SORTLAST_GIT + ")");
+  app.require_subcommand(1);
+  sortlast::cli::register_demo(app);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e); // --help, --version
+    // One clear line, exit code 2, for any unknown subcommand, flag or bad value.
+    fmt::print(stderr, "sortlast: error: {} (see sortlast --help)\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sortlast: error: {}\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Installs every Debian package sortlast needs to build, test, benchmark and plot.
+# Idempotent: packages already present are left alone; safe to run on every CI start.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libsimgrid-dev          # SimGrid 3.32: the discrete-event engine (found via pkg-config)
+  libfmt-dev              # formatting
+  libboost-graph-dev      # task-graph model (dag)
+  catch2                  # Catch2 v2 unit tests
+  libtomlplusplus-dev     # scenario files
+  libcli11-dev            # command line
+  nlohmann-json3-dev      # results files
+  libpng-dev              # PNG images
+  libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
+  python3-matplotlib      # plots
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ "${#missing[@]}" -eq 0 ]; then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO="sudo"
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"
