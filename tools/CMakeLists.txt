@@ -9,6 +9,7 @@ endif()
 add_executable(sortlast
   main.cpp
   cli/demo_command.cpp
+  cli/validators.cpp
 )
 target_compile_definitions(sortlast PRIVATE
   SORTLAST_VERSION="${PROJECT_VERSION}" SORTLAST_GIT="${SORTLAST_GIT}")

@@ -14,6 +14,19 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   sortlast::cli::register_demo(app);
 
+  // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
+  if (argc >= 2 && argv[1][0] != '-') {
+    try {
+      app.get_subcommand(argv[1]);
+    } catch (const CLI::OptionNotFound&) {
+      std::string names;
+      for (const CLI::App* sub : app.get_subcommands({}))
+        names += (names.empty() ? "" : ", ") + sub->get_name();
+      fmt::print(stderr, "sortlast: error: unknown subcommand '{}': expected one of {}\n", argv[1],
+                 names);
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -73,7 +73,9 @@ void register_demo(CLI::App& app) {
   auto opts = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand(
       "demo", "Run the seven methods in process on a synthetic scene and print their work");
-  cmd->add_option("--n", opts->n, "processors (a power of two)")->check(CLI::Range(1, 4096));
+  cmd->add_option("--n", opts->n, "processors (a power of two)")
+      ->check(CLI::Range(1, 4096))
+      ->check(power_of_two());
   cmd->add_option("--width", opts->width, "screen width")->check(CLI::Range(1, kMaxImageSide));
   cmd->add_option("--height", opts->height, "screen height")->check(CLI::Range(1, kMaxImageSide));
   cmd->add_option("--seed", opts->seed, "scene seed");
