@@ -18,6 +18,14 @@ std::uint64_t rle_alternating_bytes(std::uint64_t pixels) {
 
 RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters) {
   RleStream out;
+  rle_encode(image, footprint, out, counters);
+  return out;
+}
+
+void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
+                WorkCounters& counters) {
+  out.runs.clear();
+  out.pixels.clear();
   RunHeader run;
   for (const RowSegment& seg : footprint.segments) {
     const Pixel* row = image.row(seg.y);
@@ -39,7 +47,6 @@ RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounter
   counters.copied += out.pixels.size();
   counters.runs_encoded += out.runs.size();
   counters.bytes_produced += out.bytes();
-  return out;
 }
 
 void rle_validate(const RleStream& stream, const Footprint& footprint) {

@@ -41,6 +41,11 @@ std::uint64_t rle_worst_case_bytes(std::uint64_t pixels);
 std::uint64_t rle_alternating_bytes(std::uint64_t pixels);
 
 RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters);
+// Same, into a caller-owned buffer whose capacity is reused: fresh pages are expensive (on the
+// VMs this was measured on, faulting in a 64 MiB buffer costs more than encoding it), so a
+// long-lived send buffer is what a real implementation keeps.
+void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
+                WorkCounters& counters);
 
 // Checks that the stream covers the footprint exactly and that its pixel count matches its
 // headers; throws std::runtime_error naming the problem. Does not touch any image.
