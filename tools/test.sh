@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Quick-start command (2): set up, build, and run the whole test suite.
+#   1. installs the Debian packages (tools/setup.sh),
+#   2. builds Release into build/ and runs every CTest test (labels: unit, scenario),
+#   3. builds the unit tests again with AddressSanitizer + UBSan into build-asan/ and runs them.
+# Exits non-zero on the first failure. .ci/run runs exactly this script.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=${JOBS:-2}
+
+tools/setup.sh
+
+cmake -S . -B build
+cmake --build build -j"$jobs"
+ctest --test-dir build --output-on-failure -j"$jobs"
+
+cmake -S . -B build-asan -DSORTLAST_SANITIZE=ON -DSORTLAST_BUILD_BENCH=OFF
+cmake --build build-asan -j"$jobs" --target sortlast-tests sortlast
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit
