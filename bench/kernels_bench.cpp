@@ -57,7 +57,8 @@ void baseline_triad(benchmark::State& state) {
   std::vector<float> a(n, 0.0f), b(n, 1.0f), c(n, 2.0f);
   const float s = 3.0f;
   for (auto _ : state) {
-    for (std::size_t i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
+    for (std::size_t i = 0; i < n; ++i)
+      a[i] = b[i] + s * c[i];
     benchmark::DoNotOptimize(a.data());
     benchmark::ClobberMemory();
   }
@@ -68,7 +69,8 @@ void over_kernel(benchmark::State& state, int side, bool dense) {
   const Image& front = test_image(side, dense);
   Image back = test_image(side, true);
   for (auto _ : state) {
-    composite_span<Depth::ReceivedInFront>(back.pixels().data(), front.pixels().data(), back.area());
+    composite_span<Depth::ReceivedInFront>(back.pixels().data(), front.pixels().data(),
+                                           back.area());
     benchmark::DoNotOptimize(back.pixels().data());
     benchmark::ClobberMemory();
   }
@@ -125,16 +127,25 @@ std::int64_t baseline_floats() {
 
 void register_all() {
   const std::int64_t big = baseline_floats();
-  benchmark::RegisterBenchmark("baseline/copy", baseline_copy)->Arg(big)->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark("baseline/triad", baseline_triad)->Arg(big)->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("baseline/copy", baseline_copy)
+      ->Arg(big)
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("baseline/triad", baseline_triad)
+      ->Arg(big)
+      ->Unit(benchmark::kMillisecond);
   for (int side : {512, 2048})
     for (bool dense : {true, false}) {
       const std::string tag = fmt::format("{}/{}", side, dense ? "dense" : "sparse");
-      benchmark::RegisterBenchmark(("over/" + tag).c_str(), over_kernel, side, dense)->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("br/" + tag).c_str(), br_kernel, side, dense, false)->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("mbr/" + tag).c_str(), br_kernel, side, dense, true)->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("rle_encode/" + tag).c_str(), rle_encode_kernel, side, dense)->Unit(benchmark::kMicrosecond);
-      benchmark::RegisterBenchmark(("rle_decode/" + tag).c_str(), rle_decode_kernel, side, dense)->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("over/" + tag).c_str(), over_kernel, side, dense)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("br/" + tag).c_str(), br_kernel, side, dense, false)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("mbr/" + tag).c_str(), br_kernel, side, dense, true)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("rle_encode/" + tag).c_str(), rle_encode_kernel, side, dense)
+          ->Unit(benchmark::kMicrosecond);
+      benchmark::RegisterBenchmark(("rle_decode/" + tag).c_str(), rle_decode_kernel, side, dense)
+          ->Unit(benchmark::kMicrosecond);
     }
 }
 } // namespace

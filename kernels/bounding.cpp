@@ -4,12 +4,14 @@ namespace sortlast {
 
 Span scan_row(const Pixel* row, int x0, int x1, WorkCounters& counters) {
   int first = x0;
-  while (first < x1 && is_blank(row[first])) ++first;
+  while (first < x1 && is_blank(row[first]))
+    ++first;
   counters.scanned += static_cast<std::uint64_t>(first - x0);
   if (first == x1) return {};
   counters.scanned += 1; // the non-blank pixel that stopped the scan
   int last = x1 - 1;
-  while (last > first && is_blank(row[last])) --last;
+  while (last > first && is_blank(row[last]))
+    --last;
   counters.scanned += static_cast<std::uint64_t>(x1 - last); // includes the pixel at `last`
   if (last == first) counters.scanned -= 1; // that pixel was already counted from the left
   return {first, last + 1};

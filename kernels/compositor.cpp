@@ -8,12 +8,11 @@ namespace sortlast {
 ProcessorCompositor::ProcessorCompositor(const Method& method, const BinarySwapSchedule& schedule,
                                          int rank, Image subimage)
     : method_(method), schedule_(schedule), rank_(rank), image_(std::move(subimage)),
-      owned_(Region::whole(schedule.width(), schedule.height())),
-      br_(owned_.bounds()), mbr_(0) {
+      owned_(Region::whole(schedule.width(), schedule.height())), br_(owned_.bounds()), mbr_(0) {
   if (image_.width() != schedule.width() || image_.height() != schedule.height())
     throw std::invalid_argument(fmt::format("subimage {}: size {} x {}, the screen is {} x {}",
-                                            rank, image_.width(), image_.height(),
-                                            schedule.width(), schedule.height()));
+                                            rank, image_.width(), image_.height(), schedule.width(),
+                                            schedule.height()));
   if (rank < 0 || rank >= schedule.processors())
     throw std::invalid_argument(
         fmt::format("rank {} outside [0, {})", rank, schedule.processors()));
@@ -65,9 +64,9 @@ void ProcessorCompositor::absorb(int stage, const Message& message, WorkCounters
     rle_decode_composite(message.rle, message.footprint, image_, st.partner_depth, counters);
   } else {
     if (message.raw.size() != message.footprint.pixels)
-      throw std::invalid_argument(fmt::format(
-          "processor {} stage {}: message carries {} pixels, its footprint {}", rank_, stage,
-          message.raw.size(), message.footprint.pixels));
+      throw std::invalid_argument(
+          fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}", rank_,
+                      stage, message.raw.size(), message.footprint.pixels));
     const Pixel* next = message.raw.data();
     for (const RowSegment& s : message.footprint.segments) {
       const auto w = static_cast<std::size_t>(s.width());
@@ -92,7 +91,8 @@ void ProcessorCompositor::update_rectangles(const Region& kept, const Footprint&
       const int y = owned_.row_y(j);
       mbr_[y] = kept.contains_row(y) ? intersect(mbr_[y], kept.x0, kept.x1) : Span{};
     }
-    for (const RowSegment& s : received.segments) mbr_[s.y] = unite(mbr_[s.y], Span{s.x0, s.x1});
+    for (const RowSegment& s : received.segments)
+      mbr_[s.y] = unite(mbr_[s.y], Span{s.x0, s.x1});
     br_ = hull(mbr_, kept);
     counters.rows_updated += static_cast<std::uint64_t>(owned_.rows) + received.segments.size();
   }

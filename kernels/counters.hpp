@@ -6,12 +6,12 @@
 namespace sortlast {
 
 struct WorkCounters {
-  std::uint64_t scanned = 0;     // pixels examined for blankness (BR/MBR build, RLE encode)
-  std::uint64_t copied = 0;      // pixels copied into a send buffer
+  std::uint64_t scanned = 0; // pixels examined for blankness (BR/MBR build, RLE encode)
+  std::uint64_t copied = 0;  // pixels copied into a send buffer
   std::uint64_t runs_encoded = 0;
-  std::uint64_t composited = 0;  // pixels passed through the over operator
+  std::uint64_t composited = 0; // pixels passed through the over operator
   std::uint64_t runs_decoded = 0;
-  std::uint64_t rows_updated = 0; // scanline spans touched by an MBR/BR update
+  std::uint64_t rows_updated = 0;   // scanline spans touched by an MBR/BR update
   std::uint64_t bytes_produced = 0; // bytes written into messages
 
   WorkCounters& operator+=(const WorkCounters& o) {

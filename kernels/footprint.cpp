@@ -39,8 +39,10 @@ Footprint make_footprint(const Region& region, RectMode mode, const Rect& br, co
 
 std::uint64_t geometry_bytes(RectMode mode, const Footprint& footprint) {
   switch (mode) {
-  case RectMode::None: return 0;
-  case RectMode::Single: return 4 * sizeof(std::int32_t);
+  case RectMode::None:
+    return 0;
+  case RectMode::Single:
+    return 4 * sizeof(std::int32_t);
   case RectMode::Multiple: {
     const auto rows = static_cast<std::uint64_t>(
         std::max(0, footprint.last_row_index - footprint.first_row_index + 1));

@@ -19,7 +19,7 @@ struct RowSegment {
 struct Footprint {
   std::vector<RowSegment> segments;
   std::uint64_t pixels = 0;
-  Rect bounds;            // hull of the segments
+  Rect bounds;             // hull of the segments
   int first_row_index = 0; // region row indices spanned by the segments (for wire size)
   int last_row_index = -1;
 };

@@ -15,8 +15,8 @@ Image::Image(int width, int height) : width_(width), height_(height) {
 }
 
 std::size_t Image::count_nonblank() const {
-  return static_cast<std::size_t>(std::count_if(pixels_.begin(), pixels_.end(),
-                                                [](const Pixel& p) { return !is_blank(p); }));
+  return static_cast<std::size_t>(
+      std::count_if(pixels_.begin(), pixels_.end(), [](const Pixel& p) { return !is_blank(p); }));
 }
 
 const char* pixel_problem(const Pixel& p) {
@@ -35,9 +35,9 @@ void validate_image(const Image& image, const std::string& what) {
     const Pixel* row = image.row(y);
     for (int x = 0; x < image.width(); ++x) {
       if (const char* problem = pixel_problem(row[x]))
-        throw std::invalid_argument(
-            fmt::format("{}: pixel ({}, {}) = ({}, {}, {}, {}): {}", what, x, y, row[x].r,
-                        row[x].g, row[x].b, row[x].a, problem));
+        throw std::invalid_argument(fmt::format("{}: pixel ({}, {}) = ({}, {}, {}, {}): {}", what,
+                                                x, y, row[x].r, row[x].g, row[x].b, row[x].a,
+                                                problem));
     }
   }
 }

@@ -18,7 +18,9 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
 
   InProcessResult result;
   result.processors.resize(subimages.size());
-  for (int r = 0; r < n; ++r) result.processors[static_cast<std::size_t>(r)].prepare = procs[static_cast<std::size_t>(r)].prepare();
+  for (int r = 0; r < n; ++r)
+    result.processors[static_cast<std::size_t>(r)].prepare =
+        procs[static_cast<std::size_t>(r)].prepare();
 
   for (int k = 1; k <= schedule.stages(); ++k) {
     std::vector<Message> outbox(subimages.size());
@@ -43,7 +45,8 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
     }
   }
   for (int r = 0; r < n; ++r)
-    result.processors[static_cast<std::size_t>(r)].final_region = procs[static_cast<std::size_t>(r)].owned();
+    result.processors[static_cast<std::size_t>(r)].final_region =
+        procs[static_cast<std::size_t>(r)].owned();
   result.final_image = gather(procs);
   return result;
 }
@@ -58,7 +61,8 @@ Image gather(const std::vector<ProcessorCompositor>& processors) {
     for (int j = 0; j < r.rows; ++j) {
       const int y = r.row_y(j);
       for (int x = r.x0; x < r.x1; ++x) {
-        int& o = owner[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)];
+        int& o = owner[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                       static_cast<std::size_t>(x)];
         if (o >= 0)
           throw std::logic_error(fmt::format("gather: pixel ({}, {}) owned by processors {} and {}",
                                              x, y, o, p.rank()));
@@ -70,7 +74,8 @@ Image gather(const std::vector<ProcessorCompositor>& processors) {
   for (std::size_t i = 0; i < owner.size(); ++i)
     if (owner[i] < 0)
       throw std::logic_error(fmt::format("gather: pixel ({}, {}) is owned by no processor",
-                                         i % static_cast<std::size_t>(w), i / static_cast<std::size_t>(w)));
+                                         i % static_cast<std::size_t>(w),
+                                         i / static_cast<std::size_t>(w)));
   return out;
 }
 

@@ -15,8 +15,8 @@ struct StageRecord {
   std::uint64_t payload_bytes_sent = 0;
   std::uint64_t bytes_received = 0;
   std::uint64_t pixels_sent = 0; // footprint pixels (before RLE)
-  WorkCounters pack;   // send side: copy, RLE encode      (the study's T_cpy)
-  WorkCounters absorb; // receive side: decode, over, BR/MBR update (T_cal)
+  WorkCounters pack;             // send side: copy, RLE encode      (the study's T_cpy)
+  WorkCounters absorb;           // receive side: decode, over, BR/MBR update (T_cal)
   std::uint64_t bytes_sent() const { return header_bytes_sent + payload_bytes_sent; }
 };
 

@@ -14,9 +14,9 @@ namespace sortlast {
 constexpr std::uint64_t kMessageFixedHeaderBytes = 16;
 
 struct Message {
-  Footprint footprint;     // where the payload's pixels belong (sender's sent region, clipped)
-  std::vector<Pixel> raw;  // Codec::None: every footprint pixel, blanks included
-  RleStream rle;           // Codec::Rle
+  Footprint footprint;    // where the payload's pixels belong (sender's sent region, clipped)
+  std::vector<Pixel> raw; // Codec::None: every footprint pixel, blanks included
+  RleStream rle;          // Codec::Rle
   std::uint64_t header_bytes = 0;
   std::uint64_t payload_bytes = 0;
   std::uint64_t bytes() const { return header_bytes + payload_bytes; }

@@ -27,15 +27,22 @@ const Method& method_by_name(std::string_view name) {
   throw std::invalid_argument(fmt::format("unknown method '{}': expected one of {}", name, valid));
 }
 
-std::string_view to_string(Splitting s) { return s == Splitting::Block ? "block" : "interleaved"; }
+std::string_view to_string(Splitting s) {
+  return s == Splitting::Block ? "block" : "interleaved";
+}
 std::string_view to_string(RectMode m) {
   switch (m) {
-  case RectMode::None: return "none";
-  case RectMode::Single: return "BR";
-  case RectMode::Multiple: return "MBR";
+  case RectMode::None:
+    return "none";
+  case RectMode::Single:
+    return "BR";
+  case RectMode::Multiple:
+    return "MBR";
   }
   return "?";
 }
-std::string_view to_string(Codec c) { return c == Codec::None ? "none" : "RLE"; }
+std::string_view to_string(Codec c) {
+  return c == Codec::None ? "none" : "RLE";
+}
 
 } // namespace sortlast

@@ -39,7 +39,8 @@ inline void composite_span(Pixel* local, const Pixel* received, std::size_t n, D
 // out[i] = front[i] over back[i]; out may alias neither input.
 inline void over_span(const Pixel* __restrict front, const Pixel* __restrict back,
                       Pixel* __restrict out, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) out[i] = over(front[i], back[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    out[i] = over(front[i], back[i]);
 }
 
 } // namespace sortlast

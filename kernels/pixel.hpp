@@ -16,11 +16,15 @@ constexpr int kPixelBytes = static_cast<int>(sizeof(Pixel));
 
 // A blank pixel has opacity 0. Validated images are premultiplied, so their colour is 0 too,
 // and "blank over x" and "x over blank" both return x exactly: skipping blanks is lossless.
-inline bool is_blank(const Pixel& p) { return p.a == 0.0f; }
+inline bool is_blank(const Pixel& p) {
+  return p.a == 0.0f;
+}
 
 inline bool operator==(const Pixel& x, const Pixel& y) {
   return x.r == y.r && x.g == y.g && x.b == y.b && x.a == y.a;
 }
-inline bool operator!=(const Pixel& x, const Pixel& y) { return !(x == y); }
+inline bool operator!=(const Pixel& x, const Pixel& y) {
+  return !(x == y);
+}
 
 } // namespace sortlast

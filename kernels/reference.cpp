@@ -17,7 +17,8 @@ void check_inputs(const std::vector<Image>& subimages, const std::vector<int>& o
                                             order.size(), subimages.size()));
   std::vector<bool> seen(subimages.size(), false);
   for (int i : order) {
-    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() || seen[static_cast<std::size_t>(i)])
+    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() ||
+        seen[static_cast<std::size_t>(i)])
       throw std::invalid_argument(
           fmt::format("reference compositor: order is not a permutation (entry {})", i));
     seen[static_cast<std::size_t>(i)] = true;
@@ -33,9 +34,8 @@ Image composite_reference(const std::vector<Image>& subimages, const std::vector
   Image out(subimages[0].width(), subimages[0].height());
   for (int i : order) {
     // out is in front of every later layer: out = out over layer
-    composite_span<Depth::ReceivedBehind>(out.pixels().data(),
-                                          subimages[static_cast<std::size_t>(i)].pixels().data(),
-                                          out.area());
+    composite_span<Depth::ReceivedBehind>(
+        out.pixels().data(), subimages[static_cast<std::size_t>(i)].pixels().data(), out.area());
   }
   return out;
 }
@@ -78,8 +78,8 @@ double max_abs_difference(const Image& a, const ImageD& b) {
   for (std::size_t p = 0; p < a.area(); ++p) {
     const Pixel& x = a.pixels()[p];
     const PixelD& y = b.pixels[p];
-    m = std::max({m, std::fabs(double(x.r) - y[0]), std::fabs(double(x.g) - y[1]), std::fabs(double(x.b) - y[2]),
-                  std::fabs(double(x.a) - y[3])});
+    m = std::max({m, std::fabs(double(x.r) - y[0]), std::fabs(double(x.g) - y[1]),
+                  std::fabs(double(x.b) - y[2]), std::fabs(double(x.a) - y[3])});
   }
   return m;
 }

@@ -27,7 +27,8 @@ struct ImageD {
 };
 
 // `front_to_back` lists subimage indices, nearest first; all images share one size.
-Image composite_reference(const std::vector<Image>& subimages, const std::vector<int>& front_to_back);
+Image composite_reference(const std::vector<Image>& subimages,
+                          const std::vector<int>& front_to_back);
 ImageD composite_reference_double(const std::vector<Image>& subimages,
                                   const std::vector<int>& front_to_back);
 

@@ -12,9 +12,7 @@ struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0; // [x0, x1) x [y0, y1)
 
   bool empty() const { return x1 <= x0 || y1 <= y0; }
-  std::int64_t area() const {
-    return empty() ? 0 : static_cast<std::int64_t>(x1 - x0) * (y1 - y0);
-  }
+  std::int64_t area() const { return empty() ? 0 : static_cast<std::int64_t>(x1 - x0) * (y1 - y0); }
   static Rect empty_rect() { return {}; }
 };
 

@@ -54,7 +54,8 @@ void rle_validate(const RleStream& stream, const Footprint& footprint) {
   for (std::size_t i = 0; i < stream.runs.size(); ++i) {
     const RunHeader& h = stream.runs[i];
     if (h.blank == 0 && h.nonblank == 0)
-      throw std::runtime_error(fmt::format("RLE stream: run {} is empty (0 blank, 0 non-blank)", i));
+      throw std::runtime_error(
+          fmt::format("RLE stream: run {} is empty (0 blank, 0 non-blank)", i));
     covered += std::uint64_t{h.blank} + h.nonblank;
     nonblank += h.nonblank;
     if (covered > footprint.pixels)
@@ -63,11 +64,12 @@ void rle_validate(const RleStream& stream, const Footprint& footprint) {
                       covered, footprint.pixels));
   }
   if (covered != footprint.pixels)
-    throw std::runtime_error(fmt::format(
-        "RLE stream: runs cover {} pixels, the footprint has {}", covered, footprint.pixels));
+    throw std::runtime_error(fmt::format("RLE stream: runs cover {} pixels, the footprint has {}",
+                                         covered, footprint.pixels));
   if (nonblank != stream.pixels.size())
-    throw std::runtime_error(fmt::format("RLE stream: headers announce {} non-blank pixels, {} present",
-                                         nonblank, stream.pixels.size()));
+    throw std::runtime_error(
+        fmt::format("RLE stream: headers announce {} non-blank pixels, {} present", nonblank,
+                    stream.pixels.size()));
 }
 
 namespace {

@@ -7,14 +7,17 @@
 
 namespace sortlast {
 
-bool is_power_of_two(long long n) { return n >= 1 && (n & (n - 1)) == 0; }
+bool is_power_of_two(long long n) {
+  return n >= 1 && (n & (n - 1)) == 0;
+}
 
 int binary_swap_stages(long long n) {
   if (!is_power_of_two(n))
     throw std::invalid_argument(
         fmt::format("binary swap needs n = 2^s processors (s >= 0), got n = {}", n));
   int s = 0;
-  while ((1LL << s) < n) ++s;
+  while ((1LL << s) < n)
+    ++s;
   return s;
 }
 
@@ -46,8 +49,8 @@ std::vector<int> VisibilityOrder::front_to_back(int n) const {
 
 BinarySwapSchedule::BinarySwapSchedule(Splitting splitting, int width, int height, int n,
                                        VisibilityOrder order)
-    : splitting_(splitting), width_(width), height_(height), n_(n),
-      stages_(binary_swap_stages(n)), order_(std::move(order)) {
+    : splitting_(splitting), width_(width), height_(height), n_(n), stages_(binary_swap_stages(n)),
+      order_(std::move(order)) {
   if (width < 1 || height < 1)
     throw std::invalid_argument(fmt::format("schedule: screen {} x {} is empty", width, height));
   if (order_.levels() < stages_)

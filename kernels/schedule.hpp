@@ -23,7 +23,8 @@ class VisibilityOrder {
 public:
   VisibilityOrder() = default;
   // low_in_front[b]: the low side (bit b = 0) of the level-b split plane is nearer the eye.
-  explicit VisibilityOrder(std::vector<bool> low_in_front) : low_in_front_(std::move(low_in_front)) {}
+  explicit VisibilityOrder(std::vector<bool> low_in_front)
+      : low_in_front_(std::move(low_in_front)) {}
   static VisibilityOrder uniform(int stages, bool low_in_front) {
     return VisibilityOrder(std::vector<bool>(static_cast<std::size_t>(stages), low_in_front));
   }

@@ -32,12 +32,15 @@ std::vector<Image> random_blob_scene(int width, int height, int n, std::uint64_t
       const float rx = std::max(1.0f, width * rng.uniform(0.05f, 0.25f));
       const float ry = std::max(1.0f, height * rng.uniform(0.05f, 0.25f));
       const float alpha = rng.uniform(0.05f, 0.6f);
-      const int y0 = std::max(0, static_cast<int>(cy - ry)), y1 = std::min(height, static_cast<int>(cy + ry) + 1);
-      const int x0 = std::max(0, static_cast<int>(cx - rx)), x1 = std::min(width, static_cast<int>(cx + rx) + 1);
+      const int y0 = std::max(0, static_cast<int>(cy - ry)),
+                y1 = std::min(height, static_cast<int>(cy + ry) + 1);
+      const int x0 = std::max(0, static_cast<int>(cx - rx)),
+                x1 = std::min(width, static_cast<int>(cx + rx) + 1);
       for (int y = y0; y < y1; ++y)
         for (int x = x0; x < x1; ++x) {
           const float dx = (x + 0.5f - cx) / rx, dy = (y + 0.5f - cy) / ry;
-          if (dx * dx + dy * dy <= 1.0f && is_blank(im.at(x, y))) im.at(x, y) = random_pixel(rng, alpha);
+          if (dx * dx + dy * dy <= 1.0f && is_blank(im.at(x, y)))
+            im.at(x, y) = random_pixel(rng, alpha);
         }
     }
     out.push_back(std::move(im));

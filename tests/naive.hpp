@@ -14,13 +14,16 @@ inline PixelD over_d(const PixelD& f, const PixelD& b) {
   const double t = 1.0 - f[3];
   return {f[0] + t * b[0], f[1] + t * b[1], f[2] + t * b[2], f[3] + t * b[3]};
 }
-inline PixelD to_d(const Pixel& p) { return {p.r, p.g, p.b, p.a}; }
+inline PixelD to_d(const Pixel& p) {
+  return {p.r, p.g, p.b, p.a};
+}
 
 // Every pixel of the footprint, in walking order, as (x, y).
 inline std::vector<std::pair<int, int>> expand(const Footprint& f) {
   std::vector<std::pair<int, int>> xy;
   for (const RowSegment& s : f.segments)
-    for (int x = s.x0; x < s.x1; ++x) xy.emplace_back(x, s.y);
+    for (int x = s.x0; x < s.x1; ++x)
+      xy.emplace_back(x, s.y);
   return xy;
 }
 
@@ -29,7 +32,8 @@ inline Rect br(const Image& im, const Region& r) {
   Rect out = Rect::empty_rect();
   for (int j = 0; j < r.rows; ++j)
     for (int x = r.x0; x < r.x1; ++x)
-      if (!is_blank(im.at(x, r.row_y(j)))) out = unite(out, Rect{x, r.row_y(j), x + 1, r.row_y(j) + 1});
+      if (!is_blank(im.at(x, r.row_y(j))))
+        out = unite(out, Rect{x, r.row_y(j), x + 1, r.row_y(j) + 1});
   return out;
 }
 

@@ -17,8 +17,9 @@ std::vector<Image> scene_with(int bad_rank, int x, int y, Pixel p) {
 }
 void require_rejected(const Pixel& p, const char* what) {
   const auto scene = scene_with(2, 3, 5, p);
-  REQUIRE_THROWS_WITH(run_in_process(method_by_name("BS"), scene, VisibilityOrder::uniform(2, true)),
-                      Contains("subimage 2") && Contains("pixel (3, 5)") && Contains(what));
+  REQUIRE_THROWS_WITH(
+      run_in_process(method_by_name("BS"), scene, VisibilityOrder::uniform(2, true)),
+      Contains("subimage 2") && Contains("pixel (3, 5)") && Contains(what));
 }
 } // namespace
 
@@ -35,20 +36,24 @@ TEST_CASE("invalid pixels are rejected with their place and rule", "[bad-input]"
 
 TEST_CASE("binary swap needs a power of two", "[bad-input]") {
   for (int n : {0, 3, 6, 12, 100}) {
-    REQUIRE_THROWS_WITH(BinarySwapSchedule(Splitting::Block, 8, 8, n, VisibilityOrder::uniform(8, true)),
-                        Contains("n = 2^s") && Contains(std::to_string(n)));
+    REQUIRE_THROWS_WITH(
+        BinarySwapSchedule(Splitting::Block, 8, 8, n, VisibilityOrder::uniform(8, true)),
+        Contains("n = 2^s") && Contains(std::to_string(n)));
   }
   const std::vector<Image> six(6, Image(8, 8));
-  REQUIRE_THROWS_WITH(run_in_process(method_by_name("BSLC"), six, VisibilityOrder::uniform(3, true)),
-                      Contains("got n = 6"));
+  REQUIRE_THROWS_WITH(
+      run_in_process(method_by_name("BSLC"), six, VisibilityOrder::uniform(3, true)),
+      Contains("got n = 6"));
 }
 
 TEST_CASE("mismatched sizes and unknown names are rejected", "[bad-input]") {
   std::vector<Image> scene(2, Image(8, 8));
   scene[1] = Image(8, 9);
-  REQUIRE_THROWS_WITH(run_in_process(method_by_name("BS"), scene, VisibilityOrder::uniform(1, true)),
-                      Contains("subimage 1") && Contains("8 x 9"));
-  REQUIRE_THROWS_WITH(method_by_name("BSX"), Contains("unknown method 'BSX'") && Contains("BSLMBRC"));
+  REQUIRE_THROWS_WITH(
+      run_in_process(method_by_name("BS"), scene, VisibilityOrder::uniform(1, true)),
+      Contains("subimage 1") && Contains("8 x 9"));
+  REQUIRE_THROWS_WITH(method_by_name("BSX"),
+                      Contains("unknown method 'BSX'") && Contains("BSLMBRC"));
   REQUIRE_THROWS_WITH(Image(0, 5), Contains("[1, 16384]"));
   REQUIRE_THROWS_WITH(Image(16385, 1), Contains("[1, 16384]"));
 }

@@ -40,7 +40,8 @@ TEST_CASE("scan_row counts each examined pixel once", "[bounding]") {
   const Span s = scan_row(im.row(0), 0, 10, c);
   REQUIRE((s.x0 == 4 && s.x1 == 5));
   REQUIRE(c.scanned == 10); // single pixel: left scan reaches it, right scan stops beside it
-  for (int x = 0; x < 10; ++x) im.at(x, 0) = Pixel{0.1f, 0.1f, 0.1f, 0.5f};
+  for (int x = 0; x < 10; ++x)
+    im.at(x, 0) = Pixel{0.1f, 0.1f, 0.1f, 0.5f};
   c = {};
   scan_row(im.row(0), 0, 10, c);
   REQUIRE(c.scanned == 2); // a dense row: one pixel from each end
@@ -49,7 +50,8 @@ TEST_CASE("scan_row counts each examined pixel once", "[bounding]") {
 TEST_CASE("footprints cover exactly the region pixels the rectangle mode keeps", "[bounding]") {
   SplitMix64 rng(22);
   for (int i = 0; i < 200; ++i) {
-    const Image im = random_sparse(40, 33, rng.uniform() * 0.1, 300 + static_cast<std::uint64_t>(i));
+    const Image im =
+        random_sparse(40, 33, rng.uniform() * 0.1, 300 + static_cast<std::uint64_t>(i));
     WorkCounters c;
     const RowSpans mbr = compute_mbr(im, Region::whole(40, 33), c);
     const Rect br = hull(mbr, Region::whole(40, 33));

@@ -11,18 +11,21 @@ namespace {
 std::uint64_t total_sent(const InProcessResult& r) {
   std::uint64_t b = 0;
   for (const auto& p : r.processors)
-    for (const auto& s : p.stages) b += s.bytes_sent();
+    for (const auto& s : p.stages)
+      b += s.bytes_sent();
   return b;
 }
 std::uint64_t total_received(const InProcessResult& r) {
   std::uint64_t b = 0;
   for (const auto& p : r.processors)
-    for (const auto& s : p.stages) b += s.bytes_received;
+    for (const auto& s : p.stages)
+      b += s.bytes_received;
   return b;
 }
 VisibilityOrder mixed_order(int stages) {
   std::vector<bool> f(static_cast<std::size_t>(stages));
-  for (std::size_t b = 0; b < f.size(); ++b) f[b] = (b % 3) != 1;
+  for (std::size_t b = 0; b < f.size(); ++b)
+    f[b] = (b % 3) != 1;
   return VisibilityOrder(f);
 }
 } // namespace
@@ -46,7 +49,8 @@ TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64",
         for (const auto& s : p.stages) {
           REQUIRE(s.pack.bytes_produced == s.bytes_sent());
           if (m.codec == Codec::None) REQUIRE(s.payload_bytes_sent == 16 * s.pixels_sent);
-          if (m.codec == Codec::Rle) REQUIRE(s.payload_bytes_sent <= rle_worst_case_bytes(s.pixels_sent));
+          if (m.codec == Codec::Rle)
+            REQUIRE(s.payload_bytes_sent <= rle_worst_case_bytes(s.pixels_sent));
         }
       }
     }
@@ -59,15 +63,18 @@ TEST_CASE("the final image does depend on the visibility order", "[methods]") {
   const auto scene = random_blob_scene(64, 64, n, 7);
   const ImageD ref = composite_reference_double(scene, mixed_order(3).front_to_back(n));
   std::vector<bool> flipped(3);
-  for (int b = 0; b < 3; ++b) flipped[static_cast<std::size_t>(b)] = !mixed_order(3).low_in_front(b);
-  const InProcessResult r = run_in_process(method_by_name("BSLMBRC"), scene, VisibilityOrder(flipped));
+  for (int b = 0; b < 3; ++b)
+    flipped[static_cast<std::size_t>(b)] = !mixed_order(3).low_in_front(b);
+  const InProcessResult r =
+      run_in_process(method_by_name("BSLMBRC"), scene, VisibilityOrder(flipped));
   REQUIRE(max_abs_difference(r.final_image, ref) > 100 * over_error_bound(n));
 }
 
 TEST_CASE("dense images: every method sends half its current region per stage", "[methods]") {
   const int w = 64, h = 64, n = 64;
   std::vector<Image> scene;
-  for (int i = 0; i < n; ++i) scene.push_back(random_sparse(w, h, 1.0, 2000 + static_cast<std::uint64_t>(i)));
+  for (int i = 0; i < n; ++i)
+    scene.push_back(random_sparse(w, h, 1.0, 2000 + static_cast<std::uint64_t>(i)));
   const std::uint64_t A = static_cast<std::uint64_t>(w) * h;
   for (const Method& m : all_methods()) {
     INFO(m.name);
@@ -99,7 +106,8 @@ TEST_CASE("blank subimages send only headers", "[methods]") {
         REQUIRE(s.absorb.composited == 0);
         if (m.rect != RectMode::None) REQUIRE(s.payload_bytes_sent == 0);
         // without a rectangle, RLE still says "all blank" in one run header
-        else REQUIRE(s.payload_bytes_sent == kRunHeaderBytes);
+        else
+          REQUIRE(s.payload_bytes_sent == kRunHeaderBytes);
         REQUIRE(s.header_bytes_sent <= 32);
       }
   }
@@ -137,7 +145,8 @@ TEST_CASE("bounding rectangles cut traffic on a sparse scene, MBR most", "[metho
         scene[static_cast<std::size_t>((x + y) % n)].at(x, y) = random_pixel(rng, 0.5f);
     }
   auto sent = [&](const char* name) {
-    return total_sent(run_in_process(method_by_name(name), scene, VisibilityOrder::uniform(2, true)));
+    return total_sent(
+        run_in_process(method_by_name(name), scene, VisibilityOrder::uniform(2, true)));
   };
   REQUIRE(sent("BSLMBR") < sent("BSLBR"));
   REQUIRE(sent("BSLBRC") < sent("BSLBR"));
@@ -145,8 +154,10 @@ TEST_CASE("bounding rectangles cut traffic on a sparse scene, MBR most", "[metho
   // RLE without a rectangle scans every pixel of the region; MBR before RLE scans far fewer
   auto scanned = [&](const char* name) {
     std::uint64_t s = 0;
-    for (const auto& p : run_in_process(method_by_name(name), scene, VisibilityOrder::uniform(2, true)).processors)
-      for (const auto& st : p.stages) s += st.pack.scanned;
+    for (const auto& p :
+         run_in_process(method_by_name(name), scene, VisibilityOrder::uniform(2, true)).processors)
+      for (const auto& st : p.stages)
+        s += st.pack.scanned;
     return s;
   };
   REQUIRE(scanned("BSLMBRC") < scanned("BSLBRC"));

@@ -10,7 +10,8 @@ namespace {
 std::vector<Pixel> random_pixels(std::size_t n, std::uint64_t seed) {
   SplitMix64 rng(seed);
   std::vector<Pixel> v(n);
-  for (Pixel& p : v) p = random_pixel(rng, rng.uniform());
+  for (Pixel& p : v)
+    p = random_pixel(rng, rng.uniform());
   return v;
 }
 // One over in float rounds at most three times per component (1 - a, product, sum), all
@@ -26,7 +27,8 @@ TEST_CASE("over_span matches the plain formula on random premultiplied pixels", 
   for (std::size_t i = 0; i < n; ++i) {
     const PixelD want = naive::over_d(naive::to_d(front[i]), naive::to_d(back[i]));
     const PixelD got = naive::to_d(out[i]);
-    for (int c = 0; c < 4; ++c) REQUIRE(std::fabs(got[c] - want[c]) <= kOneOverTolerance);
+    for (int c = 0; c < 4; ++c)
+      REQUIRE(std::fabs(got[c] - want[c]) <= kOneOverTolerance);
   }
 }
 
@@ -42,7 +44,8 @@ TEST_CASE("composite_span honours the depth order", "[over]") {
   }
   // over is not commutative: the two orders must differ somewhere
   std::size_t differing = 0;
-  for (std::size_t i = 0; i < n; ++i) differing += in_front[i] != behind[i];
+  for (std::size_t i = 0; i < n; ++i)
+    differing += in_front[i] != behind[i];
   REQUIRE(differing > n / 2);
 }
 
@@ -69,7 +72,8 @@ TEST_CASE("tiny and denormal alpha give finite results", "[over][numerics]") {
   for (float a : tiny) {
     const Pixel f{a, a, a, a};
     Pixel acc{};
-    for (int i = 0; i < 10000; ++i) acc = over(acc, f);
+    for (int i = 0; i < 10000; ++i)
+      acc = over(acc, f);
     REQUIRE(std::isfinite(acc.r));
     REQUIRE(std::isfinite(acc.a));
     REQUIRE(acc.a >= 0.0f);

@@ -44,7 +44,8 @@ void require_same(const RleStream& a, const RleStream& b) {
 TEST_CASE("RLE encode matches the obvious encoder on random sparse images", "[rle]") {
   SplitMix64 rng(31);
   for (int i = 0; i < 150; ++i) {
-    const Image im = random_sparse(61, 29, rng.uniform() * 0.6, 400 + static_cast<std::uint64_t>(i));
+    const Image im =
+        random_sparse(61, 29, rng.uniform() * 0.6, 400 + static_cast<std::uint64_t>(i));
     WorkCounters c;
     const RowSpans mbr = compute_mbr(im, Region::whole(61, 29), c);
     const Rect br = hull(mbr, Region::whole(61, 29));
@@ -66,7 +67,8 @@ TEST_CASE("RLE encode matches the obvious encoder on random sparse images", "[rl
 TEST_CASE("RLE decode-and-composite equals expanding then compositing", "[rle]") {
   SplitMix64 rng(32);
   for (int i = 0; i < 100; ++i) {
-    const Image sender = random_sparse(45, 38, rng.uniform() * 0.5, 500 + static_cast<std::uint64_t>(i));
+    const Image sender =
+        random_sparse(45, 38, rng.uniform() * 0.5, 500 + static_cast<std::uint64_t>(i));
     const Image local0 = random_sparse(45, 38, 0.3, 600 + static_cast<std::uint64_t>(i));
     const Region region = naive::random_region(rng, 45, 38);
     const Footprint f = make_footprint(region, RectMode::None, Rect{}, RowSpans(38));
@@ -78,7 +80,8 @@ TEST_CASE("RLE decode-and-composite equals expanding then compositing", "[rle]")
       rle_decode_composite(s, f, got, d, dc);
       for (const auto& [x, y] : naive::expand(f)) {
         const Pixel& r = sender.at(x, y);
-        want.at(x, y) = d == Depth::ReceivedInFront ? over(r, want.at(x, y)) : over(want.at(x, y), r);
+        want.at(x, y) =
+            d == Depth::ReceivedInFront ? over(r, want.at(x, y)) : over(want.at(x, y), r);
       }
       REQUIRE(got.pixels() == want.pixels());
       REQUIRE(dc.composited == s.pixels.size());

@@ -39,14 +39,17 @@ TEST_CASE("final regions tile the screen; interleaved rows are congruent to the 
       for (int r = 0; r < n; ++r) {
         const Region& f = s.final_region(r);
         for (int j = 0; j < f.rows; ++j)
-          for (int x = f.x0; x < f.x1; ++x) count[static_cast<std::size_t>(f.row_y(j) * w + x)]++;
+          for (int x = f.x0; x < f.x1; ++x)
+            count[static_cast<std::size_t>(f.row_y(j) * w + x)]++;
         if (sp == Splitting::Interleaved) {
-          for (int j = 0; j < f.rows; ++j) REQUIRE(f.row_y(j) % n == r);
+          for (int j = 0; j < f.rows; ++j)
+            REQUIRE(f.row_y(j) % n == r);
           REQUIRE(f.x0 == 0);
           REQUIRE(f.x1 == w);
         }
       }
-      for (int c : count) REQUIRE(c == 1);
+      for (int c : count)
+        REQUIRE(c == 1);
     }
 }
 
@@ -65,16 +68,19 @@ TEST_CASE("partner depth agrees with the front-to-back order", "[schedule]") {
   for (int trial = 0; trial < 50; ++trial) {
     const int s = static_cast<int>(rng.next() % 8);
     std::vector<bool> flags(static_cast<std::size_t>(s));
-    for (std::size_t b = 0; b < flags.size(); ++b) flags[b] = (rng.next() & 1) != 0;
+    for (std::size_t b = 0; b < flags.size(); ++b)
+      flags[b] = (rng.next() & 1) != 0;
     const VisibilityOrder order(flags);
     const int n = 1 << s;
     const auto ftb = order.front_to_back(n);
     std::vector<int> position(static_cast<std::size_t>(n));
-    for (int i = 0; i < n; ++i) position[static_cast<std::size_t>(ftb[static_cast<std::size_t>(i)])] = i;
+    for (int i = 0; i < n; ++i)
+      position[static_cast<std::size_t>(ftb[static_cast<std::size_t>(i)])] = i;
     for (int r = 0; r < n; ++r)
       for (int b = 0; b < s; ++b) {
         const int p = r ^ (1 << b);
-        const bool partner_in_front = position[static_cast<std::size_t>(p)] < position[static_cast<std::size_t>(r)];
+        const bool partner_in_front =
+            position[static_cast<std::size_t>(p)] < position[static_cast<std::size_t>(r)];
         REQUIRE(partner_in_front == (order.partner_depth(r, b) == Depth::ReceivedInFront));
       }
   }
@@ -93,7 +99,8 @@ TEST_CASE("interleave/split round trip returns every pixel to its place", "[sche
       const Region& f = s.final_region(r);
       for (int j = 0; j < f.rows; ++j)
         for (int x = f.x0; x < f.x1; ++x)
-          parts[static_cast<std::size_t>((r * 7) % n)].at(x, f.row_y(j)) = original.at(x, f.row_y(j));
+          parts[static_cast<std::size_t>((r * 7) % n)].at(x, f.row_y(j)) =
+              original.at(x, f.row_y(j));
     }
     for (const Method& m : all_methods()) {
       if (m.splitting != sp) continue;

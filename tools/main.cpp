@@ -6,11 +6,12 @@
 #include <fmt/format.h>
 #include <string>
 
-int main(int argc, char** argv) {
+namespace {
+int run(int argc, char** argv) {
   CLI::App app{"sortlast: simulate sort-last image compositing (binary swap and its variants) "
                "on cluster networks"};
-  app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
-                                        SORTLAST_GIT + ")");
+  app.set_version_flag("--version",
+                       std::string("sortlast ") + SORTLAST_VERSION + " (" + SORTLAST_GIT + ")");
   app.require_subcommand(1);
   sortlast::cli::register_demo(app);
 
@@ -39,4 +40,16 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "sortlast: error: {}\n", e.what());
+  } catch (...) {
+    fmt::print(stderr, "sortlast: error: unknown exception\n");
+  }
+  return 1;
 }

@@ -49,14 +49,16 @@ void run_demo(const DemoOptions& o) {
   const VisibilityOrder order = VisibilityOrder::uniform(binary_swap_stages(o.n), true);
   const ImageD reference = composite_reference_double(scene, order.front_to_back(o.n));
   std::size_t nonblank_p0 = 0;
-  for (const Image& im : scene) nonblank_p0 += im.count_nonblank();
+  for (const Image& im : scene)
+    nonblank_p0 += im.count_nonblank();
 
-  fmt::print("sortlast demo: {} random-blob subimages of {} x {}, seed {}, in process (no network)\n",
-             o.n, o.width, o.height, o.seed);
+  fmt::print(
+      "sortlast demo: {} random-blob subimages of {} x {}, seed {}, in process (no network)\n", o.n,
+      o.width, o.height, o.seed);
   fmt::print("mean non-blank pixels per subimage (P0): {:.0f}\n\n",
              static_cast<double>(nonblank_p0) / o.n);
-  fmt::print("{:<8} {:>12} {:>11} {:>12} {:>12} {:>10} {:>10}\n", "method", "split",
-             "rect+codec", "KB sent/proc", "max KB/proc", "copied/p", "compos./p");
+  fmt::print("{:<8} {:>12} {:>11} {:>12} {:>12} {:>10} {:>10}\n", "method", "split", "rect+codec",
+             "KB sent/proc", "max KB/proc", "copied/p", "compos./p");
   for (const Method& m : all_methods()) {
     const MethodSummary s = summarise(run_in_process(m, scene, order), reference);
     fmt::print("{:<8} {:>12} {:>11} {:>12.1f} {:>12.1f} {:>10.0f} {:>10.0f}   max |err| {:.2e}\n",
