@@ -1,6 +1,13 @@
 # Pure pixel and image code: no SimGrid here, so every kernel is unit-testable in isolation.
 add_library(sortlast_kernels STATIC
   bounding.cpp
+  camera.cpp
+  decomposition.cpp
+  phantoms.cpp
+  raycast.cpp
+  sparse_image.cpp
+  transfer_function.cpp
+  volume.cpp
   compositor.cpp
   footprint.cpp
   image.cpp
@@ -13,4 +20,4 @@ add_library(sortlast_kernels STATIC
   synthetic.cpp
 )
 target_include_directories(sortlast_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortlast_kernels PUBLIC fmt::fmt)
+target_link_libraries(sortlast_kernels PUBLIC fmt::fmt Threads::Threads)

@@ -10,6 +10,7 @@ add_executable(sortlast-tests
   test_methods.cpp
   test_numerics.cpp
   test_bad_input.cpp
+  test_render.cpp
 )
 target_link_libraries(sortlast-tests PRIVATE sortlast_kernels Catch2::Catch2)
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.

@@ -1,0 +1,73 @@
+#include "camera.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace sortlast {
+
+namespace {
+float dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width, int height) {
+  Camera c;
+  c.width = width;
+  c.height = height;
+  for (std::size_t a = 0; a < 3; ++a) c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]);
+  const double pi = 3.14159265358979323846;
+  const double theta = 2.0 * pi * view / sweep.views + sweep.azimuth_offset_deg * pi / 180.0;
+  const double phi = sweep.elevation_deg * pi / 180.0;
+  c.direction = {float(std::cos(phi) * std::cos(theta)), float(std::cos(phi) * std::sin(theta)),
+                 float(-std::sin(phi))};
+  c.right = {float(-std::sin(theta)), float(std::cos(theta)), 0.0f};
+  // up = direction x right: +z at zero elevation
+  const Vec3& d = c.direction;
+  const Vec3& r = c.right;
+  c.up = {d[1] * r[2] - d[2] * r[1], d[2] * r[0] - d[0] * r[2], d[0] * r[1] - d[1] * r[0]};
+  return c;
+}
+} // namespace
+
+Vec3 Camera::ray_origin(int px, int py) const {
+  const float dx = (float(px) + 0.5f - 0.5f * float(width)) * pixel_size;
+  const float dy = (0.5f * float(height) - (float(py) + 0.5f)) * pixel_size;
+  return {center[0] + dx * right[0] + dy * up[0], center[1] + dx * right[1] + dy * up[1],
+          center[2] + dx * right[2] + dy * up[2]};
+}
+
+void Camera::project(const Vec3& p, float& px, float& py) const {
+  const Vec3 q{p[0] - center[0], p[1] - center[1], p[2] - center[2]};
+  px = dot(q, right) / pixel_size + 0.5f * float(width);
+  py = 0.5f * float(height) - dot(q, up) / pixel_size;
+}
+
+Camera orbit_camera(const Box3& volume, const ViewSweep& sweep, int view, int width, int height,
+                    float pixel_size) {
+  if (sweep.views < 1) throw std::invalid_argument("view sweep: views must be >= 1");
+  if (view < 0 || view >= sweep.views)
+    throw std::invalid_argument(
+        fmt::format("view {} outside the sweep's [0, {})", view, sweep.views));
+  if (width < 1 || height < 1) throw std::invalid_argument("camera: empty screen");
+  Camera c = oriented(volume, sweep, view, width, height);
+  if (pixel_size > 0.0f) {
+    c.pixel_size = pixel_size;
+    return c;
+  }
+  // Fit: the largest half-extent of the projected corners over the whole sweep, 2 % margin.
+  float need = 0.0f;
+  for (int v = 0; v < sweep.views; ++v) {
+    const Camera o = oriented(volume, sweep, v, width, height);
+    for (int corner = 0; corner < 8; ++corner) {
+      Vec3 q;
+      for (std::size_t a = 0; a < 3; ++a)
+        q[a] = float((corner >> a) & 1 ? volume.hi[a] : volume.lo[a]) - o.center[a];
+      need = std::max({need, std::fabs(dot(q, o.right)) / (0.5f * float(width)),
+                       std::fabs(dot(q, o.up)) / (0.5f * float(height))});
+    }
+  }
+  c.pixel_size = need * 1.02f;
+  return c;
+}
+
+} // namespace sortlast

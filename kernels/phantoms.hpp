@@ -1,0 +1,41 @@
+#pragma once
+// Procedural volumes, generated deterministically at any size. Values are 12-bit CT-like
+// numbers (value = Hounsfield units + 1024: air 0, fat ~924, water 1024, soft tissue
+// 1040-1090, contrast-enhanced blood ~1224, bone 1700-2000), value_max 4095.
+//
+// What each is meant to resemble, and what it cannot:
+// - belly (512 x 512 x 730 at full size): an abdomen CT, z along the body axis: elliptic body
+//   with skin, subcutaneous fat and a muscle wall, liver, kidneys, aorta, a stomach with a gas
+//   bubble, bowel gas pockets, a segmented spine and iliac wings low down. It fills most of a
+//   512 x 512 screen seen from the side, as the study's VD1 does. It cannot reproduce real
+//   anatomy's texture and noise: its tissues are piecewise constant, so empty-space skipping
+//   and early termination behave somewhat better than on real CT.
+// - skull (512 x 512 x 448): a head: skin, a bone shell, brain with two ventricles, eye
+//   sockets with globes, a nasal sinus cavity open to the outside, a neck with spine below.
+//   A shell with cavities, like the study's VD2; no fine bone structure.
+// - cube (256 x 256 x 256): a hand-made solid cube of half the volume's side in the centre,
+//   meant to be rendered at one voxel per pixel, so that it is small on a 512 x 512 screen
+//   and leaves it sparse (the study's VD3).
+// Synthetic scenes for tests and what-if studies:
+// - blobs: seeded random ellipsoids; torus: a doughnut (defeats a single bounding rectangle);
+//   slab: a thin tilted slab (diagonal on screen: MBR wins); dense: every voxel filled.
+#include "volume.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace sortlast {
+
+constexpr float kCtValueMax = 4095.0f;
+
+// Names accepted by make_phantom.
+const std::vector<std::string>& phantom_names();
+// Full-size dimensions of a named phantom (the study's sizes for belly, skull, cube).
+std::array<int, 3> phantom_default_dims(const std::string& name);
+// Throws std::invalid_argument for an unknown name (listing the valid ones).
+Volume make_phantom(const std::string& name, std::array<int, 3> dims, std::uint64_t seed = 1,
+                    int threads = 0);
+
+} // namespace sortlast

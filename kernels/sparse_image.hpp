@@ -1,0 +1,44 @@
+#pragma once
+// A subimage kept sparse: its bounding rectangle, one span per row inside it (the MBR) and only
+// the pixels inside the spans. Memory is proportional to the covered area, not to the screen.
+#include "bounding.hpp"
+#include "image.hpp"
+
+#include <cstdint>
+#include <iosfwd>
+#include <vector>
+
+namespace sortlast {
+
+class SparseSubimage {
+public:
+  SparseSubimage() = default;
+  // From a dense rectangle of pixels covering `rect` of a width x height screen (row-major).
+  static SparseSubimage from_rect(int width, int height, const Rect& rect,
+                                  const std::vector<Pixel>& rect_pixels);
+  static SparseSubimage from_image(const Image& image);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  const Rect& br() const { return br_; }
+  // Span of row y (empty outside the BR).
+  Span span(int y) const;
+  std::int64_t br_area() const { return br_.area(); }
+  std::int64_t mbr_area() const { return static_cast<std::int64_t>(pixels_.size()); }
+  std::uint64_t nonblank() const;
+  std::size_t memory_bytes() const;
+  Image to_dense() const;
+
+  // Binary form for the on-disk cache; read throws std::runtime_error on a malformed stream.
+  void write(std::ostream& out) const;
+  static SparseSubimage read(std::istream& in);
+
+private:
+  int width_ = 0, height_ = 0;
+  Rect br_;
+  std::vector<Span> spans_;          // rows br_.y0 .. br_.y1 - 1
+  std::vector<std::uint64_t> offsets_; // first pixel of each row in pixels_
+  std::vector<Pixel> pixels_;
+};
+
+} // namespace sortlast

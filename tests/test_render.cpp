@@ -1,0 +1,155 @@
+// Scenes: phantoms, decomposition, camera and segmented ray casting.
+#include "decomposition.hpp"
+#include "naive.hpp"
+#include "phantoms.hpp"
+#include "raycast.hpp"
+
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fmt/format.h>
+
+using namespace sortlast;
+
+namespace {
+std::array<int, 3> reduced(const std::string& name, int divisor) {
+  auto d = phantom_default_dims(name);
+  for (int& v : d) v = std::max(8, v / divisor);
+  return d;
+}
+
+// Composite the segments in the decomposition's visibility order (serial reference).
+Image composite_segments(const std::vector<SparseSubimage>& segs, const KdDecomposition& kd,
+                         const Camera& cam) {
+  std::vector<Image> dense;
+  for (const auto& s : segs) dense.push_back(s.to_dense());
+  return composite_reference(dense, kd.visibility(cam.direction).front_to_back(kd.processors()));
+}
+} // namespace
+
+TEST_CASE("composite of segments equals the whole-volume render", "[render]") {
+  for (const std::string name : {"belly", "skull", "cube", "torus"}) {
+    const Volume vol = make_phantom(name, reduced(name, 8));
+    const SegmentedRayCaster caster(vol, default_transfer_function(name), RenderSettings{});
+    const ViewSweep sweep{5, 20.0f, 0.0f};
+    for (int view : {0, 1, 3}) {
+      const Camera cam = orbit_camera(vol.bounds(), sweep, view, 72, 64, 0.0f);
+      const Image whole = caster.render_whole(cam).to_dense();
+      REQUIRE(whole.count_nonblank() > 100); // the scene is on screen
+      for (int n : {1, 2, 8, 64}) {
+        const KdDecomposition kd(vol.bounds(), n);
+        const auto segs = caster.render(cam, kd);
+        const double err = max_abs_difference(composite_segments(segs, kd, cam), whole);
+        INFO(fmt::format("{} view {} n {}: max abs error {:.3e}", name, view, n, err));
+        REQUIRE(err <= 1e-4);
+      }
+    }
+  }
+}
+
+TEST_CASE("the wrong visibility order is caught by the same comparison", "[render]") {
+  const Volume vol = make_phantom("blobs", {48, 48, 48}, 3);
+  const SegmentedRayCaster caster(vol, default_transfer_function("blobs"), RenderSettings{});
+  const Camera cam = orbit_camera(vol.bounds(), ViewSweep{4, 30.0f, 10.0f}, 1, 64, 64, 0.0f);
+  const Image whole = caster.render_whole(cam).to_dense();
+  const KdDecomposition kd(vol.bounds(), 8);
+  const auto segs = caster.render(cam, kd);
+  std::vector<Image> dense;
+  for (const auto& s : segs) dense.push_back(s.to_dense());
+  auto order = kd.visibility(cam.direction).front_to_back(8);
+  std::reverse(order.begin(), order.end());
+  REQUIRE(max_abs_difference(composite_reference(dense, order), whole) > 1e-3);
+}
+
+TEST_CASE("k-d invariant: binary-swap partners own sibling halves of one split, n <= 1024",
+          "[render][decomposition]") {
+  const Box3 volume{{0, 0, 0}, {61, 40, 97}};
+  for (int n = 1; n <= 1024; n *= 2) {
+    const KdDecomposition kd(volume, n);
+    long long total = 0;
+    for (int r = 0; r < n; ++r) total += kd.leaf(r).voxels();
+    REQUIRE(total == volume.voxels()); // leaves tile the volume (disjointness checked below)
+    for (int r = 0; r < n; ++r)
+      for (int k = 1; k <= kd.stages(); ++k) {
+        const int bit = k - 1, partner = r ^ (1 << bit);
+        const Box3 mine = kd.subtree(r, bit), theirs = kd.subtree(partner, bit);
+        const Box3 parent = kd.subtree(r, bit + 1);
+        REQUIRE(parent == kd.subtree(partner, bit + 1));
+        // the two halves are the two sides of one plane on the level's axis
+        const auto a = static_cast<std::size_t>(kd.axis_of_bit(bit));
+        const Box3& low = (r >> bit) & 1 ? theirs : mine;
+        const Box3& high = (r >> bit) & 1 ? mine : theirs;
+        REQUIRE(low.hi[a] == high.lo[a]);
+        REQUIRE(low.lo[a] == parent.lo[a]);
+        REQUIRE(high.hi[a] == parent.hi[a]);
+        for (std::size_t o = 0; o < 3; ++o)
+          if (o != a) {
+            REQUIRE(low.lo[o] == parent.lo[o]);
+            REQUIRE(high.hi[o] == parent.hi[o]);
+          }
+      }
+  }
+}
+
+TEST_CASE("front/back from the view direction matches depth along the rays", "[render][decomposition]") {
+  const Box3 volume{{0, 0, 0}, {64, 64, 64}};
+  const KdDecomposition kd(volume, 64);
+  SplitMix64 rng(3);
+  for (int trial = 0; trial < 100; ++trial) {
+    Vec3 d{rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1)};
+    const VisibilityOrder order = kd.visibility(d);
+    const auto ftb = order.front_to_back(64);
+    // Boxes of a k-d tree seen orthographically: an earlier box never lies behind a later one
+    // along d where they overlap on screen; check on the centres of split-sharing neighbours.
+    for (int r = 0; r < 64; ++r)
+      for (int b = 0; b < 6; ++b) {
+        const int p = r ^ (1 << b);
+        const Box3 mine = kd.subtree(r, b), theirs = kd.subtree(p, b);
+        double cm = 0, cp = 0;
+        for (std::size_t a = 0; a < 3; ++a) {
+          cm += d[a] * 0.5 * (mine.lo[a] + mine.hi[a]);
+          cp += d[a] * 0.5 * (theirs.lo[a] + theirs.hi[a]);
+        }
+        const bool partner_in_front = order.partner_depth(r, b) == Depth::ReceivedInFront;
+        if (std::fabs(cm - cp) > 1e-6) REQUIRE(partner_in_front == (cp < cm));
+      }
+  }
+}
+
+TEST_CASE("camera fit keeps the volume on screen at every view, at one scale", "[render][camera]") {
+  const Box3 volume{{0, 0, 0}, {512, 512, 730}};
+  const ViewSweep sweep{12, 15.0f, 0.0f};
+  const float scale = orbit_camera(volume, sweep, 0, 512, 512, 0.0f).pixel_size;
+  for (int v = 0; v < 12; ++v) {
+    const Camera c = orbit_camera(volume, sweep, v, 512, 512, 0.0f);
+    REQUIRE(c.pixel_size == scale);
+    float xmin = 1e9f, xmax = -1e9f, ymin = 1e9f, ymax = -1e9f;
+    for (int corner = 0; corner < 8; ++corner) {
+      float px, py;
+      c.project({float(corner & 1 ? 512 : 0), float(corner & 2 ? 512 : 0), float(corner & 4 ? 730 : 0)}, px, py);
+      xmin = std::min(xmin, px), xmax = std::max(xmax, px), ymin = std::min(ymin, py), ymax = std::max(ymax, py);
+    }
+    REQUIRE(xmin >= 0.0f);
+    REQUIRE(ymin >= 0.0f);
+    REQUIRE(xmax <= 512.0f);
+    REQUIRE(ymax <= 512.0f);
+    // tight: some view uses nearly the full screen in one direction
+    if (v == 0) REQUIRE(std::max(xmax - xmin, ymax - ymin) > 0.9f * 512.0f);
+  }
+  // direction is a unit vector, screen axes orthonormal
+  const Camera c = orbit_camera(volume, sweep, 5, 512, 512, 0.0f);
+  auto dot = [](const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+  REQUIRE(dot(c.direction, c.direction) == Approx(1.0f));
+  REQUIRE(dot(c.direction, c.right) == Approx(0.0f).margin(1e-6));
+  REQUIRE(dot(c.up, c.right) == Approx(0.0f).margin(1e-6));
+}
+
+TEST_CASE("sparse subimages round-trip and store only their spans", "[render]") {
+  const auto scene = random_blob_scene(100, 80, 3, 9);
+  for (const Image& im : scene) {
+    const SparseSubimage s = SparseSubimage::from_image(im);
+    REQUIRE(s.to_dense().pixels() == im.pixels());
+    REQUIRE(s.nonblank() == im.count_nonblank());
+    REQUIRE(s.mbr_area() <= s.br_area());
+    REQUIRE(s.mbr_area() < static_cast<std::int64_t>(im.area()));
+  }
+}
