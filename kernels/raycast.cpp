@@ -37,7 +37,8 @@ SegmentedRayCaster::SegmentedRayCaster(const Volume& volume, const TransferFunct
               hi = std::max(hi, row[i]);
             }
           }
-        const bool vis = table_.any_visible(table_.index_of(lo * inv_max), table_.index_of(hi * inv_max));
+        const bool vis = !settings_.skip_empty ||
+                         table_.any_visible(table_.index_of(lo * inv_max), table_.index_of(hi * inv_max));
         visible_[(static_cast<std::size_t>(bz) * bricks_[1] + by) * bricks_[0] + bx] = vis ? 1 : 0;
       }
   });

@@ -26,6 +26,7 @@ struct RenderSettings {
   int brick = 16;             // empty-space skipping granularity, voxels
   float termination = 1.0f - 1.0f / 1048576.0f;
   int threads = 0;            // 0: all cores
+  bool skip_empty = true;     // empty-space skipping (off only to test that it is exact)
 };
 
 struct RenderStats {

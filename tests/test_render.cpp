@@ -46,6 +46,28 @@ TEST_CASE("composite of segments equals the whole-volume render", "[render]") {
   }
 }
 
+TEST_CASE("empty-space skipping and brick shrinking change no pixel", "[render]") {
+  for (const std::string name : {"belly", "skull", "slab"}) {
+    const Volume vol = make_phantom(name, reduced(name, 8));
+    RenderSettings all_samples;
+    all_samples.skip_empty = false;
+    all_samples.brick = 4; // fine bricks, so that a reduced-size phantom has empty ones
+    all_samples.termination = 1.0f; // no early termination either, on both sides
+    RenderSettings skipping = all_samples;
+    skipping.skip_empty = true;
+    const TransferFunction tf = default_transfer_function(name);
+    const SegmentedRayCaster slow(vol, tf, all_samples), fast(vol, tf, skipping);
+    const Camera cam = orbit_camera(vol.bounds(), ViewSweep{7, 25.0f, 5.0f}, 2, 80, 70, 0.0f);
+    RenderStats slow_stats, fast_stats;
+    const KdDecomposition kd(vol.bounds(), 8);
+    const auto a = slow.render(cam, kd, &slow_stats);
+    const auto b = fast.render(cam, kd, &fast_stats);
+    for (std::size_t r = 0; r < a.size(); ++r) REQUIRE(a[r].to_dense().pixels() == b[r].to_dense().pixels());
+    INFO(fmt::format("{}: {} samples without skipping, {} with", name, slow_stats.samples, fast_stats.samples));
+    REQUIRE(fast_stats.samples < slow_stats.samples); // and it does leave work out
+  }
+}
+
 TEST_CASE("the wrong visibility order is caught by the same comparison", "[render]") {
   const Volume vol = make_phantom("blobs", {48, 48, 48}, 3);
   const SegmentedRayCaster caster(vol, default_transfer_function("blobs"), RenderSettings{});
