@@ -8,6 +8,7 @@ add_library(sortlast_kernels STATIC
   sparse_image.cpp
   transfer_function.cpp
   volume.cpp
+  volume_io.cpp
   compositor.cpp
   footprint.cpp
   image.cpp

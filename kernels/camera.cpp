@@ -8,13 +8,16 @@
 namespace sortlast {
 
 namespace {
-float dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+float dot(const Vec3& a, const Vec3& b) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
 
 Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width, int height) {
   Camera c;
   c.width = width;
   c.height = height;
-  for (std::size_t a = 0; a < 3; ++a) c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]);
+  for (std::size_t a = 0; a < 3; ++a)
+    c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]);
   const double pi = 3.14159265358979323846;
   const double theta = 2.0 * pi * view / sweep.views + sweep.azimuth_offset_deg * pi / 180.0;
   const double phi = sweep.elevation_deg * pi / 180.0;

@@ -13,7 +13,8 @@ void split_box(const Box3& box, int axis, Box3& low, Box3& high) {
 KdDecomposition::KdDecomposition(const Box3& volume, int n)
     : volume_(volume), stages_(binary_swap_stages(n)) {
   leaves_.resize(static_cast<std::size_t>(n));
-  for (int r = 0; r < n; ++r) leaves_[static_cast<std::size_t>(r)] = subtree(r, 0);
+  for (int r = 0; r < n; ++r)
+    leaves_[static_cast<std::size_t>(r)] = subtree(r, 0);
 }
 
 Box3 KdDecomposition::subtree(int rank, int bit) const {

@@ -10,7 +10,9 @@
 
 namespace sortlast {
 
-inline int default_threads() { return std::max(1u, std::thread::hardware_concurrency()); }
+inline int default_threads() {
+  return std::max(1u, std::thread::hardware_concurrency());
+}
 
 // Calls fn(i) for i in [0, count) on up to `threads` threads; rethrows the first exception.
 template <class Fn> void parallel_for(int count, int threads, Fn&& fn) {
@@ -30,9 +32,11 @@ template <class Fn> void parallel_for(int count, int threads, Fn&& fn) {
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  for (int t = 1; t < threads; ++t)
+    pool.emplace_back(worker);
   worker();
-  for (std::thread& t : pool) t.join();
+  for (std::thread& t : pool)
+    t.join();
   if (error) std::rethrow_exception(error);
 }
 

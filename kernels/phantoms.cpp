@@ -30,7 +30,7 @@ float circle(float x, float y, float cx, float cy, float r) {
 }
 
 std::uint16_t belly(const P3& p) {
-  const float rx = 0.92f * (1.0f + 0.04f * std::sin(3.14159f * p.z)), ry = 0.62f;
+  const float rx = 0.95f * (1.0f + 0.03f * std::sin(3.14159f * p.z)), ry = 0.75f;
   const float r = std::hypot(p.x / rx, p.y / ry);
   if (r > 1.0f) return kAir;
   if (r > 0.97f) return kMuscle; // skin
@@ -41,7 +41,7 @@ std::uint16_t belly(const P3& p) {
   const float arch = circle(p.x, p.y, 0.0f, 0.54f, 0.075f);
   if (arch < 0.45f) return kCsf;
   if (arch < 1.0f) return kBone;
-  if (r > 0.80f) return kMuscle; // abdominal wall
+  if (r > 0.80f) return kMuscle;                                       // abdominal wall
   if (circle(p.x, p.y, -0.06f, 0.24f, 0.05f) < 1.0f) return kContrast; // aorta
   if (ell(p, {-0.45f, -0.05f, 0.45f}, {0.38f, 0.42f, 0.45f}) < 1.0f) return kLiver;
   if (ell(p, {0.33f, 0.28f, 0.10f}, {0.10f, 0.13f, 0.22f}) < 1.0f) return kKidney;
@@ -49,8 +49,11 @@ std::uint16_t belly(const P3& p) {
   if (ell(p, {0.35f, -0.25f, 0.55f}, {0.25f, 0.20f, 0.20f}) < 1.0f)
     return p.y < -0.30f ? kAir : kCsf; // stomach: gas bubble above fluid
   // bowel gas pockets
-  static const P3 gas[] = {{0.2f, -0.3f, -0.1f}, {-0.25f, -0.35f, -0.3f}, {0.1f, -0.1f, -0.45f},
-                           {0.45f, -0.05f, -0.2f}, {-0.1f, -0.4f, 0.05f}};
+  static const P3 gas[] = {{0.2f, -0.3f, -0.1f},
+                           {-0.25f, -0.35f, -0.3f},
+                           {0.1f, -0.1f, -0.45f},
+                           {0.45f, -0.05f, -0.2f},
+                           {-0.1f, -0.4f, 0.05f}};
   for (const P3& g : gas)
     if (ell(p, g, {0.08f, 0.06f, 0.07f}) < 1.0f) return kAir;
   // iliac wings in the lower abdomen
@@ -80,7 +83,7 @@ std::uint16_t skull(const P3& p) {
   }
   if (r > 0.985f) return kMuscle; // skin
   if (r > 0.93f) return kFat;
-  if (r > 0.85f) return kBone;    // the skull shell
+  if (r > 0.85f) return kBone; // the skull shell
   for (float side : {-1.0f, 1.0f})
     if (ell(p, {side * 0.12f, 0.05f, 0.15f}, {0.08f, 0.30f, 0.15f}) < 1.0f) return kCsf;
   return kLiver; // brain, a little denser than the CSF
@@ -133,7 +136,8 @@ Shape shape_of(const std::string& name, std::uint64_t seed) {
     };
   }
   std::string valid;
-  for (const std::string& n : phantom_names()) valid += (valid.empty() ? "" : ", ") + n;
+  for (const std::string& n : phantom_names())
+    valid += (valid.empty() ? "" : ", ") + n;
   throw std::invalid_argument(fmt::format("unknown phantom '{}': expected one of {}", name, valid));
 }
 

@@ -15,33 +15,37 @@ SegmentedRayCaster::SegmentedRayCaster(const Volume& volume, const TransferFunct
   if (!(settings_.termination > 0.0f && settings_.termination <= 1.0f))
     throw std::invalid_argument("render: termination opacity must be in (0, 1]");
   const int B = settings_.brick;
-  for (std::size_t a = 0; a < 3; ++a) bricks_[a] = (volume.dims()[a] + B - 1) / B;
+  for (std::size_t a = 0; a < 3; ++a)
+    bricks_[a] = (volume.dims()[a] + B - 1) / B;
   visible_.assign(static_cast<std::size_t>(bricks_[0]) * bricks_[1] * bricks_[2], 0);
   const float inv_max = 1.0f / volume.value_max();
-  parallel_for(bricks_[2], settings_.threads > 0 ? settings_.threads : default_threads(), [&](int bz) {
-    for (int by = 0; by < bricks_[1]; ++by)
-      for (int bx = 0; bx < bricks_[0]; ++bx) {
-        // A sample inside the brick interpolates voxels up to one beyond it on each side.
-        std::uint16_t lo = 0xFFFF, hi = 0;
-        const int b[3] = {bx, by, bz};
-        int from[3], to[3];
-        for (int a = 0; a < 3; ++a) {
-          from[a] = std::max(0, b[a] * B - 1);
-          to[a] = std::min(volume.dims()[static_cast<std::size_t>(a)], (b[a] + 1) * B + 1);
-        }
-        for (int k = from[2]; k < to[2]; ++k)
-          for (int j = from[1]; j < to[1]; ++j) {
-            const std::uint16_t* row = &volume.data()[volume.index(0, j, k)];
-            for (int i = from[0]; i < to[0]; ++i) {
-              lo = std::min(lo, row[i]);
-              hi = std::max(hi, row[i]);
+  parallel_for(
+      bricks_[2], settings_.threads > 0 ? settings_.threads : default_threads(), [&](int bz) {
+        for (int by = 0; by < bricks_[1]; ++by)
+          for (int bx = 0; bx < bricks_[0]; ++bx) {
+            // A sample inside the brick interpolates voxels up to one beyond it on each side.
+            std::uint16_t lo = 0xFFFF, hi = 0;
+            const int b[3] = {bx, by, bz};
+            int from[3], to[3];
+            for (int a = 0; a < 3; ++a) {
+              from[a] = std::max(0, b[a] * B - 1);
+              to[a] = std::min(volume.dims()[static_cast<std::size_t>(a)], (b[a] + 1) * B + 1);
             }
+            for (int k = from[2]; k < to[2]; ++k)
+              for (int j = from[1]; j < to[1]; ++j) {
+                const std::uint16_t* row = &volume.data()[volume.index(0, j, k)];
+                for (int i = from[0]; i < to[0]; ++i) {
+                  lo = std::min(lo, row[i]);
+                  hi = std::max(hi, row[i]);
+                }
+              }
+            const bool vis =
+                !settings_.skip_empty ||
+                table_.any_visible(table_.index_of(lo * inv_max), table_.index_of(hi * inv_max));
+            visible_[(static_cast<std::size_t>(bz) * bricks_[1] + by) * bricks_[0] + bx] =
+                vis ? 1 : 0;
           }
-        const bool vis = !settings_.skip_empty ||
-                         table_.any_visible(table_.index_of(lo * inv_max), table_.index_of(hi * inv_max));
-        visible_[(static_cast<std::size_t>(bz) * bricks_[1] + by) * bricks_[0] + bx] = vis ? 1 : 0;
-      }
-  });
+      });
 }
 
 Box3 SegmentedRayCaster::visible_part(const Box3& box) const {
@@ -152,7 +156,8 @@ std::vector<SparseSubimage> SegmentedRayCaster::render(const Camera& camera,
     if (j.box.empty()) continue;
     float px0 = 1e30f, py0 = 1e30f, px1 = -1e30f, py1 = -1e30f;
     for (int c = 0; c < 8; ++c) {
-      const Vec3 q{float((c & 1) ? j.box.hi[0] : j.box.lo[0]), float((c & 2) ? j.box.hi[1] : j.box.lo[1]),
+      const Vec3 q{float((c & 1) ? j.box.hi[0] : j.box.lo[0]),
+                   float((c & 2) ? j.box.hi[1] : j.box.lo[1]),
                    float((c & 4) ? j.box.hi[2] : j.box.lo[2])};
       float px, py;
       camera.project(q, px, py);
@@ -161,12 +166,13 @@ std::vector<SparseSubimage> SegmentedRayCaster::render(const Camera& camera,
       py0 = std::min(py0, py);
       py1 = std::max(py1, py);
     }
-    j.rect = intersect(Rect{int(std::floor(px0)) - 1, int(std::floor(py0)) - 1, int(std::ceil(px1)) + 1,
-                            int(std::ceil(py1)) + 1},
+    j.rect = intersect(Rect{int(std::floor(px0)) - 1, int(std::floor(py0)) - 1,
+                            int(std::ceil(px1)) + 1, int(std::ceil(py1)) + 1},
                        Rect{0, 0, camera.width, camera.height});
     if (j.rect.empty()) continue;
     j.pixels.assign(static_cast<std::size_t>(j.rect.area()), Pixel{});
-    for (int y = j.rect.y0; y < j.rect.y1; y += kBand) tasks.push_back({r, y, std::min(y + kBand, j.rect.y1)});
+    for (int y = j.rect.y0; y < j.rect.y1; y += kBand)
+      tasks.push_back({r, y, std::min(y + kBand, j.rect.y1)});
   }
   const int threads = settings_.threads > 0 ? settings_.threads : default_threads();
   std::vector<RenderStats> task_stats(tasks.size());
@@ -176,12 +182,14 @@ std::vector<SparseSubimage> SegmentedRayCaster::render(const Camera& camera,
     const int w = j.rect.x1 - j.rect.x0;
     for (int y = t.y0; y < t.y1; ++y)
       cast_row(camera, j.box, y, j.rect.x0, j.rect.x1,
-               j.pixels.data() + static_cast<std::size_t>(y - j.rect.y0) * w, task_stats[static_cast<std::size_t>(i)]);
+               j.pixels.data() + static_cast<std::size_t>(y - j.rect.y0) * w,
+               task_stats[static_cast<std::size_t>(i)]);
   });
   std::vector<SparseSubimage> out(static_cast<std::size_t>(n));
   parallel_for(n, threads, [&](int r) {
     Job& j = jobs[static_cast<std::size_t>(r)];
-    out[static_cast<std::size_t>(r)] = SparseSubimage::from_rect(camera.width, camera.height, j.rect, j.pixels);
+    out[static_cast<std::size_t>(r)] =
+        SparseSubimage::from_rect(camera.width, camera.height, j.rect, j.pixels);
     std::vector<Pixel>().swap(j.pixels);
   });
   if (stats)

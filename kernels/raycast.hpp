@@ -22,16 +22,16 @@
 namespace sortlast {
 
 struct RenderSettings {
-  float step = 1.0f;          // sample spacing, voxel units
-  int brick = 16;             // empty-space skipping granularity, voxels
+  float step = 1.0f; // sample spacing, voxel units
+  int brick = 16;    // empty-space skipping granularity, voxels
   float termination = 1.0f - 1.0f / 1048576.0f;
-  int threads = 0;            // 0: all cores
-  bool skip_empty = true;     // empty-space skipping (off only to test that it is exact)
+  int threads = 0;        // 0: all cores
+  bool skip_empty = true; // empty-space skipping (off only to test that it is exact)
 };
 
 struct RenderStats {
-  std::uint64_t rays = 0;     // rays that entered a visible part of a sub-volume
-  std::uint64_t samples = 0;  // classified samples
+  std::uint64_t rays = 0;       // rays that entered a visible part of a sub-volume
+  std::uint64_t samples = 0;    // classified samples
   std::uint64_t terminated = 0; // segments stopped early
 };
 
@@ -50,7 +50,8 @@ public:
 
 private:
   bool brick_visible(int bx, int by, int bz) const {
-    return visible_[(static_cast<std::size_t>(bz) * bricks_[1] + static_cast<std::size_t>(by)) * bricks_[0] +
+    return visible_[(static_cast<std::size_t>(bz) * bricks_[1] + static_cast<std::size_t>(by)) *
+                        bricks_[0] +
                     static_cast<std::size_t>(bx)] != 0;
   }
   void cast_row(const Camera& camera, const Box3& box, int y, int x0, int x1, Pixel* out,

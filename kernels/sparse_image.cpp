@@ -33,7 +33,8 @@ SparseSubimage SparseSubimage::from_rect(int width, int height, const Rect& rect
     s.spans_.push_back(sp);
     s.offsets_.push_back(s.pixels_.size());
     const Pixel* row = rect_pixels.data() + static_cast<std::size_t>(y - rect.y0) * rw;
-    if (!sp.empty()) s.pixels_.insert(s.pixels_.end(), row + (sp.x0 - rect.x0), row + (sp.x1 - rect.x0));
+    if (!sp.empty())
+      s.pixels_.insert(s.pixels_.end(), row + (sp.x0 - rect.x0), row + (sp.x1 - rect.x0));
   }
   return s;
 }
@@ -50,13 +51,14 @@ Span SparseSubimage::span(int y) const {
 
 std::uint64_t SparseSubimage::nonblank() const {
   std::uint64_t n = 0;
-  for (const Pixel& p : pixels_) n += !is_blank(p);
+  for (const Pixel& p : pixels_)
+    n += !is_blank(p);
   return n;
 }
 
 std::size_t SparseSubimage::memory_bytes() const {
-  return sizeof(*this) + spans_.capacity() * sizeof(Span) + offsets_.capacity() * sizeof(std::uint64_t) +
-         pixels_.capacity() * sizeof(Pixel);
+  return sizeof(*this) + spans_.capacity() * sizeof(Span) +
+         offsets_.capacity() * sizeof(std::uint64_t) + pixels_.capacity() * sizeof(Pixel);
 }
 
 Image SparseSubimage::to_dense() const {
@@ -64,7 +66,8 @@ Image SparseSubimage::to_dense() const {
   for (int y = br_.y0; y < br_.y1 && !br_.empty(); ++y) {
     const std::size_t j = static_cast<std::size_t>(y - br_.y0);
     const Span sp = spans_[j];
-    if (!sp.empty()) std::copy_n(pixels_.begin() + static_cast<long>(offsets_[j]), sp.width(), im.row(y) + sp.x0);
+    if (!sp.empty())
+      std::copy_n(pixels_.begin() + static_cast<long>(offsets_[j]), sp.width(), im.row(y) + sp.x0);
   }
   return im;
 }
@@ -84,7 +87,8 @@ template <class T> T get(std::istream& in) {
 void SparseSubimage::write(std::ostream& out) const {
   put<std::int32_t>(out, width_);
   put<std::int32_t>(out, height_);
-  for (int v : {br_.x0, br_.y0, br_.x1, br_.y1}) put<std::int32_t>(out, v);
+  for (int v : {br_.x0, br_.y0, br_.x1, br_.y1})
+    put<std::int32_t>(out, v);
   put<std::uint64_t>(out, spans_.size());
   for (const Span& s : spans_) {
     put<std::int32_t>(out, s.x0);
@@ -106,9 +110,10 @@ SparseSubimage SparseSubimage::read(std::istream& in) {
   s.br_.x1 = get<std::int32_t>(in);
   s.br_.y1 = get<std::int32_t>(in);
   const auto rows = get<std::uint64_t>(in);
-  const bool br_ok = s.br_.empty() ? rows == 0
-                                   : (s.br_.x0 >= 0 && s.br_.y0 >= 0 && s.br_.x1 <= s.width_ &&
-                                      s.br_.y1 <= s.height_ && rows == std::uint64_t(s.br_.y1 - s.br_.y0));
+  const bool br_ok = s.br_.empty()
+                         ? rows == 0
+                         : (s.br_.x0 >= 0 && s.br_.y0 >= 0 && s.br_.x1 <= s.width_ &&
+                            s.br_.y1 <= s.height_ && rows == std::uint64_t(s.br_.y1 - s.br_.y0));
   if (!br_ok) throw std::runtime_error("sparse subimage: rectangle and rows disagree");
   if (s.br_.empty()) s.br_ = Rect::empty_rect();
   std::uint64_t total = 0;
@@ -122,9 +127,11 @@ SparseSubimage SparseSubimage::read(std::istream& in) {
     s.offsets_.push_back(total);
     total += static_cast<std::uint64_t>(sp.width());
   }
-  if (get<std::uint64_t>(in) != total) throw std::runtime_error("sparse subimage: pixel count disagrees with spans");
+  if (get<std::uint64_t>(in) != total)
+    throw std::runtime_error("sparse subimage: pixel count disagrees with spans");
   s.pixels_.resize(total);
-  if (!in.read(reinterpret_cast<char*>(s.pixels_.data()), static_cast<std::streamsize>(total * sizeof(Pixel))))
+  if (!in.read(reinterpret_cast<char*>(s.pixels_.data()),
+               static_cast<std::streamsize>(total * sizeof(Pixel))))
     throw std::runtime_error("sparse subimage: truncated pixels");
   return s;
 }

@@ -36,7 +36,7 @@ public:
 private:
   int width_ = 0, height_ = 0;
   Rect br_;
-  std::vector<Span> spans_;          // rows br_.y0 .. br_.y1 - 1
+  std::vector<Span> spans_;            // rows br_.y0 .. br_.y1 - 1
   std::vector<std::uint64_t> offsets_; // first pixel of each row in pixels_
   std::vector<Pixel> pixels_;
 };

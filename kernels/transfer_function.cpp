@@ -8,8 +8,7 @@
 namespace sortlast {
 
 TransferFunction::TransferFunction(std::vector<TfPoint> points) : points_(std::move(points)) {
-  if (points_.size() < 2)
-    throw std::invalid_argument("transfer function: needs at least 2 points");
+  if (points_.size() < 2) throw std::invalid_argument("transfer function: needs at least 2 points");
   for (std::size_t i = 0; i < points_.size(); ++i) {
     const TfPoint& p = points_[i];
     auto in01 = [](float v) { return v >= 0.0f && v <= 1.0f; };

@@ -46,7 +46,9 @@ public:
   }
   // Whether any entry with index in [lo, hi] has non-zero opacity.
   bool any_visible(int lo, int hi) const {
-    return visible_prefix_[static_cast<std::size_t>(hi) + 1] - visible_prefix_[static_cast<std::size_t>(lo)] > 0;
+    return visible_prefix_[static_cast<std::size_t>(hi) + 1] -
+               visible_prefix_[static_cast<std::size_t>(lo)] >
+           0;
   }
 
 private:

@@ -7,8 +7,7 @@
 
 namespace sortlast {
 
-Volume::Volume(int nx, int ny, int nz, float value_max)
-    : dims_{nx, ny, nz}, value_max_(value_max) {
+Volume::Volume(int nx, int ny, int nz, float value_max) : dims_{nx, ny, nz}, value_max_(value_max) {
   if (nx < 1 || ny < 1 || nz < 1)
     throw std::invalid_argument(
         fmt::format("volume dimensions {} x {} x {}: each must be >= 1", nx, ny, nz));

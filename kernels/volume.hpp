@@ -16,7 +16,9 @@ struct Box3 {
     return empty() ? 0 : 1LL * (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
   }
 };
-inline bool operator==(const Box3& a, const Box3& b) { return a.lo == b.lo && a.hi == b.hi; }
+inline bool operator==(const Box3& a, const Box3& b) {
+  return a.lo == b.lo && a.hi == b.hi;
+}
 
 class Volume {
 public:

@@ -13,7 +13,8 @@ using namespace sortlast;
 namespace {
 std::array<int, 3> reduced(const std::string& name, int divisor) {
   auto d = phantom_default_dims(name);
-  for (int& v : d) v = std::max(8, v / divisor);
+  for (int& v : d)
+    v = std::max(8, v / divisor);
   return d;
 }
 
@@ -21,7 +22,8 @@ std::array<int, 3> reduced(const std::string& name, int divisor) {
 Image composite_segments(const std::vector<SparseSubimage>& segs, const KdDecomposition& kd,
                          const Camera& cam) {
   std::vector<Image> dense;
-  for (const auto& s : segs) dense.push_back(s.to_dense());
+  for (const auto& s : segs)
+    dense.push_back(s.to_dense());
   return composite_reference(dense, kd.visibility(cam.direction).front_to_back(kd.processors()));
 }
 } // namespace
@@ -51,7 +53,7 @@ TEST_CASE("empty-space skipping and brick shrinking change no pixel", "[render]"
     const Volume vol = make_phantom(name, reduced(name, 8));
     RenderSettings all_samples;
     all_samples.skip_empty = false;
-    all_samples.brick = 4; // fine bricks, so that a reduced-size phantom has empty ones
+    all_samples.brick = 4;          // fine bricks, so that a reduced-size phantom has empty ones
     all_samples.termination = 1.0f; // no early termination either, on both sides
     RenderSettings skipping = all_samples;
     skipping.skip_empty = true;
@@ -62,8 +64,10 @@ TEST_CASE("empty-space skipping and brick shrinking change no pixel", "[render]"
     const KdDecomposition kd(vol.bounds(), 8);
     const auto a = slow.render(cam, kd, &slow_stats);
     const auto b = fast.render(cam, kd, &fast_stats);
-    for (std::size_t r = 0; r < a.size(); ++r) REQUIRE(a[r].to_dense().pixels() == b[r].to_dense().pixels());
-    INFO(fmt::format("{}: {} samples without skipping, {} with", name, slow_stats.samples, fast_stats.samples));
+    for (std::size_t r = 0; r < a.size(); ++r)
+      REQUIRE(a[r].to_dense().pixels() == b[r].to_dense().pixels());
+    INFO(fmt::format("{}: {} samples without skipping, {} with", name, slow_stats.samples,
+                     fast_stats.samples));
     REQUIRE(fast_stats.samples < slow_stats.samples); // and it does leave work out
   }
 }
@@ -76,7 +80,8 @@ TEST_CASE("the wrong visibility order is caught by the same comparison", "[rende
   const KdDecomposition kd(vol.bounds(), 8);
   const auto segs = caster.render(cam, kd);
   std::vector<Image> dense;
-  for (const auto& s : segs) dense.push_back(s.to_dense());
+  for (const auto& s : segs)
+    dense.push_back(s.to_dense());
   auto order = kd.visibility(cam.direction).front_to_back(8);
   std::reverse(order.begin(), order.end());
   REQUIRE(max_abs_difference(composite_reference(dense, order), whole) > 1e-3);
@@ -88,7 +93,8 @@ TEST_CASE("k-d invariant: binary-swap partners own sibling halves of one split, 
   for (int n = 1; n <= 1024; n *= 2) {
     const KdDecomposition kd(volume, n);
     long long total = 0;
-    for (int r = 0; r < n; ++r) total += kd.leaf(r).voxels();
+    for (int r = 0; r < n; ++r)
+      total += kd.leaf(r).voxels();
     REQUIRE(total == volume.voxels()); // leaves tile the volume (disjointness checked below)
     for (int r = 0; r < n; ++r)
       for (int k = 1; k <= kd.stages(); ++k) {
@@ -112,7 +118,8 @@ TEST_CASE("k-d invariant: binary-swap partners own sibling halves of one split, 
   }
 }
 
-TEST_CASE("front/back from the view direction matches depth along the rays", "[render][decomposition]") {
+TEST_CASE("front/back from the view direction matches depth along the rays",
+          "[render][decomposition]") {
   const Box3 volume{{0, 0, 0}, {64, 64, 64}};
   const KdDecomposition kd(volume, 64);
   SplitMix64 rng(3);
@@ -147,8 +154,11 @@ TEST_CASE("camera fit keeps the volume on screen at every view, at one scale", "
     float xmin = 1e9f, xmax = -1e9f, ymin = 1e9f, ymax = -1e9f;
     for (int corner = 0; corner < 8; ++corner) {
       float px, py;
-      c.project({float(corner & 1 ? 512 : 0), float(corner & 2 ? 512 : 0), float(corner & 4 ? 730 : 0)}, px, py);
-      xmin = std::min(xmin, px), xmax = std::max(xmax, px), ymin = std::min(ymin, py), ymax = std::max(ymax, py);
+      c.project(
+          {float(corner & 1 ? 512 : 0), float(corner & 2 ? 512 : 0), float(corner & 4 ? 730 : 0)},
+          px, py);
+      xmin = std::min(xmin, px), xmax = std::max(xmax, px), ymin = std::min(ymin, py),
+      ymax = std::max(ymax, py);
     }
     REQUIRE(xmin >= 0.0f);
     REQUIRE(ymin >= 0.0f);

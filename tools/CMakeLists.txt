@@ -6,13 +6,25 @@ if(NOT SORTLAST_GIT)
   set(SORTLAST_GIT "unknown")
 endif()
 
+# Scenario files, scene rendering with its cache, and result writers: shared by the commands.
+add_library(sortlast_app STATIC
+  app/atomic_file.cpp
+  app/png_writer.cpp
+  app/scenario.cpp
+  app/scene.cpp
+)
+target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sortlast_app PUBLIC sortlast_kernels tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
+
 add_executable(sortlast
   main.cpp
   cli/demo_command.cpp
+  cli/render_command.cpp
   cli/validators.cpp
 )
 target_compile_definitions(sortlast PRIVATE
   SORTLAST_VERSION="${PROJECT_VERSION}" SORTLAST_GIT="${SORTLAST_GIT}")
-target_link_libraries(sortlast PRIVATE sortlast_kernels CLI11::CLI11 fmt::fmt)
+target_link_libraries(sortlast PRIVATE sortlast_app CLI11::CLI11 fmt::fmt)
 # The contract: the program is build/sortlast.
 set_target_properties(sortlast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -14,6 +14,7 @@ int run(int argc, char** argv) {
                        std::string("sortlast ") + SORTLAST_VERSION + " (" + SORTLAST_GIT + ")");
   app.require_subcommand(1);
   sortlast::cli::register_demo(app);
+  sortlast::cli::register_render(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
   if (argc >= 2 && argv[1][0] != '-') {

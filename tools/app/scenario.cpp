@@ -1,0 +1,250 @@
+#include "scenario.hpp"
+
+#include "image.hpp"
+#include "phantoms.hpp"
+#include "schedule.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <set>
+#include <toml++/toml.h>
+
+namespace sortlast::app {
+
+namespace {
+
+// Reads one table strictly: every key must be known, every value of the expected type.
+class Reader {
+public:
+  Reader(std::string file, const toml::table& table, std::string section)
+      : file_(std::move(file)), table_(table), section_(std::move(section)) {}
+
+  [[noreturn]] void fail(const toml::node* node, const std::string& key,
+                         const std::string& what) const {
+    const auto line = node ? node->source().begin.line : table_.source().begin.line;
+    throw ScenarioError(fmt::format("{}:{}: {}: {}", file_, line, qualified(key), what));
+  }
+  std::string qualified(const std::string& key) const {
+    return section_.empty() ? key : section_ + "." + key;
+  }
+  const toml::node* node(const std::string& key) {
+    seen_.insert(key);
+    return table_.get(key);
+  }
+
+  template <class T> std::optional<T> get(const std::string& key, const char* expected) {
+    const toml::node* n = node(key);
+    if (!n) return std::nullopt;
+    if constexpr (std::is_same_v<T, std::string>) {
+      if (auto v = n->value<std::string>(); v && n->is_string()) return *v;
+    } else if constexpr (std::is_floating_point_v<T>) {
+      if (n->is_number()) return static_cast<T>(*n->value<double>());
+    } else {
+      if (n->is_integer()) return static_cast<T>(*n->value<std::int64_t>());
+    }
+    fail(n, key, fmt::format("expected {}", expected));
+  }
+  template <class T>
+  std::vector<T> get_list(const std::string& key, const char* expected, std::size_t min_len) {
+    const toml::node* n = node(key);
+    if (!n) return {};
+    const toml::array* arr = n->as_array();
+    if (!arr || arr->size() < min_len) fail(n, key, fmt::format("expected {}", expected));
+    std::vector<T> out;
+    for (const toml::node& e : *arr) {
+      if constexpr (std::is_floating_point_v<T>) {
+        if (!e.is_number()) fail(&e, key, fmt::format("expected {}", expected));
+        out.push_back(static_cast<T>(*e.value<double>()));
+      } else {
+        if (!e.is_integer()) fail(&e, key, fmt::format("expected {}", expected));
+        out.push_back(static_cast<T>(*e.value<std::int64_t>()));
+      }
+    }
+    return out;
+  }
+  const toml::table* subtable(const std::string& key) {
+    const toml::node* n = node(key);
+    if (n && !n->is_table()) fail(n, key, "expected a table");
+    return n ? n->as_table() : nullptr;
+  }
+  // Call last: anything not asked for is an unknown key.
+  void reject_unknown() const {
+    for (auto&& [k, v] : table_)
+      if (!seen_.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+  }
+  const std::string& file() const { return file_; }
+
+private:
+  std::string file_;
+  const toml::table& table_;
+  std::string section_;
+  std::set<std::string> seen_;
+};
+
+void require(Reader& r, const std::string& key, bool ok, const std::string& what) {
+  if (!ok) r.fail(r.node(key), key, what);
+}
+
+std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t) {
+  Reader r(scene.file(), t, "scene.transfer_function");
+  const toml::node* n = r.node("points");
+  r.reject_unknown();
+  const toml::array* arr = n ? n->as_array() : nullptr;
+  if (!arr || arr->size() < 2)
+    r.fail(n, "points", "expected a list of at least 2 [value, r, g, b, alpha] points");
+  std::vector<TfPoint> pts;
+  for (const toml::node& e : *arr) {
+    const toml::array* p = e.as_array();
+    if (!p || p->size() != 5) r.fail(&e, "points", "expected [value, r, g, b, alpha]");
+    float f[5];
+    for (std::size_t i = 0; i < 5; ++i) {
+      if (!(*p)[i].is_number()) r.fail(&e, "points", "expected numbers in [value, r, g, b, alpha]");
+      f[i] = static_cast<float>(*(*p)[i].value<double>());
+    }
+    pts.push_back({f[0], f[1], f[2], f[3], f[4]});
+  }
+  try {
+    TransferFunction check(pts);
+  } catch (const std::invalid_argument& e) {
+    r.fail(n, "points", e.what());
+  }
+  return pts;
+}
+
+SceneSpec read_scene(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "scene");
+  SceneSpec s;
+  const auto volume = r.get<std::string>("volume", "a string");
+  if (!volume) r.fail(nullptr, "volume", "missing (a phantom name, \"raw\" or \"nrrd\")");
+  s.volume = *volume;
+  const auto& names = phantom_names();
+  const bool phantom = std::find(names.begin(), names.end(), s.volume) != names.end();
+  if (!phantom && s.volume != "raw" && s.volume != "nrrd") {
+    std::string valid;
+    for (const auto& n : names)
+      valid += n + ", ";
+    r.fail(r.node("volume"), "volume", fmt::format("'{}' is not {}raw or nrrd", s.volume, valid));
+  }
+  if (phantom) s.size = phantom_default_dims(s.volume);
+  if (auto size = r.get_list<int>("size", "[nx, ny, nz] of positive integers", 3); !size.empty()) {
+    require(r, "size", size.size() == 3 && size[0] > 0 && size[1] > 0 && size[2] > 0 && phantom,
+            phantom ? "expected [nx, ny, nz] of positive integers"
+                    : "only phantoms take a size (raw and nrrd volumes have their own)");
+    s.size = {size[0], size[1], size[2]};
+  }
+  if (auto seed = r.get<std::int64_t>("seed", "an integer"))
+    s.seed = static_cast<std::uint64_t>(*seed);
+  if (auto screen = r.get_list<int>("screen", "[width, height]", 2); !screen.empty()) {
+    require(r, "screen",
+            screen.size() == 2 && screen[0] >= 1 && screen[1] >= 1 && screen[0] <= kMaxImageSide &&
+                screen[1] <= kMaxImageSide,
+            fmt::format("expected [width, height], each in [1, {}]", kMaxImageSide));
+    s.width = screen[0];
+    s.height = screen[1];
+  }
+  if (auto views = r.get<int>("views", "a positive integer")) {
+    require(r, "views", *views >= 1, fmt::format("expected a positive integer, got {}", *views));
+    s.sweep.views = *views;
+  }
+  if (auto e = r.get<float>("elevation_deg", "a number")) {
+    require(r, "elevation_deg", *e > -90.0f && *e < 90.0f, "expected a number in (-90, 90)");
+    s.sweep.elevation_deg = *e;
+  }
+  if (auto a = r.get<float>("azimuth_offset_deg", "a number")) s.sweep.azimuth_offset_deg = *a;
+  s.pixel_size = s.volume == "cube" ? 1.0f : 0.0f; // the study's cube is small on screen
+  if (auto ps = r.get<float>("pixel_size", "a number (0 fits the volume)")) {
+    require(r, "pixel_size", *ps >= 0.0f, "expected a number >= 0 (0 fits the volume)");
+    s.pixel_size = *ps;
+  }
+  if (auto st = r.get<float>("step", "a number")) {
+    require(r, "step", *st > 0.0f && *st <= 16.0f, "expected a sampling step in (0, 16] voxels");
+    s.step = *st;
+  }
+  if (auto bg = r.get_list<float>("background", "[r, g, b] in [0, 1]", 3); !bg.empty()) {
+    require(r, "background",
+            bg.size() == 3 &&
+                std::all_of(bg.begin(), bg.end(), [](float v) { return v >= 0 && v <= 1; }),
+            "expected [r, g, b] in [0, 1]");
+    s.background = {bg[0], bg[1], bg[2]};
+  }
+  if (auto vm = r.get<float>("value_max", "a positive number")) {
+    require(r, "value_max", *vm > 0.0f, "expected a positive number");
+    s.value_max = *vm;
+  }
+  const auto dir = std::filesystem::path(file).parent_path();
+  auto resolve = [&](const std::string& f) { return (dir / f).lexically_normal().string(); };
+  if (const toml::table* raw = r.subtable("raw")) {
+    Reader rr(file, *raw, "scene.raw");
+    if (s.volume != "raw") r.fail(r.node("raw"), "raw", "only for volume = \"raw\"");
+    const auto f = rr.get<std::string>("file", "a path");
+    if (!f)
+      rr.fail(nullptr, "file", "missing (path of the raw voxel file, relative to the scenario)");
+    s.raw.file = resolve(*f);
+    const auto dims = rr.get_list<int>("dims", "[nx, ny, nz]", 3);
+    if (dims.size() != 3 || dims[0] < 1 || dims[1] < 1 || dims[2] < 1)
+      rr.fail(rr.node("dims"), "dims", "expected [nx, ny, nz] of positive integers");
+    s.raw.dims = {dims[0], dims[1], dims[2]};
+    try {
+      s.raw.type = parse_voxel_type(
+          rr.get<std::string>("type", "\"uint8\" or \"uint16\"").value_or("uint8"));
+      s.raw.endian =
+          parse_endian(rr.get<std::string>("endian", "\"little\" or \"big\"").value_or("little"));
+    } catch (const std::invalid_argument& e) {
+      rr.fail(nullptr, "type/endian", e.what());
+    }
+    rr.reject_unknown();
+  } else if (s.volume == "raw") {
+    r.fail(nullptr, "raw", "missing table [scene.raw] with file, dims, type, endian");
+  }
+  if (const toml::table* nrrd = r.subtable("nrrd")) {
+    Reader nr(file, *nrrd, "scene.nrrd");
+    if (s.volume != "nrrd") r.fail(r.node("nrrd"), "nrrd", "only for volume = \"nrrd\"");
+    const auto f = nr.get<std::string>("file", "a path");
+    if (!f) nr.fail(nullptr, "file", "missing (path of the .nrrd file, relative to the scenario)");
+    s.nrrd_file = resolve(*f);
+    nr.reject_unknown();
+  } else if (s.volume == "nrrd") {
+    r.fail(nullptr, "nrrd", "missing table [scene.nrrd] with file");
+  }
+  s.raw.value_max = s.value_max;
+  if (const toml::table* tf = r.subtable("transfer_function"))
+    s.transfer_function = read_transfer_function(r, *tf);
+  r.reject_unknown();
+  return s;
+}
+
+std::vector<int> read_run(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "run");
+  std::vector<int> n = r.get_list<int>("n", "a list of processor counts", 1);
+  for (int v : n)
+    if (!is_power_of_two(v) || v > 4096)
+      r.fail(r.node("n"), "n",
+             fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
+  r.reject_unknown();
+  return n;
+}
+
+} // namespace
+
+Scenario load_scenario(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    throw ScenarioError(fmt::format("{}: no such scenario file", path));
+  toml::table root;
+  try {
+    root = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+  }
+  Scenario sc;
+  sc.path = path;
+  Reader top(path, root, "");
+  const toml::table* scene = top.subtable("scene");
+  if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
+  sc.scene = read_scene(path, *scene);
+  if (const toml::table* run = top.subtable("run")) sc.n = read_run(path, *run);
+  if (sc.n.empty()) sc.n = {1};
+  top.reject_unknown();
+  return sc;
+}
+
+} // namespace sortlast::app

@@ -1,0 +1,168 @@
+#include "scene.hpp"
+
+#include "atomic_file.hpp"
+#include "phantoms.hpp"
+#include "volume_io.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace sortlast::app {
+
+namespace {
+constexpr const char* kCacheMagic = "SORTLAST-SUBIMAGES 1";
+const RenderSettings kSettings{}; // defaults; step comes from the scene
+
+std::string file_content_hash(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", file));
+  std::vector<char> buf(1 << 20);
+  std::uint64_t h = 1469598103934665603ull;
+  while (in) {
+    in.read(buf.data(), static_cast<std::streamsize>(buf.size()));
+    h = fnv1a64(buf.data(), static_cast<std::size_t>(in.gcount()), h);
+  }
+  return fmt::format("{:016x}", h);
+}
+} // namespace
+
+std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < size; ++i)
+    h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+SceneRenderer::SceneRenderer(SceneSpec scene, CacheOptions cache)
+    : scene_(std::move(scene)), cache_(std::move(cache)) {}
+SceneRenderer::~SceneRenderer() = default;
+
+TransferFunction SceneRenderer::transfer_function() const {
+  if (!scene_.transfer_function.empty()) return TransferFunction(scene_.transfer_function);
+  return default_transfer_function(scene_.volume);
+}
+
+const Volume& SceneRenderer::volume() {
+  if (!volume_) {
+    if (scene_.volume == "raw")
+      volume_ = std::make_unique<Volume>(load_raw(scene_.raw));
+    else if (scene_.volume == "nrrd")
+      volume_ = std::make_unique<Volume>(load_nrrd(scene_.nrrd_file, scene_.value_max));
+    else
+      volume_ = std::make_unique<Volume>(make_phantom(scene_.volume, scene_.size, scene_.seed));
+  }
+  return *volume_;
+}
+
+std::string SceneRenderer::volume_identity() {
+  if (!identity_) {
+    nlohmann::json v;
+    v["kind"] = scene_.volume;
+    if (scene_.volume == "raw") {
+      v["content"] = file_content_hash(scene_.raw.file);
+      v["dims"] = scene_.raw.dims;
+      v["type"] = scene_.raw.type == VoxelType::U8 ? "uint8" : "uint16";
+      v["endian"] = scene_.raw.endian == Endian::Little ? "little" : "big";
+      v["value_max"] = scene_.value_max;
+    } else if (scene_.volume == "nrrd") {
+      v["content"] = file_content_hash(scene_.nrrd_file);
+      v["value_max"] = scene_.value_max;
+    } else {
+      v["size"] = scene_.size;
+      v["seed"] = scene_.seed;
+    }
+    identity_ = v.dump();
+  }
+  return *identity_;
+}
+
+Camera SceneRenderer::camera(int view) const {
+  Box3 bounds;
+  if (scene_.volume == "raw")
+    bounds = {{0, 0, 0}, scene_.raw.dims};
+  else if (volume_)
+    bounds = volume_->bounds();
+  else if (scene_.volume != "nrrd")
+    bounds = {{0, 0, 0}, scene_.size};
+  else
+    throw std::logic_error("camera of a NRRD volume before loading it");
+  return orbit_camera(bounds, scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size);
+}
+
+std::string SceneRenderer::cache_key(int n, int view) {
+  nlohmann::json k;
+  k["renderer"] = kRendererVersion;
+  k["volume"] = nlohmann::json::parse(volume_identity());
+  nlohmann::json tf = nlohmann::json::array();
+  const TransferFunction tfn = transfer_function();
+  for (const TfPoint& p : tfn.points())
+    tf.push_back({p.value, p.r, p.g, p.b, p.alpha});
+  k["transfer_function"] = tf;
+  k["screen"] = {scene_.width, scene_.height};
+  k["views"] = scene_.sweep.views;
+  k["view"] = view;
+  k["elevation_deg"] = scene_.sweep.elevation_deg;
+  k["azimuth_offset_deg"] = scene_.sweep.azimuth_offset_deg;
+  k["pixel_size"] = scene_.pixel_size;
+  k["step"] = scene_.step;
+  k["brick"] = kSettings.brick;
+  k["termination"] = kSettings.termination;
+  k["n"] = n;
+  return k.dump();
+}
+
+RenderedView SceneRenderer::render(int n, int view) {
+  if (scene_.volume == "nrrd") volume(); // its bounds come from the header
+  RenderedView out;
+  out.camera = camera(view);
+  const Box3 bounds = scene_.volume == "raw"    ? Box3{{0, 0, 0}, scene_.raw.dims}
+                      : scene_.volume == "nrrd" ? volume_->bounds()
+                                                : Box3{{0, 0, 0}, scene_.size};
+  const KdDecomposition kd(bounds, n);
+  out.order = kd.visibility(out.camera.direction);
+
+  const std::string key = cache_key(n, view);
+  const std::string hash = fmt::format("{:016x}", fnv1a64(key.data(), key.size()));
+  out.cache_file = (std::filesystem::path(cache_.directory) / (hash + ".subimages")).string();
+  if (cache_.enabled && std::filesystem::exists(out.cache_file)) {
+    try {
+      std::ifstream in(out.cache_file, std::ios::binary);
+      std::string magic, stored_key;
+      std::getline(in, magic);
+      std::getline(in, stored_key);
+      if (magic == kCacheMagic && stored_key == key) {
+        for (int r = 0; r < n; ++r)
+          out.subimages.push_back(SparseSubimage::read(in));
+        out.cache_hit = true;
+        return out;
+      }
+    } catch (const std::exception& e) {
+      fmt::print(stderr, "sortlast: warning: {}: unreadable cache entry ({}), rendering again\n",
+                 out.cache_file, e.what());
+    }
+    out.subimages.clear();
+  }
+
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  RenderSettings settings = kSettings;
+  settings.step = scene_.step;
+  if (!caster_)
+    caster_ = std::make_unique<SegmentedRayCaster>(volume(), transfer_function(), settings);
+  const auto t1 = clock::now();
+  out.subimages = caster_->render(out.camera, kd, &out.stats);
+  out.volume_wall_s = std::chrono::duration<double>(t1 - t0).count();
+  out.render_wall_s = std::chrono::duration<double>(clock::now() - t1).count();
+  if (cache_.enabled)
+    write_atomically(out.cache_file, [&](std::ostream& os) {
+      os << kCacheMagic << '\n' << key << '\n';
+      for (const SparseSubimage& s : out.subimages)
+        s.write(os);
+    });
+  return out;
+}
+
+} // namespace sortlast::app

@@ -1,0 +1,59 @@
+#pragma once
+// Turns a scenario's scene into subimages: builds the volume only when needed, renders one view
+// for n processors, and caches the subimages on disk keyed by a hash of everything that
+// determines them (volume and its parameters or file content, transfer function, camera, view,
+// n, screen, sampling, renderer version).
+#include "raycast.hpp"
+#include "scenario.hpp"
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sortlast::app {
+
+// Bump when the renderer's output changes for the same inputs: it invalidates every cache entry.
+constexpr int kRendererVersion = 1;
+
+struct CacheOptions {
+  bool enabled = true;
+  std::string directory = ".cache/sortlast";
+};
+
+struct RenderedView {
+  std::vector<SparseSubimage> subimages;
+  Camera camera;
+  VisibilityOrder order;
+  bool cache_hit = false;
+  RenderStats stats;        // zero on a cache hit
+  double volume_wall_s = 0; // building or loading the volume and its brick table (0 on a hit)
+  double render_wall_s = 0; // ray casting (0 on a cache hit)
+  std::string cache_file;
+};
+
+class SceneRenderer {
+public:
+  SceneRenderer(SceneSpec scene, CacheOptions cache);
+  ~SceneRenderer();
+
+  RenderedView render(int n, int view);
+  // The canonical description hashed into the cache key (JSON text).
+  std::string cache_key(int n, int view);
+  Camera camera(int view) const;
+  const Volume& volume(); // built or loaded on first use
+
+private:
+  TransferFunction transfer_function() const;
+  std::string volume_identity(); // phantom parameters, or the data file's content hash
+
+  SceneSpec scene_;
+  CacheOptions cache_;
+  std::unique_ptr<Volume> volume_;
+  std::unique_ptr<SegmentedRayCaster> caster_;
+  std::optional<std::string> identity_;
+};
+
+std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t h = 1469598103934665603ull);
+
+} // namespace sortlast::app
