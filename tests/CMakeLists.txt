@@ -11,8 +11,11 @@ add_executable(sortlast-tests
   test_numerics.cpp
   test_bad_input.cpp
   test_render.cpp
+  test_scenario.cpp
+  test_scene.cpp
 )
-target_link_libraries(sortlast-tests PRIVATE sortlast_kernels Catch2::Catch2)
+target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2)
+target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
 catch_discover_tests(sortlast-tests PROPERTIES LABELS unit)
 
@@ -20,7 +23,7 @@ catch_discover_tests(sortlast-tests PROPERTIES LABELS unit)
 add_test(NAME cli.version COMMAND sortlast --version)
 set_tests_properties(cli.version PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "^sortlast [0-9]")
 add_test(NAME cli.help COMMAND sortlast --help)
-set_tests_properties(cli.help PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "demo")
+set_tests_properties(cli.help PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "demo.*render.*sparsity")
 foreach(bad "--no-such-flag" "no-such-subcommand" "demo;--n;6" "demo;--bogus")
   string(REPLACE ";" "_" name "${bad}")
   add_test(NAME cli.misuse${name}
@@ -30,3 +33,12 @@ foreach(bad "--no-such-flag" "no-such-subcommand" "demo;--n;6" "demo;--bogus")
 endforeach()
 add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
 set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
+
+# `sortlast render` end to end on a reduced flagship scene.
+add_test(NAME cli.render
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast>
+                 -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/small_belly.toml
+                 -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_views.toml
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-render
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_render_json.cmake)
+set_tests_properties(cli.render PROPERTIES LABELS unit)

@@ -21,6 +21,7 @@ add_executable(sortlast
   main.cpp
   cli/demo_command.cpp
   cli/render_command.cpp
+  cli/sparsity_command.cpp
   cli/validators.cpp
 )
 target_compile_definitions(sortlast PRIVATE

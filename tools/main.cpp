@@ -15,6 +15,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   sortlast::cli::register_demo(app);
   sortlast::cli::register_render(app);
+  sortlast::cli::register_sparsity(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
   if (argc >= 2 && argv[1][0] != '-') {

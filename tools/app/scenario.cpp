@@ -239,11 +239,12 @@ Scenario load_scenario(const std::string& path) {
   sc.path = path;
   Reader top(path, root, "");
   const toml::table* scene = top.subtable("scene");
+  const toml::table* run = top.subtable("run");
+  top.reject_unknown(); // first, so a misplaced key is named before anything else
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);
-  if (const toml::table* run = top.subtable("run")) sc.n = read_run(path, *run);
+  if (run) sc.n = read_run(path, *run);
   if (sc.n.empty()) sc.n = {1};
-  top.reject_unknown();
   return sc;
 }
 

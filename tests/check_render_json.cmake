@@ -1,0 +1,36 @@
+# Runs `sortlast render` on a small scenario and checks its JSON report; then checks that a bad
+# scenario fails with one line naming file, line and key, and leaves no output file behind.
+file(REMOVE "${OUT}/render.json" "${OUT}/render.png" "${OUT}/bad.json")
+execute_process(COMMAND ${PROGRAM} render ${SCENARIO} --n 8 --view 1 --json ${OUT}/render.json
+                        --png ${OUT}/render.png --cache-dir ${OUT}/cache
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "render failed (${rc}):\n${out}${err}")
+endif()
+file(READ "${OUT}/render.json" json)
+foreach(key nonblank_final nonblank_per_proc br_area_per_proc mbr_area_per_proc
+            composite_vs_full_max_abs_error wall_s)
+  string(JSON value ERROR_VARIABLE missing GET "${json}" ${key})
+  if(missing)
+    message(FATAL_ERROR "render JSON lacks ${key}:\n${json}")
+  endif()
+endforeach()
+string(JSON count LENGTH "${json}" nonblank_per_proc)
+if(NOT count EQUAL 8)
+  message(FATAL_ERROR "nonblank_per_proc has ${count} entries, expected 8")
+endif()
+string(JSON err_value GET "${json}" composite_vs_full_max_abs_error)
+if(err_value GREATER 0.0001)
+  message(FATAL_ERROR "composite vs full error ${err_value} > 1e-4")
+endif()
+if(NOT EXISTS "${OUT}/render.png")
+  message(FATAL_ERROR "no PNG written")
+endif()
+execute_process(COMMAND ${PROGRAM} render ${BAD} --json ${OUT}/bad.json --cache-dir ${OUT}/cache
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "bad_views.toml:3: scene.views: expected a positive integer, got 0")
+  message(FATAL_ERROR "bad scenario: exit ${rc}, stderr:\n${err}")
+endif()
+if(EXISTS "${OUT}/bad.json")
+  message(FATAL_ERROR "a failed render left ${OUT}/bad.json behind")
+endif()

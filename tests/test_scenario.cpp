@@ -1,0 +1,78 @@
+// Scenario files: defaults, and a clear error naming file, line and key for bad input.
+#include "app/scenario.hpp"
+#include "temp_dir.hpp"
+
+#include <catch2/catch.hpp>
+
+using namespace sortlast;
+using namespace sortlast::app;
+using Catch::Matchers::Contains;
+using sortlast::testing::TempDir;
+
+TEST_CASE("a minimal scenario gets the study's defaults", "[scenario]") {
+  const TempDir dir("scenario-min");
+  const Scenario s = load_scenario(dir.write("a.toml", "[scene]\nvolume = \"belly\"\n"));
+  REQUIRE(s.scene.size == std::array<int, 3>{512, 512, 730});
+  REQUIRE(s.scene.width == 512);
+  REQUIRE(s.scene.sweep.views == 1);
+  REQUIRE(s.n == std::vector<int>{1});
+  REQUIRE(s.scene.pixel_size == 0.0f); // fitted
+  const Scenario c = load_scenario(dir.write("c.toml", "[scene]\nvolume = \"cube\"\n"));
+  REQUIRE(c.scene.size == std::array<int, 3>{256, 256, 256});
+  REQUIRE(c.scene.pixel_size == 1.0f); // one voxel per pixel: small on screen
+}
+
+TEST_CASE("the flagship scenario parses", "[scenario]") {
+  const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
+  REQUIRE(s.scene.volume == "belly");
+  REQUIRE(s.n == std::vector<int>{64});
+  REQUIRE(s.scene.sweep.views >= 8);
+}
+
+TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") {
+  const TempDir dir("scenario-bad");
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"[scene]\nvolume = \"belly\"\nbogus = 1\n", "a.toml:3: scene.bogus: unknown key"},
+      {"[scene]\nvolume = \"belly\"\nviews = \"many\"\n",
+       "a.toml:3: scene.views: expected a positive integer"},
+      {"[scene]\nvolume = \"belly\"\nviews = 0\n",
+       "a.toml:3: scene.views: expected a positive integer, got 0"},
+      {"[scene]\nvolume = \"liver\"\n", "a.toml:2: scene.volume: 'liver' is not"},
+      {"[scene]\nvolume = \"belly\"\nscreen = [512]\n", "scene.screen: expected [width, height]"},
+      {"[scene]\nvolume = \"belly\"\nscreen = [0, 512]\n",
+       "scene.screen: expected [width, height], each in [1, 16384]"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nn = [64, 6]\n",
+       "a.toml:4: run.n: 6 is not a power of two"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nn = 64\n",
+       "run.n: expected a list of processor counts"},
+      {"[scene]\nvolume = \"belly\"\n[extra]\nx = 1\n", "a.toml:3: extra: unknown key"},
+      {"[scene]\nviews = 3\n", "scene.volume: missing"},
+      {"volume = \"belly\"\n", "unknown key"},
+      {"[scene]\nvolume = \"belly\"\nviews = 3\nviews = 4\n", "a.toml:4:"}, // TOML syntax error
+      {"[scene]\nvolume = \"raw\"\n", "scene.raw: missing table [scene.raw]"},
+      {"[scene]\nvolume = \"raw\"\n[scene.raw]\nfile = \"v.raw\"\ndims = [2, 2]\n",
+       "scene.raw.dims: expected [nx, ny, nz]"},
+      {"[scene]\nvolume = \"raw\"\n[scene.raw]\nfile = \"v.raw\"\ndims = [2, 2, 2]\ntype = "
+       "\"float\"\n",
+       "voxel type 'float': expected uint8 or uint16"},
+      {"[scene]\nvolume = \"belly\"\n[scene.transfer_function]\npoints = [[0.5, 0, 0, 0, 0], [0.2, "
+       "1, 1, 1, 1]]\n",
+       "scene.transfer_function.points: transfer function point 1: values must increase"},
+      {"[scene]\nvolume = \"belly\"\n[scene.transfer_function]\npoints = [[0, 0, 0, 0, 0], [1, 2, "
+       "1, 1, 1]]\n",
+       "must all be in [0, 1]"},
+      {"[scene]\nvolume = \"belly\"\nelevation_deg = 90\n",
+       "scene.elevation_deg: expected a number in (-90, 90)"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.text);
+    const std::string path = dir.write("a.toml", c.text);
+    REQUIRE_THROWS_WITH(load_scenario(path), Contains(c.expect));
+  }
+  REQUIRE_THROWS_WITH(load_scenario(dir.file("missing.toml")),
+                      Contains("missing.toml: no such scenario file"));
+}
