@@ -32,6 +32,7 @@ find_package(PNG REQUIRED)
 find_package(Threads REQUIRED)
 
 add_subdirectory(kernels)
+add_subdirectory(sim)
 add_subdirectory(tools)
 
 if(SORTLAST_BUILD_BENCH)

@@ -15,7 +15,9 @@ TEST_CASE("a minimal scenario gets the study's defaults", "[scenario]") {
   REQUIRE(s.scene.size == std::array<int, 3>{512, 512, 730});
   REQUIRE(s.scene.width == 512);
   REQUIRE(s.scene.sweep.views == 1);
-  REQUIRE(s.n == std::vector<int>{1});
+  REQUIRE(s.run.n == std::vector<int>{1});
+  REQUIRE(s.run.methods.size() == 7);
+  REQUIRE(s.run.model == "CM02");
   REQUIRE(s.scene.pixel_size == 0.0f); // fitted
   const Scenario c = load_scenario(dir.write("c.toml", "[scene]\nvolume = \"cube\"\n"));
   REQUIRE(c.scene.size == std::array<int, 3>{256, 256, 256});
@@ -25,7 +27,7 @@ TEST_CASE("a minimal scenario gets the study's defaults", "[scenario]") {
 TEST_CASE("the flagship scenario parses", "[scenario]") {
   const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
   REQUIRE(s.scene.volume == "belly");
-  REQUIRE(s.n == std::vector<int>{64});
+  REQUIRE(s.run.n == std::vector<int>{64});
   REQUIRE(s.scene.sweep.views >= 8);
 }
 

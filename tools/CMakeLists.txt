@@ -9,18 +9,26 @@ endif()
 # Scenario files, scene rendering with its cache, and result writers: shared by the commands.
 add_library(sortlast_app STATIC
   app/atomic_file.cpp
+  app/case_runner.cpp
   app/png_writer.cpp
+  app/process_pool.cpp
   app/scenario.cpp
   app/scene.cpp
+  app/scenario_run.cpp
+  app/trace_io.cpp
 )
 target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortlast_app PUBLIC sortlast_kernels tomlplusplus::tomlplusplus
+target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SORTLAST_GIT="${SORTLAST_GIT}")
+target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
 
 add_executable(sortlast
   main.cpp
+  cli/case_command.cpp
   cli/demo_command.cpp
   cli/render_command.cpp
+  cli/run_command.cpp
   cli/sparsity_command.cpp
   cli/validators.cpp
 )

@@ -16,6 +16,8 @@ int run(int argc, char** argv) {
   sortlast::cli::register_demo(app);
   sortlast::cli::register_render(app);
   sortlast::cli::register_sparsity(app);
+  sortlast::cli::register_run(app);
+  sortlast::cli::register_case(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
   if (argc >= 2 && argv[1][0] != '-') {

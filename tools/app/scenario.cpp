@@ -1,6 +1,8 @@
 #include "scenario.hpp"
 
 #include "image.hpp"
+#include "method.hpp"
+#include "platform.hpp"
 #include "phantoms.hpp"
 #include "schedule.hpp"
 
@@ -80,6 +82,14 @@ private:
   std::string section_;
   std::set<std::string> seen_;
 };
+
+// Platform names are looked up in platforms/ beside the scenario's directory (the repository
+// layout), else in the source tree this program was built from.
+std::string default_platform_dir(const std::string& scenario_file) {
+  const auto beside = std::filesystem::path(scenario_file).parent_path() / ".." / "platforms";
+  if (std::filesystem::is_directory(beside)) return beside.lexically_normal().string();
+  return std::string(SORTLAST_SOURCE_DIR) + "/platforms";
+}
 
 void require(Reader& r, const std::string& key, bool ok, const std::string& what) {
   if (!ok) r.fail(r.node(key), key, what);
@@ -213,15 +223,71 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   return s;
 }
 
-std::vector<int> read_run(const std::string& file, const toml::table& t) {
+RunSpec read_run(const std::string& file, const toml::table& t) {
   Reader r(file, t, "run");
-  std::vector<int> n = r.get_list<int>("n", "a list of processor counts", 1);
-  for (int v : n)
+  RunSpec run;
+  const auto dir = std::filesystem::path(file).parent_path();
+  run.platform_dir = default_platform_dir(file);
+  if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
+  for (int v : run.n)
     if (!is_power_of_two(v) || v > 4096)
-      r.fail(r.node("n"), "n",
-             fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
+      r.fail(r.node("n"), "n", fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
+  if (const toml::node* m = r.node("methods")) {
+    const toml::array* arr = m->as_array();
+    if (!arr || arr->empty()) r.fail(m, "methods", "expected a list of method names");
+    for (const toml::node& e : *arr) {
+      if (!e.is_string()) r.fail(&e, "methods", "expected a list of method names");
+      try {
+        method_by_name(*e.value<std::string>());
+      } catch (const std::invalid_argument& err) {
+        r.fail(&e, "methods", err.what());
+      }
+      run.methods.push_back(*e.value<std::string>());
+    }
+  }
+  if (auto model = r.get<std::string>("model", "a network model name")) {
+    try {
+      run.model = sim::check_network_model(*model);
+    } catch (const std::invalid_argument& err) {
+      r.fail(r.node("model"), "model", err.what());
+    }
+  }
+  if (auto p = r.get<std::string>("platform", "a platform name or path")) run.platform = *p;
+  if (auto c = r.get<std::string>("costs", "a calibration file path")) run.costs = (dir / *c).lexically_normal().string();
+  if (auto ppn = r.get<int>("processors_per_node", "1 or 2")) {
+    require(r, "processors_per_node", *ppn == 1 || *ppn == 2, "expected 1 or 2");
+    run.processors_per_node = *ppn;
+  }
+  if (const toml::node* ct = r.node("crosstraffic")) {
+    if (!ct->is_boolean()) r.fail(ct, "crosstraffic", "expected true or false");
+    run.crosstraffic = *ct->value<bool>();
+  }
   r.reject_unknown();
-  return n;
+  // the platform must exist and be large enough, before anything is simulated
+  try {
+    const std::string path_like = run.platform.find('/') != std::string::npos
+                                      ? (dir / run.platform).lexically_normal().string()
+                                      : run.platform;
+    const sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir);
+    run.platform = path_like;
+    for (int n : run.n) {
+      const int nodes = (n + run.processors_per_node - 1) / run.processors_per_node;
+      if (nodes > spec.max_nodes)
+        r.fail(r.node("n"), "n", fmt::format("n = {} needs {} nodes, platform {} has {}", n, nodes, spec.name, spec.max_nodes));
+    }
+  } catch (const std::runtime_error& err) {
+    if (dynamic_cast<const ScenarioError*>(&err)) throw;
+    r.fail(r.node("platform"), "platform", err.what());
+  }
+  return run;
+}
+
+std::string read_output(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "output");
+  std::string out;
+  if (auto f = r.get<std::string>("json", "a results file path")) out = *f;
+  r.reject_unknown();
+  return out;
 }
 
 } // namespace
@@ -240,11 +306,18 @@ Scenario load_scenario(const std::string& path) {
   Reader top(path, root, "");
   const toml::table* scene = top.subtable("scene");
   const toml::table* run = top.subtable("run");
+  const toml::table* output = top.subtable("output");
   top.reject_unknown(); // first, so a misplaced key is named before anything else
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);
-  if (run) sc.n = read_run(path, *run);
-  if (sc.n.empty()) sc.n = {1};
+  if (run) {
+    sc.run = read_run(path, *run);
+  } else {
+    sc.run.platform_dir = default_platform_dir(path);
+  }
+  if (sc.run.methods.empty())
+    for (const Method& m : all_methods()) sc.run.methods.emplace_back(m.name);
+  if (output) sc.run.output = read_output(path, *output);
   return sc;
 }
 

@@ -114,14 +114,22 @@ std::string SceneRenderer::cache_key(int n, int view) {
   return k.dump();
 }
 
+Box3 SceneRenderer::bounds() {
+  if (scene_.volume == "raw") return {{0, 0, 0}, scene_.raw.dims};
+  if (scene_.volume == "nrrd") return volume().bounds(); // its extent comes from the header
+  return {{0, 0, 0}, scene_.size};
+}
+
+VisibilityOrder SceneRenderer::visibility(int n, int view) {
+  const Box3 b = bounds();
+  return KdDecomposition(b, n).visibility(camera(view).direction);
+}
+
 RenderedView SceneRenderer::render(int n, int view) {
-  if (scene_.volume == "nrrd") volume(); // its bounds come from the header
+  const Box3 volume_bounds = bounds();
   RenderedView out;
   out.camera = camera(view);
-  const Box3 bounds = scene_.volume == "raw"    ? Box3{{0, 0, 0}, scene_.raw.dims}
-                      : scene_.volume == "nrrd" ? volume_->bounds()
-                                                : Box3{{0, 0, 0}, scene_.size};
-  const KdDecomposition kd(bounds, n);
+  const KdDecomposition kd(volume_bounds, n);
   out.order = kd.visibility(out.camera.direction);
 
   const std::string key = cache_key(n, view);

@@ -41,11 +41,14 @@ public:
   // The canonical description hashed into the cache key (JSON text).
   std::string cache_key(int n, int view);
   Camera camera(int view) const;
+  // Front/back flags of the k-d decomposition for n processors at a view (no rendering).
+  VisibilityOrder visibility(int n, int view);
   const Volume& volume(); // built or loaded on first use
 
 private:
   TransferFunction transfer_function() const;
   std::string volume_identity(); // phantom parameters, or the data file's content hash
+  Box3 bounds();                 // the volume's extent (loads a NRRD header's volume)
 
   SceneSpec scene_;
   CacheOptions cache_;

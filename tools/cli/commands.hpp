@@ -7,6 +7,8 @@ namespace sortlast::cli {
 void register_demo(CLI::App& app);
 void register_render(CLI::App& app);
 void register_sparsity(CLI::App& app);
+void register_case(CLI::App& app);
+void register_run(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

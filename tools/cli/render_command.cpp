@@ -35,7 +35,7 @@ std::vector<Image> dense(const std::vector<SparseSubimage>& subs) {
 void run_render(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const app::Scenario sc = app::load_scenario(o.scenario);
-  const int n = o.n > 0 ? o.n : sc.n.front();
+  const int n = o.n > 0 ? o.n : sc.run.n.front();
   if (o.view >= sc.scene.sweep.views)
     throw app::ScenarioError(fmt::format("--view {}: the scenario {} has views 0..{}", o.view,
                                          o.scenario, sc.scene.sweep.views - 1));

@@ -1,0 +1,11 @@
+# SimGrid glue: platforms, cost model, actors and the engine owner.
+add_library(sortlast_sim STATIC
+  compositing_actor.cpp
+  cost_model.cpp
+  platform.cpp
+  simulation.cpp
+  work_source.cpp
+)
+target_include_directories(sortlast_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(sortlast_sim PUBLIC sortlast_kernels PkgConfig::SIMGRID
+                      tomlplusplus::tomlplusplus fmt::fmt)

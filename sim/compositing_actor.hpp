@@ -1,0 +1,36 @@
+#pragma once
+// One processor of binary-swap compositing as a SimGrid actor. Per stage, as an MPI code with
+// MPI_Sendrecv would: pack (charged compute), exchange a small header with the partner (both
+// directions posted together), exchange the data (each side posts only the non-empty
+// directions, known from the headers), composite (charged compute).
+#include "cost_model.hpp"
+#include "schedule.hpp"
+#include "timeline.hpp"
+#include "work_source.hpp"
+
+#include <vector>
+
+namespace sortlast::sim {
+
+class CompositingActor {
+public:
+  CompositingActor(int rank, const BinarySwapSchedule& schedule, WorkSource& work,
+                   const CostModel& costs, double host_speed, ActorTimeline& timeline)
+      : rank_(rank), schedule_(schedule), work_(work), costs_(costs), speed_(host_speed),
+        timeline_(timeline) {}
+  void operator()();
+
+private:
+  // Charges `seconds` of CPU on this actor's core; returns the simulated time it took.
+  double compute(double seconds) const;
+
+  int rank_;
+  const BinarySwapSchedule& schedule_;
+  WorkSource& work_;
+  const CostModel& costs_;
+  double speed_;
+  ActorTimeline& timeline_;
+  std::vector<PackedStage> sent_; // kept until the end: the partner may still read them
+};
+
+} // namespace sortlast::sim

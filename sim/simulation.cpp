@@ -1,0 +1,63 @@
+#include "simulation.hpp"
+
+#include "compositing_actor.hpp"
+
+#include <fmt/format.h>
+#include <simgrid/s4u.hpp>
+#include <stdexcept>
+
+namespace sortlast::sim {
+
+namespace sg4 = simgrid::s4u;
+
+struct Simulation::EngineHolder {
+  int argc = 2;
+  std::string arg0 = "sortlast", arg1 = "--log=root.thresh:warning";
+  std::vector<char*> argv{arg0.data(), arg1.data(), nullptr};
+  sg4::Engine engine{&argc, argv.data()};
+};
+
+Simulation::Simulation(const SimulationConfig& config, int processors)
+    : config_(config), processors_(processors) {
+  check_network_model(config_.model);
+  if (config_.processors_per_node < 1 || config_.processors_per_node > config_.platform.cores_per_node)
+    throw std::invalid_argument(fmt::format("processors_per_node = {}: the nodes of {} have {} cores",
+                                            config_.processors_per_node, config_.platform.name,
+                                            config_.platform.cores_per_node));
+  const int nodes = (processors + config_.processors_per_node - 1) / config_.processors_per_node;
+  if (nodes > config_.platform.max_nodes)
+    throw std::invalid_argument(fmt::format("n = {} needs {} nodes, platform {} has {}", processors,
+                                            nodes, config_.platform.name, config_.platform.max_nodes));
+  engine_ = std::make_unique<EngineHolder>();
+  sg4::Engine::set_config("network/model:" + config_.model);
+  sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
+  sg4::Engine::set_config("contexts/stack-size:256"); // KiB: pixels live on the heap
+  if (config_.model == "SMPI") {
+    if (!config_.platform.smpi_bw_factor.empty())
+      sg4::Engine::set_config("smpi/bw-factor:" + config_.platform.smpi_bw_factor);
+    if (!config_.platform.smpi_lat_factor.empty())
+      sg4::Engine::set_config("smpi/lat-factor:" + config_.platform.smpi_lat_factor);
+  }
+  build_platform(config_.platform, nodes);
+}
+
+Simulation::~Simulation() = default;
+
+std::vector<ActorTimeline> Simulation::run(const BinarySwapSchedule& schedule,
+                                           std::vector<std::unique_ptr<WorkSource>>& sources) {
+  if (static_cast<int>(sources.size()) != processors_ || schedule.processors() != processors_)
+    throw std::invalid_argument("simulation: sources, schedule and processor count disagree");
+  std::vector<ActorTimeline> timelines(sources.size());
+  for (int r = 0; r < processors_; ++r) {
+    // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
+    sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", r / config_.processors_per_node));
+    sg4::Actor::create(fmt::format("p{}", r), host,
+                       CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)], config_.costs,
+                                        config_.platform.host_speed_flops,
+                                        timelines[static_cast<std::size_t>(r)]));
+  }
+  engine_->engine.run();
+  return timelines;
+}
+
+} // namespace sortlast::sim

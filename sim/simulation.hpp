@@ -1,0 +1,45 @@
+#pragma once
+// The one class that owns the SimGrid engine and its configuration (one simulation per
+// process: SimGrid cannot reset an engine). It builds the platform, starts one actor per
+// processor and returns what each measured.
+#include "cost_model.hpp"
+#include "platform.hpp"
+#include "schedule.hpp"
+#include "timeline.hpp"
+#include "work_source.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sortlast::sim {
+
+struct SimulationConfig {
+  PlatformSpec platform;
+  std::string model = "CM02";   // CM02 | LV08 | SMPI
+  bool crosstraffic = true;     // SimGrid's network/crosstraffic (acknowledgement flows)
+  int processors_per_node = 1;  // 2: both CPUs of a node, sharing its NIC
+  CostModel costs;
+};
+
+class Simulation {
+public:
+  // Validates the configuration for n processors (throws std::invalid_argument before any
+  // simulation starts) and creates the engine.
+  Simulation(const SimulationConfig& config, int processors);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Runs one compositing: sources[r] feeds processor r. Returns one timeline per processor.
+  std::vector<ActorTimeline> run(const BinarySwapSchedule& schedule,
+                                 std::vector<std::unique_ptr<WorkSource>>& sources);
+
+private:
+  SimulationConfig config_;
+  int processors_;
+  struct EngineHolder;
+  std::unique_ptr<EngineHolder> engine_;
+};
+
+} // namespace sortlast::sim

@@ -1,0 +1,48 @@
+#pragma once
+// What each actor measured, stage by stage, in simulated seconds.
+#include <cstdint>
+#include <vector>
+
+namespace sortlast::sim {
+
+struct StageTiming {
+  int partner = 0;
+  double start = 0;         // simulated time the stage began
+  double cpy = 0;           // packing (charged compute)
+  double syn = 0;           // blocked until the partner was ready: transfer start - post
+  double com = 0;           // transfers: header, then data
+  double cal = 0;           // compositing (charged compute)
+  std::uint64_t bytes_sent = 0;
+};
+
+struct ActorTimeline {
+  std::vector<StageTiming> stages;
+  double end = 0; // simulated time the actor finished its last stage
+};
+
+// The study's five-part breakdown of one processor, in seconds.
+struct Breakdown {
+  double cpy = 0, syn = 0, com = 0, cal = 0, fin = 0;
+  double all() const { return cpy + syn + com + cal + fin; }
+};
+
+// T_fin = end of the slowest actor - end of this actor.
+inline std::vector<Breakdown> breakdowns(const std::vector<ActorTimeline>& actors) {
+  double last = 0;
+  for (const ActorTimeline& a : actors) last = std::max(last, a.end);
+  std::vector<Breakdown> out;
+  for (const ActorTimeline& a : actors) {
+    Breakdown b;
+    for (const StageTiming& s : a.stages) {
+      b.cpy += s.cpy;
+      b.syn += s.syn;
+      b.com += s.com;
+      b.cal += s.cal;
+    }
+    b.fin = last - a.end;
+    out.push_back(b);
+  }
+  return out;
+}
+
+} // namespace sortlast::sim

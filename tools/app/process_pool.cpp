@@ -1,0 +1,58 @@
+#include "process_pool.hpp"
+
+#include <fmt/format.h>
+#include <map>
+#include <stdexcept>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace sortlast::app {
+
+namespace {
+pid_t spawn(const ChildJob& job) {
+  std::vector<std::string> args{"sortlast"};
+  args.insert(args.end(), job.args.begin(), job.args.end());
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("cannot fork a child process");
+  if (pid == 0) {
+    ::execv("/proc/self/exe", argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+} // namespace
+
+void run_children(const std::vector<ChildJob>& jobs, int parallel,
+                  const std::function<void(std::size_t)>& on_done) {
+  parallel = std::max(1, parallel);
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0;
+  std::string failure;
+  while (next < jobs.size() || !running.empty()) {
+    while (failure.empty() && next < jobs.size() && static_cast<int>(running.size()) < parallel) {
+      running[spawn(jobs[next])] = next;
+      ++next;
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("waitpid failed");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t index = it->second;
+    running.erase(it);
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      if (failure.empty()) on_done(index);
+    } else if (failure.empty()) {
+      failure = fmt::format("case {} failed ({})", jobs[index].label,
+                            WIFEXITED(status) ? fmt::format("exit code {}", WEXITSTATUS(status))
+                                              : fmt::format("signal {}", WTERMSIG(status)));
+    }
+  }
+  if (!failure.empty()) throw std::runtime_error(failure);
+}
+
+} // namespace sortlast::app

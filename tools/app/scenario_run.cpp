@@ -1,0 +1,181 @@
+#include "scenario_run.hpp"
+
+#include "atomic_file.hpp"
+#include "process_pool.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <unistd.h>
+
+namespace sortlast::app {
+
+namespace {
+const char* kParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
+
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? 0 : s / double(v.size());
+}
+} // namespace
+
+nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
+                              const std::vector<nlohmann::json>& views) {
+  nlohmann::json c;
+  const nlohmann::json& first = views.front();
+  c["method"] = first["method"];
+  c["n"] = first["n"];
+  c["volume"] = sc.scene.volume;
+  c["platform"] = machine.platform.name;
+  c["model"] = machine.model;
+  c["views"] = views.size();
+  // breakdown: mean over processors, then over views; spread of T_all across processors
+  double parts[6] = {0, 0, 0, 0, 0, 0};
+  double all_spread = 0, error = 0, nonblank = 0, p0 = 0, wall = 0;
+  bool bytes_match = true;
+  const std::size_t stages = first["bytes_per_stage_per_proc"].size();
+  std::vector<double> bmax(stages, 0), bmean(stages, 0), bstd(stages, 0);
+  nlohmann::json per_view = nlohmann::json::array();
+  for (const nlohmann::json& v : views) {
+    const auto& procs = v["breakdown_ms_per_proc"];
+    double lo = 1e300, hi = -1e300, view_parts[6] = {0, 0, 0, 0, 0, 0};
+    for (const auto& p : procs) {
+      for (int i = 0; i < 6; ++i) view_parts[i] += p[static_cast<std::size_t>(i)].get<double>() / double(procs.size());
+      lo = std::min(lo, p[5].get<double>());
+      hi = std::max(hi, p[5].get<double>());
+    }
+    nlohmann::json vb;
+    for (int i = 0; i < 6; ++i) {
+      parts[i] += view_parts[i] / double(views.size());
+      vb[kParts[i]] = view_parts[i];
+    }
+    per_view.push_back(vb);
+    all_spread = std::max(all_spread, hi - lo);
+    for (std::size_t k = 0; k < stages; ++k) {
+      std::vector<double> b;
+      for (const auto& x : v["bytes_per_stage_per_proc"][k]) b.push_back(x.get<double>());
+      const double m = mean(b);
+      double var = 0, mx = 0;
+      for (double x : b) {
+        var += (x - m) * (x - m) / double(b.size());
+        mx = std::max(mx, x);
+      }
+      bmax[k] += mx / double(views.size());
+      bmean[k] += m / double(views.size());
+      bstd[k] += std::sqrt(var) / double(views.size());
+    }
+    error = std::max(error, v["image_max_abs_error"].get<double>());
+    nonblank += v["nonblank_final"].get<double>() / double(views.size());
+    p0 += v["nonblank_p0_mean"].get<double>() / double(views.size());
+    bytes_match = bytes_match && v["bytes_sent_total"] == v["bytes_counted_total"];
+    wall += v["wall_s"].get<double>();
+  }
+  nlohmann::json b;
+  for (int i = 0; i < 6; ++i) b[kParts[i]] = parts[i];
+  c["breakdown_ms"] = b;
+  c["breakdown_ms_per_view"] = per_view;
+  c["t_all_spread_ms"] = all_spread; // max over views of (max - min) T_all across processors
+  nlohmann::json st = nlohmann::json::array();
+  for (std::size_t k = 0; k < stages; ++k)
+    st.push_back({{"bytes_max", bmax[k]}, {"bytes_mean", bmean[k]}, {"bytes_std", bstd[k]}});
+  c["stages"] = st;
+  c["bytes_match_counters"] = bytes_match;
+  c["nonblank_final"] = nonblank;
+  c["nonblank_p0_mean"] = p0;
+  c["image_max_abs_error"] = error;
+  c["wall_s"] = wall; // summed over the view processes
+  return c;
+}
+
+nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const MachineSpec machine = resolve_machine(sc, o.overrides);
+  const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
+  for (const std::string& m : methods) method_by_name(m);
+  const int views = sc.scene.sweep.views;
+
+  // Render once, here, what the children will read from the cache.
+  {
+    SceneRenderer renderer(sc.scene, o.cache);
+    for (int n : sc.run.n)
+      for (int v = 0; v < views; ++v) {
+        const RenderedView rv = renderer.render(n, v);
+        if (!o.quiet && !rv.cache_hit)
+          fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
+                     rv.volume_wall_s + rv.render_wall_s);
+      }
+  }
+
+  const std::string tmp_dir = (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
+  std::filesystem::create_directories(tmp_dir);
+  struct Job {
+    std::string method;
+    int n, view;
+    std::string out;
+  };
+  std::vector<Job> jobs;
+  std::vector<ChildJob> children;
+  for (int n : sc.run.n)
+    for (const std::string& m : methods)
+      for (int v = 0; v < views; ++v) {
+        Job j{m, n, v, fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v)};
+        ChildJob c;
+        c.label = fmt::format("{} n={} view={}", m, n, v);
+        c.args = {"case", sc.path, "--method", m, "--n", std::to_string(n), "--view", std::to_string(v),
+                  "--out", j.out, "--cache-dir", o.cache.directory};
+        if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
+        if (!o.overrides.platform.empty()) c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
+        if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+        jobs.push_back(j);
+        children.push_back(c);
+      }
+  std::size_t done = 0;
+  try {
+    run_children(children, o.jobs, [&](std::size_t) {
+      ++done;
+      if (!o.quiet && (done % 10 == 0 || done == children.size()))
+        fmt::print(stderr, "simulated {}/{} cases\n", done, children.size());
+    });
+  } catch (...) {
+    std::filesystem::remove_all(tmp_dir);
+    throw;
+  }
+  std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+  for (const Job& j : jobs) {
+    std::ifstream in(j.out);
+    grouped[{j.n, j.method}].push_back(nlohmann::json::parse(in));
+  }
+  std::filesystem::remove_all(tmp_dir);
+
+  nlohmann::json r;
+  r["scenario"] = sc.path;
+  r["code_version"] = SORTLAST_GIT;
+  r["machine"] = {{"platform", machine.platform.name},
+                  {"platform_file", machine.platform.file},
+                  {"bandwidth_Bps", machine.platform.bandwidth_Bps},
+                  {"latency_s", machine.platform.latency_s},
+                  {"backbone", machine.platform.backbone},
+                  {"model", machine.model},
+                  {"crosstraffic", sc.run.crosstraffic},
+                  {"processors_per_node", sc.run.processors_per_node},
+                  {"calibration_file", machine.calibration.file},
+                  {"calibration_rows", machine.calibration.rows},
+                  {"calibration_command", machine.calibration.command}};
+  nlohmann::json costs;
+  for (const std::string& name : sim::cost_parameter_names()) {
+    sim::CostModel copy = machine.calibration.costs;
+    costs[name] = sim::cost_parameter(copy, name);
+  }
+  r["machine"]["costs_s"] = costs;
+  r["cases"] = nlohmann::json::array();
+  for (int n : sc.run.n)
+    for (const std::string& m : methods) r["cases"].push_back(aggregate_case(sc, machine, grouped[{n, m}]));
+  r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+} // namespace sortlast::app

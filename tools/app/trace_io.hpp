@@ -1,0 +1,24 @@
+#pragma once
+// The work trace of one case (scene, view, n, method) as JSON: per processor and stage the
+// kernels' counters and message sizes, plus what the live run measured on the pixels. A case
+// that differs only in platform, network model or costs replays it without touching a pixel.
+#include "inprocess.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sortlast::app {
+
+struct CaseTrace {
+  std::string key;                  // what the trace was recorded for
+  std::vector<ProcessorTrace> processors;
+  double image_max_abs_error = 0;   // gathered image vs double-precision serial reference
+  std::uint64_t nonblank_final = 0;
+  double nonblank_p0_mean = 0;
+};
+
+void write_trace(const std::string& path, const CaseTrace& trace);
+// Throws std::runtime_error on a malformed file.
+CaseTrace read_trace(const std::string& path);
+
+} // namespace sortlast::app
