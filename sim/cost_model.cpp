@@ -36,7 +36,7 @@ Calibration load_calibration(const std::string& file) {
   Calibration c;
   c.file = file;
   for (auto&& [k, v] : root)
-    if (k != "costs" && k != "calibration" && k != "network_override")
+    if (k != "costs" && k != "calibration" && k != "network_override" && k != "fit")
       throw std::runtime_error(fmt::format("{}:{}: {}: unknown table", file, v.source().begin.line, k.str()));
   const toml::table* costs = root["costs"].as_table();
   if (!costs) throw std::runtime_error(fmt::format("{}: missing table [costs]", file));

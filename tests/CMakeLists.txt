@@ -13,9 +13,21 @@ add_executable(sortlast-tests
   test_render.cpp
   test_scenario.cpp
   test_scene.cpp
+  test_platform_files.cpp
 )
 target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2)
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Simulating tests fork a child per simulation (SimGrid: one engine per process).
+add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_scenario_run.cpp)
+target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
+target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(sortlast-sim-tests sortlast)
+catch_discover_tests(sortlast-sim-tests TEST_SPEC "~[scenario]" PROPERTIES LABELS unit)
+# Heavier end-to-end scenario runs: label `scenario` (ctest -L unit skips them).
+catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scenario: "
+                     PROPERTIES LABELS scenario TIMEOUT 900)
+
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
 catch_discover_tests(sortlast-tests PROPERTIES LABELS unit)
 

@@ -9,12 +9,16 @@ endif()
 # Scenario files, scene rendering with its cache, and result writers: shared by the commands.
 add_library(sortlast_app STATIC
   app/atomic_file.cpp
+  app/calibration_fit.cpp
   app/case_runner.cpp
+  app/least_squares.cpp
   app/png_writer.cpp
   app/process_pool.cpp
+  app/reference_table.cpp
   app/scenario.cpp
   app/scene.cpp
   app/scenario_run.cpp
+  app/table_comparison.cpp
   app/trace_io.cpp
 )
 target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -25,11 +29,13 @@ target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplus
 
 add_executable(sortlast
   main.cpp
+  cli/calibrate_command.cpp
   cli/case_command.cpp
   cli/demo_command.cpp
   cli/render_command.cpp
   cli/run_command.cpp
   cli/sparsity_command.cpp
+  cli/table2_command.cpp
   cli/validators.cpp
 )
 target_compile_definitions(sortlast PRIVATE

@@ -1,0 +1,26 @@
+#pragma once
+// A published breakdown table (e.g. the study's Table 2) kept as data in the repository.
+#include <map>
+#include <string>
+#include <vector>
+
+namespace sortlast::app {
+
+struct ReferenceRow {
+  double cpy = 0, syn = 0, com = 0, cal = 0, fin = 0, all = 0; // ms
+  double part(const std::string& name) const;
+  double& part(const std::string& name);
+};
+
+struct ReferenceTable {
+  std::string file;
+  std::string scenario; // resolved path of the scenario reproducing the set-up
+  int n = 0;
+  std::vector<std::string> order; // row names in file order
+  std::map<std::string, ReferenceRow> rows;
+};
+
+// Throws std::runtime_error naming file, line and key.
+ReferenceTable load_reference(const std::string& file);
+
+} // namespace sortlast::app
