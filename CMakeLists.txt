@@ -17,6 +17,8 @@ option(SORTLAST_BUILD_BENCH "Build the Google Benchmark binary sortlast-bench" O
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(SORTLAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # GCC 12 reports false -Wmaybe-uninitialized in libstdc++ (std::regex, used by CLI11) under ASan
+  add_compile_options(-Wno-maybe-uninitialized)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
