@@ -4,6 +4,7 @@ add_library(sortlast_sim STATIC
   cost_model.cpp
   platform.cpp
   simulation.cpp
+  toml_file.cpp
   work_source.cpp
 )
 target_include_directories(sortlast_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

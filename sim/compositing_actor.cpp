@@ -16,7 +16,8 @@ sg4::Mailbox* mailbox(const char* kind, int receiver, int stage) {
 // Waits for the comms and returns (latest start, latest finish) of the transfers.
 std::pair<double, double> wait_all(std::vector<sg4::CommPtr>& comms) {
   double start = sg4::Engine::get_clock(), finish = start;
-  for (sg4::CommPtr& c : comms) c->wait();
+  for (sg4::CommPtr& c : comms)
+    c->wait();
   for (const sg4::CommPtr& c : comms) {
     start = std::max(start, c->get_start_time());
     finish = std::max(finish, c->get_finish_time());
@@ -48,7 +49,8 @@ void CompositingActor::operator()() {
     PackedStage* theirs = nullptr;
     double posted = sg4::Engine::get_clock();
     std::vector<sg4::CommPtr> header{
-        mailbox("head", step.partner, k)->put_async(const_cast<PackedStage*>(&mine), mine.header_bytes),
+        mailbox("head", step.partner, k)
+            ->put_async(const_cast<PackedStage*>(&mine), mine.header_bytes),
         mailbox("head", rank_, k)->get_async<PackedStage>(&theirs)};
     auto [start, finish] = wait_all(header);
     t.syn += start - posted;
@@ -58,7 +60,8 @@ void CompositingActor::operator()() {
     std::vector<sg4::CommPtr> data;
     posted = sg4::Engine::get_clock();
     if (mine.payload_bytes > 0)
-      data.push_back(mailbox("data", step.partner, k)->put_async(const_cast<PackedStage*>(&mine), mine.payload_bytes));
+      data.push_back(mailbox("data", step.partner, k)
+                         ->put_async(const_cast<PackedStage*>(&mine), mine.payload_bytes));
     PackedStage* payload_owner = nullptr;
     if (theirs->payload_bytes > 0)
       data.push_back(mailbox("data", rank_, k)->get_async<PackedStage>(&payload_owner));

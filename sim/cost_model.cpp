@@ -1,5 +1,7 @@
 #include "cost_model.hpp"
 
+#include "toml_file.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
@@ -25,44 +27,44 @@ double& cost_parameter(CostModel& m, const std::string& name) {
 }
 
 Calibration load_calibration(const std::string& file) {
-  if (!std::filesystem::exists(file))
-    throw std::runtime_error(fmt::format("{}: no such calibration file", file));
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}:{}: {}", file, e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml_file(file, "calibration file");
   Calibration c;
   c.file = file;
   for (auto&& [k, v] : root)
     if (k != "costs" && k != "calibration" && k != "network_override" && k != "fit")
-      throw std::runtime_error(fmt::format("{}:{}: {}: unknown table", file, v.source().begin.line, k.str()));
+      throw std::runtime_error(
+          fmt::format("{}:{}: {}: unknown table", file, v.source().begin.line, k.str()));
   const toml::table* costs = root["costs"].as_table();
   if (!costs) throw std::runtime_error(fmt::format("{}: missing table [costs]", file));
   for (auto&& [k, v] : *costs) {
     const auto& names = cost_parameter_names();
     if (std::find(names.begin(), names.end(), std::string(k.str())) == names.end())
-      throw std::runtime_error(fmt::format("{}:{}: costs.{}: unknown cost parameter", file, v.source().begin.line, k.str()));
+      throw std::runtime_error(fmt::format("{}:{}: costs.{}: unknown cost parameter", file,
+                                           v.source().begin.line, k.str()));
     if (!v.is_number() || *v.value<double>() < 0.0)
-      throw std::runtime_error(fmt::format("{}:{}: costs.{}: expected seconds >= 0", file, v.source().begin.line, k.str()));
+      throw std::runtime_error(fmt::format("{}:{}: costs.{}: expected seconds >= 0", file,
+                                           v.source().begin.line, k.str()));
   }
   for (const std::string& name : cost_parameter_names()) {
     const toml::node* n = costs->get(name);
-    if (!n) throw std::runtime_error(fmt::format("{}:{}: costs.{}: missing", file, costs->source().begin.line, name));
+    if (!n)
+      throw std::runtime_error(
+          fmt::format("{}:{}: costs.{}: missing", file, costs->source().begin.line, name));
     cost_parameter(c.costs, name) = *n->value<double>();
   }
   if (const toml::table* meta = root["calibration"].as_table()) {
     c.command = (*meta)["command"].value_or(std::string());
     if (const toml::array* rows = (*meta)["rows"].as_array())
-      for (const toml::node& r : *rows) c.rows.push_back(r.value_or(std::string()));
+      for (const toml::node& r : *rows)
+        c.rows.push_back(r.value_or(std::string()));
   }
   if (const toml::table* net = root["network_override"].as_table()) {
     NetworkOverride o;
     o.latency_s = (*net)["latency_s"].value_or(0.0);
     o.bandwidth_Bps = (*net)["bandwidth_Bps"].value_or(0.0);
     if (!(o.latency_s > 0) || !(o.bandwidth_Bps > 0))
-      throw std::runtime_error(fmt::format("{}: network_override needs latency_s and bandwidth_Bps > 0", file));
+      throw std::runtime_error(
+          fmt::format("{}: network_override needs latency_s and bandwidth_Bps > 0", file));
     c.network = o;
   }
   return c;

@@ -1,5 +1,7 @@
 #include "platform.hpp"
 
+#include "toml_file.hpp"
+
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
@@ -30,8 +32,8 @@ void reject_unknown(const toml::table& t, const std::string& file, const char* s
                     const std::vector<std::string>& known) {
   for (auto&& [k, v] : t)
     if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
-      throw std::runtime_error(fmt::format("{}:{}: {}.{}: unknown key", file, v.source().begin.line,
-                                           section, k.str()));
+      throw std::runtime_error(
+          fmt::format("{}:{}: {}.{}: unknown key", file, v.source().begin.line, section, k.str()));
 }
 } // namespace
 
@@ -47,31 +49,30 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   const bool is_path = name_or_path.find('/') != std::string::npos ||
                        std::filesystem::path(name_or_path).extension() == ".toml";
   const std::string file =
-      is_path ? name_or_path : (std::filesystem::path(platform_dir) / (name_or_path + ".toml")).string();
+      is_path ? name_or_path
+              : (std::filesystem::path(platform_dir) / (name_or_path + ".toml")).string();
   if (!std::filesystem::exists(file)) {
     std::string known;
     if (std::filesystem::is_directory(platform_dir))
       for (const auto& e : std::filesystem::directory_iterator(platform_dir))
-        if (e.path().extension() == ".toml" && e.path().stem().string().find('-') == std::string::npos)
+        if (e.path().extension() == ".toml" &&
+            e.path().stem().string().find('-') == std::string::npos)
           known += (known.empty() ? "" : ", ") + e.path().stem().string();
     throw std::runtime_error(fmt::format("platform '{}': no file {} (platforms in {}: {})",
                                          name_or_path, file, platform_dir, known));
   }
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}:{}: {}", file, e.source().begin.line, e.description()));
-  }
+  const toml::table root = parse_toml_file(file, "platform file");
   reject_unknown(root, file, "(top)", {"platform", "network"});
   const toml::table* p = root["platform"].as_table();
   const toml::table* n = root["network"].as_table();
   if (!p || !n)
     throw std::runtime_error(fmt::format("{}: needs tables [platform] and [network]", file));
-  reject_unknown(*p, file, "platform", {"name", "max_nodes", "cores_per_node", "host_speed_flops", "calibration"});
+  reject_unknown(*p, file, "platform",
+                 {"name", "max_nodes", "cores_per_node", "host_speed_flops", "calibration"});
   reject_unknown(*n, file, "network",
                  {"bandwidth_Bps", "latency_s", "backbone", "backbone_bandwidth_Bps",
-                  "loopback_bandwidth_Bps", "loopback_latency_s", "smpi_bw_factor", "smpi_lat_factor"});
+                  "loopback_bandwidth_Bps", "loopback_latency_s", "smpi_bw_factor",
+                  "smpi_lat_factor"});
   PlatformSpec s;
   s.file = file;
   s.name = (*p)["name"].value_or(std::filesystem::path(file).stem().string());
@@ -80,12 +81,14 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.host_speed_flops = positive(*p, file, "platform", "host_speed_flops");
   s.calibration = (*p)["calibration"].value_or(std::string());
   if (!s.calibration.empty())
-    s.calibration = (std::filesystem::path(file).parent_path() / s.calibration).lexically_normal().string();
+    s.calibration =
+        (std::filesystem::path(file).parent_path() / s.calibration).lexically_normal().string();
   s.bandwidth_Bps = positive(*n, file, "network", "bandwidth_Bps");
   s.latency_s = positive(*n, file, "network", "latency_s");
   s.backbone = (*n)["backbone"].value_or(std::string("FATPIPE"));
   if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
-    throw std::runtime_error(fmt::format("{}: network.backbone: '{}', expected FATPIPE or SHARED", file, s.backbone));
+    throw std::runtime_error(
+        fmt::format("{}: network.backbone: '{}', expected FATPIPE or SHARED", file, s.backbone));
   s.backbone_bandwidth_Bps = positive(*n, file, "network", "backbone_bandwidth_Bps", false);
   if (s.backbone_bandwidth_Bps == 0) s.backbone_bandwidth_Bps = s.bandwidth_Bps;
   s.loopback_bandwidth_Bps = positive(*n, file, "network", "loopback_bandwidth_Bps");
@@ -101,11 +104,11 @@ void build_platform(const PlatformSpec& spec, int nodes) {
     throw std::invalid_argument(fmt::format("platform {}: {} nodes requested, it has 1..{}",
                                             spec.name, nodes, spec.max_nodes));
   auto* zone = sg4::create_star_zone(spec.name);
-  sg4::Link* backbone = zone->create_link("backbone", spec.backbone_bandwidth_Bps)
-                            ->set_latency(0)
-                            ->set_sharing_policy(spec.backbone == "FATPIPE"
-                                                     ? sg4::Link::SharingPolicy::FATPIPE
-                                                     : sg4::Link::SharingPolicy::SHARED);
+  sg4::Link* backbone =
+      zone->create_link("backbone", spec.backbone_bandwidth_Bps)
+          ->set_latency(0)
+          ->set_sharing_policy(spec.backbone == "FATPIPE" ? sg4::Link::SharingPolicy::FATPIPE
+                                                          : sg4::Link::SharingPolicy::SHARED);
   backbone->seal();
   for (int i = 0; i < nodes; ++i) {
     sg4::Host* host = zone->create_host(fmt::format("node-{}", i), spec.host_speed_flops);
@@ -114,13 +117,15 @@ void build_platform(const PlatformSpec& spec, int nodes) {
     sg4::Link* nic = zone->create_split_duplex_link(fmt::format("nic-{}", i), spec.bandwidth_Bps)
                          ->set_latency(spec.latency_s / 2);
     nic->seal();
-    zone->add_route(host->get_netpoint(), nullptr, nullptr, nullptr,
-                    {sg4::LinkInRoute(nic, sg4::LinkInRoute::Direction::UP), sg4::LinkInRoute(backbone)}, true);
+    zone->add_route(
+        host->get_netpoint(), nullptr, nullptr, nullptr,
+        {sg4::LinkInRoute(nic, sg4::LinkInRoute::Direction::UP), sg4::LinkInRoute(backbone)}, true);
     sg4::Link* lo = zone->create_link(fmt::format("loopback-{}", i), spec.loopback_bandwidth_Bps)
                         ->set_latency(spec.loopback_latency_s)
                         ->set_sharing_policy(sg4::Link::SharingPolicy::FATPIPE);
     lo->seal();
-    zone->add_route(host->get_netpoint(), host->get_netpoint(), nullptr, nullptr, {sg4::LinkInRoute(lo)}, false);
+    zone->add_route(host->get_netpoint(), host->get_netpoint(), nullptr, nullptr,
+                    {sg4::LinkInRoute(lo)}, false);
   }
   zone->seal();
 }

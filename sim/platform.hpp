@@ -12,16 +12,16 @@ struct PlatformSpec {
   std::string file;
   int max_nodes = 64;
   int cores_per_node = 2;
-  double host_speed_flops = 1e9;  // compute is charged as seconds x speed, so only a scale
-  double bandwidth_Bps = 0;       // MPI-level bandwidth of a NIC link, per direction
-  double latency_s = 0;           // MPI-level one-way latency, split over the two NIC links
+  double host_speed_flops = 1e9; // compute is charged as seconds x speed, so only a scale
+  double bandwidth_Bps = 0;      // MPI-level bandwidth of a NIC link, per direction
+  double latency_s = 0;          // MPI-level one-way latency, split over the two NIC links
   std::string backbone = "FATPIPE";
   double backbone_bandwidth_Bps = 0; // 0: same as bandwidth_Bps
   double loopback_bandwidth_Bps = 0;
   double loopback_latency_s = 0;
-  std::string smpi_bw_factor;     // for the SMPI network model (SimGrid syntax), may be empty
+  std::string smpi_bw_factor; // for the SMPI network model (SimGrid syntax), may be empty
   std::string smpi_lat_factor;
-  std::string calibration;        // default compute-cost file, relative to the platform file
+  std::string calibration; // default compute-cost file, relative to the platform file
 };
 
 // `name_or_path`: a name under `platform_dir` (myrinet2000 -> platform_dir/myrinet2000.toml) or

@@ -20,14 +20,16 @@ struct Simulation::EngineHolder {
 Simulation::Simulation(const SimulationConfig& config, int processors)
     : config_(config), processors_(processors) {
   check_network_model(config_.model);
-  if (config_.processors_per_node < 1 || config_.processors_per_node > config_.platform.cores_per_node)
-    throw std::invalid_argument(fmt::format("processors_per_node = {}: the nodes of {} have {} cores",
-                                            config_.processors_per_node, config_.platform.name,
-                                            config_.platform.cores_per_node));
+  if (config_.processors_per_node < 1 ||
+      config_.processors_per_node > config_.platform.cores_per_node)
+    throw std::invalid_argument(fmt::format(
+        "processors_per_node = {}: the nodes of {} have {} cores", config_.processors_per_node,
+        config_.platform.name, config_.platform.cores_per_node));
   const int nodes = (processors + config_.processors_per_node - 1) / config_.processors_per_node;
   if (nodes > config_.platform.max_nodes)
     throw std::invalid_argument(fmt::format("n = {} needs {} nodes, platform {} has {}", processors,
-                                            nodes, config_.platform.name, config_.platform.max_nodes));
+                                            nodes, config_.platform.name,
+                                            config_.platform.max_nodes));
   engine_ = std::make_unique<EngineHolder>();
   sg4::Engine::set_config("network/model:" + config_.model);
   sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
@@ -52,8 +54,8 @@ std::vector<ActorTimeline> Simulation::run(const BinarySwapSchedule& schedule,
     // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
     sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", r / config_.processors_per_node));
     sg4::Actor::create(fmt::format("p{}", r), host,
-                       CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)], config_.costs,
-                                        config_.platform.host_speed_flops,
+                       CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)],
+                                        config_.costs, config_.platform.host_speed_flops,
                                         timelines[static_cast<std::size_t>(r)]));
   }
   engine_->engine.run();

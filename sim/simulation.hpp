@@ -16,9 +16,9 @@ namespace sortlast::sim {
 
 struct SimulationConfig {
   PlatformSpec platform;
-  std::string model = "CM02";   // CM02 | LV08 | SMPI
-  bool crosstraffic = true;     // SimGrid's network/crosstraffic (acknowledgement flows)
-  int processors_per_node = 1;  // 2: both CPUs of a node, sharing its NIC
+  std::string model = "CM02";  // CM02 | LV08 | SMPI
+  bool crosstraffic = true;    // SimGrid's network/crosstraffic (acknowledgement flows)
+  int processors_per_node = 1; // 2: both CPUs of a node, sharing its NIC
   CostModel costs;
 };
 

@@ -7,11 +7,11 @@ namespace sortlast::sim {
 
 struct StageTiming {
   int partner = 0;
-  double start = 0;         // simulated time the stage began
-  double cpy = 0;           // packing (charged compute)
-  double syn = 0;           // blocked until the partner was ready: transfer start - post
-  double com = 0;           // transfers: header, then data
-  double cal = 0;           // compositing (charged compute)
+  double start = 0; // simulated time the stage began
+  double cpy = 0;   // packing (charged compute)
+  double syn = 0;   // blocked until the partner was ready: transfer start - post
+  double com = 0;   // transfers: header, then data
+  double cal = 0;   // compositing (charged compute)
   std::uint64_t bytes_sent = 0;
 };
 
@@ -29,7 +29,8 @@ struct Breakdown {
 // T_fin = end of the slowest actor - end of this actor.
 inline std::vector<Breakdown> breakdowns(const std::vector<ActorTimeline>& actors) {
   double last = 0;
-  for (const ActorTimeline& a : actors) last = std::max(last, a.end);
+  for (const ActorTimeline& a : actors)
+    last = std::max(last, a.end);
   std::vector<Breakdown> out;
   for (const ActorTimeline& a : actors) {
     Breakdown b;

@@ -11,7 +11,8 @@ PackedStage LiveWork::pack(int stage) {
   p.header_bytes = m->header_bytes;
   p.payload_bytes = m->payload_bytes;
   p.message = std::move(m);
-  if (trace_.stages.size() < static_cast<std::size_t>(stage)) trace_.stages.resize(static_cast<std::size_t>(stage));
+  if (trace_.stages.size() < static_cast<std::size_t>(stage))
+    trace_.stages.resize(static_cast<std::size_t>(stage));
   StageRecord& rec = trace_.stages[static_cast<std::size_t>(stage - 1)];
   rec.header_bytes_sent = p.header_bytes;
   rec.payload_bytes_sent = p.payload_bytes;
@@ -32,7 +33,8 @@ WorkCounters LiveWork::absorb(int stage, const PackedStage& received) {
 
 PackedStage ReplayWork::pack(int stage) {
   if (stage < 1 || static_cast<std::size_t>(stage) > trace_.stages.size())
-    throw std::out_of_range(fmt::format("work trace has {} stages, stage {} asked", trace_.stages.size(), stage));
+    throw std::out_of_range(
+        fmt::format("work trace has {} stages, stage {} asked", trace_.stages.size(), stage));
   const StageRecord& rec = trace_.stages[static_cast<std::size_t>(stage - 1)];
   PackedStage p;
   p.header_bytes = rec.header_bytes_sent;

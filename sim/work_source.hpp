@@ -27,7 +27,8 @@ public:
 // Runs the kernels of one ProcessorCompositor and records what they did.
 class LiveWork final : public WorkSource {
 public:
-  LiveWork(ProcessorCompositor& compositor, ProcessorTrace& trace) : c_(compositor), trace_(trace) {}
+  LiveWork(ProcessorCompositor& compositor, ProcessorTrace& trace)
+      : c_(compositor), trace_(trace) {}
   PackedStage pack(int stage) override;
   WorkCounters absorb(int stage, const PackedStage& received) override;
 

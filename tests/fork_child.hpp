@@ -37,12 +37,14 @@ template <class Fn> nlohmann::json in_child(Fn&& fn) {
   ::close(fds[1]);
   std::string text;
   char buf[65536];
-  for (ssize_t r; (r = ::read(fds[0], buf, sizeof buf)) > 0;) text.append(buf, static_cast<std::size_t>(r));
+  for (ssize_t r; (r = ::read(fds[0], buf, sizeof buf)) > 0;)
+    text.append(buf, static_cast<std::size_t>(r));
   ::close(fds[0]);
   int status = 0;
   ::waitpid(pid, &status, 0);
   if (!WIFEXITED(status)) throw std::runtime_error("simulation child crashed");
-  nlohmann::json j = text.empty() ? nlohmann::json{{"error", "child wrote nothing"}} : nlohmann::json::parse(text);
+  nlohmann::json j =
+      text.empty() ? nlohmann::json{{"error", "child wrote nothing"}} : nlohmann::json::parse(text);
   if (WEXITSTATUS(status) != 0 && !j.contains("error")) j["error"] = "child failed";
   return j;
 }

@@ -29,14 +29,18 @@ TEST_CASE("the shipped platforms and calibrations load", "[platform]") {
 
 TEST_CASE("broken platform and calibration files are named precisely", "[platform][bad-input]") {
   const TempDir dir("platform");
-  REQUIRE_THROWS_WITH(load_platform("nosuch", kPlatforms), Contains("platform 'nosuch'") && Contains("myrinet2000"));
-  const std::string base = "[platform]\nmax_nodes = 8\ncores_per_node = 2\nhost_speed_flops = 1e9\n[network]\n"
-                           "bandwidth_Bps = 1e8\nlatency_s = 1e-5\nloopback_bandwidth_Bps = 1e9\nloopback_latency_s = 1e-6\n";
+  REQUIRE_THROWS_WITH(load_platform("nosuch", kPlatforms),
+                      Contains("platform 'nosuch'") && Contains("myrinet2000"));
+  const std::string base =
+      "[platform]\nmax_nodes = 8\ncores_per_node = 2\nhost_speed_flops = 1e9\n[network]\n"
+      "bandwidth_Bps = 1e8\nlatency_s = 1e-5\nloopback_bandwidth_Bps = 1e9\nloopback_latency_s = "
+      "1e-6\n";
   REQUIRE(load_platform(dir.write("ok.toml", base), kPlatforms).max_nodes == 8);
   REQUIRE_THROWS_WITH(load_platform(dir.write("a.toml", base + "jitter = 3\n"), kPlatforms),
                       Contains("a.toml:10: network.jitter: unknown key"));
-  REQUIRE_THROWS_WITH(load_platform(dir.write("b.toml", base + "backbone = \"RING\"\n"), kPlatforms),
-                      Contains("network.backbone: 'RING'"));
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("b.toml", base + "backbone = \"RING\"\n"), kPlatforms),
+      Contains("network.backbone: 'RING'"));
   std::string no_bw = base;
   no_bw.replace(no_bw.find("bandwidth_Bps = 1e8\n"), 20, "bandwidth_Bps = -1\n");
   REQUIRE_THROWS_WITH(load_platform(dir.write("c.toml", no_bw), kPlatforms),
@@ -44,6 +48,8 @@ TEST_CASE("broken platform and calibration files are named precisely", "[platfor
   REQUIRE_THROWS_WITH(check_network_model("ns3"), Contains("expected one of CM02, LV08, SMPI"));
   REQUIRE_THROWS_WITH(load_calibration(dir.write("k.toml", "[costs]\nscan_per_pixel = 1e-9\n")),
                       Contains("costs.copy_per_pixel: missing"));
-  REQUIRE_THROWS_WITH(load_calibration(dir.write("l.toml", "[costs]\nwarp = 1\n")), Contains("costs.warp: unknown"));
-  REQUIRE_THROWS_WITH(load_calibration(dir.file("none.toml")), Contains("no such calibration file"));
+  REQUIRE_THROWS_WITH(load_calibration(dir.write("l.toml", "[costs]\nwarp = 1\n")),
+                      Contains("costs.warp: unknown"));
+  REQUIRE_THROWS_WITH(load_calibration(dir.file("none.toml")),
+                      Contains("no such calibration file"));
 }

@@ -56,16 +56,20 @@ std::vector<ProcessorTrace> fixed_trace(int n, std::uint64_t header, std::uint64
 
 nlohmann::json timelines_json(const std::vector<ActorTimeline>& tl) {
   nlohmann::json j = nlohmann::json::array();
-  for (const Breakdown& b : breakdowns(tl)) j.push_back({b.cpy, b.syn, b.com, b.cal, b.fin, b.all()});
+  for (const Breakdown& b : breakdowns(tl))
+    j.push_back({b.cpy, b.syn, b.com, b.cal, b.fin, b.all()});
   return j;
 }
 
-nlohmann::json replay(const SimulationConfig& cfg, const std::vector<ProcessorTrace>& trace, Splitting sp = Splitting::Block) {
+nlohmann::json replay(const SimulationConfig& cfg, const std::vector<ProcessorTrace>& trace,
+                      Splitting sp = Splitting::Block) {
   const int n = static_cast<int>(trace.size());
-  const BinarySwapSchedule schedule(sp, 64, 64, n, VisibilityOrder::uniform(binary_swap_stages(n), true));
+  const BinarySwapSchedule schedule(sp, 64, 64, n,
+                                    VisibilityOrder::uniform(binary_swap_stages(n), true));
   Simulation sim(cfg, n);
   std::vector<std::unique_ptr<WorkSource>> sources;
-  for (const ProcessorTrace& p : trace) sources.push_back(std::make_unique<ReplayWork>(p));
+  for (const ProcessorTrace& p : trace)
+    sources.push_back(std::make_unique<ReplayWork>(p));
   return timelines_json(sim.run(schedule, sources));
 }
 } // namespace
@@ -75,7 +79,8 @@ TEST_CASE("one exchange on CM02 takes latency + size / bandwidth, header then da
   cfg.platform = test_platform();
   cfg.model = "CM02";
   cfg.crosstraffic = false; // its acknowledgement flows would share the reverse direction
-  for (std::uint64_t payload : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 20}) {
+  for (std::uint64_t payload :
+       {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{1000}, std::uint64_t{1} << 20}) {
     const auto j = in_child([&] { return replay(cfg, fixed_trace(2, 48, payload)); });
     REQUIRE_FALSE(j.contains("error"));
     const double L = cfg.platform.latency_s, B = cfg.platform.bandwidth_Bps;
@@ -101,13 +106,15 @@ TEST_CASE("two processors of one node exchange over its loopback", "[sim]") {
   REQUIRE(j[0][2].get<double>() == Approx((L + 16 / B) + (L + 4000 / B)).epsilon(1e-9));
 }
 
-TEST_CASE("a slow processor delays its partners (T_syn) and spreads; at the end it is T_fin", "[sim]") {
+TEST_CASE("a slow processor delays its partners (T_syn) and spreads; at the end it is T_fin",
+          "[sim]") {
   SimulationConfig cfg;
   cfg.platform = test_platform();
   cfg.costs = test_costs();
   auto check_sums = [](const nlohmann::json& j) {
     for (const auto& p : j) {
-      REQUIRE(p[0].get<double>() + p[1].get<double>() + p[2].get<double>() + p[3].get<double>() + p[4].get<double>() ==
+      REQUIRE(p[0].get<double>() + p[1].get<double>() + p[2].get<double>() + p[3].get<double>() +
+                  p[4].get<double>() ==
               Approx(p[5].get<double>()).epsilon(1e-12));
       REQUIRE(p[5].get<double>() == Approx(j[0][5].get<double>()).epsilon(1e-12)); // T_all equal
     }
@@ -119,8 +126,10 @@ TEST_CASE("a slow processor delays its partners (T_syn) and spreads; at the end 
   const auto a = in_child([&] { return replay(cfg, early); });
   REQUIRE_FALSE(a.contains("error"));
   REQUIRE(a[0][0].get<double>() == Approx(4e-3).epsilon(1e-12)); // T_cpy of processor 0
-  for (int r = 1; r < 4; ++r) REQUIRE(a[r][1].get<double>() > 3.9e-3);
-  for (int r = 0; r < 4; ++r) REQUIRE(a[r][4].get<double>() == Approx(0.0).margin(1e-12));
+  for (int r = 1; r < 4; ++r)
+    REQUIRE(a[r][1].get<double>() > 3.9e-3);
+  for (int r = 0; r < 4; ++r)
+    REQUIRE(a[r][4].get<double>() == Approx(0.0).margin(1e-12));
   check_sums(a);
   // the same delay at the last stage: 0's partner 2 waits (T_syn); 1 and 3 finish early (T_fin)
   auto late = fixed_trace(4, 16, 1000);
@@ -153,7 +162,8 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
       }
       std::vector<std::unique_ptr<WorkSource>> sources;
       for (int r = 0; r < n; ++r)
-        sources.push_back(std::make_unique<LiveWork>(procs[static_cast<std::size_t>(r)], traces[static_cast<std::size_t>(r)]));
+        sources.push_back(std::make_unique<LiveWork>(procs[static_cast<std::size_t>(r)],
+                                                     traces[static_cast<std::size_t>(r)]));
       Simulation sim(cfg, n);
       const nlohmann::json timings = timelines_json(sim.run(schedule, sources));
       // the same kernels in process must have done the same work
@@ -161,14 +171,17 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
       bool same = true;
       for (int r = 0; r < n; ++r)
         for (std::size_t k = 0; k < 3; ++k) {
-          const StageRecord &a = traces[static_cast<std::size_t>(r)].stages[k], &b = ref.processors[static_cast<std::size_t>(r)].stages[k];
-          same = same && a.pack == b.pack && a.absorb == b.absorb && a.bytes_sent() == b.bytes_sent();
+          const StageRecord &a = traces[static_cast<std::size_t>(r)].stages[k],
+                            &b = ref.processors[static_cast<std::size_t>(r)].stages[k];
+          same =
+              same && a.pack == b.pack && a.absorb == b.absorb && a.bytes_sent() == b.bytes_sent();
         }
       nlohmann::json stages = nlohmann::json::array();
       for (const ProcessorTrace& t : traces)
         for (const StageRecord& s : t.stages)
-          stages.push_back({s.header_bytes_sent, s.payload_bytes_sent, s.pack.scanned, s.pack.copied,
-                            s.pack.runs_encoded, s.absorb.composited, s.absorb.runs_decoded, s.absorb.rows_updated});
+          stages.push_back({s.header_bytes_sent, s.payload_bytes_sent, s.pack.scanned,
+                            s.pack.copied, s.pack.runs_encoded, s.absorb.composited,
+                            s.absorb.runs_decoded, s.absorb.rows_updated});
       return nlohmann::json{{"timings", timings}, {"same_as_in_process", same}, {"stages", stages}};
     });
     REQUIRE_FALSE(live.contains("error"));
@@ -202,7 +215,8 @@ TEST_CASE("the same case twice gives byte-identical timings", "[sim]") {
   cfg.costs = test_costs();
   cfg.model = "LV08";
   auto trace = fixed_trace(16, 24, 5000);
-  for (std::size_t r = 0; r < trace.size(); ++r) trace[r].stages[1].pack.copied = 1000 * r;
+  for (std::size_t r = 0; r < trace.size(); ++r)
+    trace[r].stages[1].pack.copied = 1000 * r;
   const auto a = in_child([&] { return replay(cfg, trace); });
   const auto b = in_child([&] { return replay(cfg, trace); });
   REQUIRE_FALSE(a.contains("error"));
@@ -213,13 +227,16 @@ TEST_CASE("bad simulation settings are refused before anything runs", "[sim][bad
   SimulationConfig cfg;
   cfg.platform = test_platform();
   cfg.model = "NS4";
-  REQUIRE_THAT(in_child([&] { return replay(cfg, fixed_trace(2, 8, 8)); })["error"].get<std::string>(),
-               Contains("network model 'NS4'"));
+  REQUIRE_THAT(
+      in_child([&] { return replay(cfg, fixed_trace(2, 8, 8)); })["error"].get<std::string>(),
+      Contains("network model 'NS4'"));
   cfg.model = "CM02";
   cfg.platform.max_nodes = 4;
-  REQUIRE_THAT(in_child([&] { return replay(cfg, fixed_trace(8, 8, 8)); })["error"].get<std::string>(),
-               Contains("n = 8 needs 8 nodes, platform test has 4"));
+  REQUIRE_THAT(
+      in_child([&] { return replay(cfg, fixed_trace(8, 8, 8)); })["error"].get<std::string>(),
+      Contains("n = 8 needs 8 nodes, platform test has 4"));
   cfg.processors_per_node = 3;
-  REQUIRE_THAT(in_child([&] { return replay(cfg, fixed_trace(2, 8, 8)); })["error"].get<std::string>(),
-               Contains("processors_per_node = 3"));
+  REQUIRE_THAT(
+      in_child([&] { return replay(cfg, fixed_trace(2, 8, 8)); })["error"].get<std::string>(),
+      Contains("processors_per_node = 3"));
 }

@@ -13,7 +13,7 @@ namespace sortlast::app {
 namespace {
 // Mean per processor (over processors and views) of what the cost model and the network see.
 struct RowFeatures {
-  double scanned = 0, copied = 0, runs_encoded = 0;      // send side
+  double scanned = 0, copied = 0, runs_encoded = 0;          // send side
   double composited = 0, runs_decoded = 0, rows_updated = 0; // receive side
   double latencies = 0, bytes = 0; // contention-free exchange: messages on the critical side, bytes
 };
@@ -24,7 +24,8 @@ RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& 
   for (int v = 0; v < views; ++v) {
     const RenderedView rv = renderer.render(n, v);
     std::vector<Image> subimages;
-    for (const SparseSubimage& s : rv.subimages) subimages.push_back(s.to_dense());
+    for (const SparseSubimage& s : rv.subimages)
+      subimages.push_back(s.to_dense());
     const InProcessResult r = run_in_process(m, std::move(subimages), rv.order);
     const double w = 1.0 / (double(views) * n);
     for (const ProcessorTrace& p : r.processors)
@@ -36,7 +37,8 @@ RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& 
         f.runs_decoded += w * double(s.absorb.runs_decoded);
         f.rows_updated += w * double(s.absorb.rows_updated);
         // header both ways at once, then data both ways at once: each takes L + largest / B
-        const StageRecord& q = r.processors[static_cast<std::size_t>(s.partner)].stages[&s - p.stages.data()];
+        const StageRecord& q =
+            r.processors[static_cast<std::size_t>(s.partner)].stages[&s - p.stages.data()];
         const double payload = double(std::max(s.payload_bytes_sent, q.payload_bytes_sent));
         f.latencies += w * (payload > 0 ? 2.0 : 1.0);
         f.bytes += w * (double(std::max(s.header_bytes_sent, q.header_bytes_sent)) + payload);
@@ -46,8 +48,8 @@ RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& 
 }
 } // namespace
 
-FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc, const sim::PlatformSpec& platform,
-                          const FitOptions& o) {
+FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
+                          const sim::PlatformSpec& platform, const FitOptions& o) {
   if (o.rows.empty()) throw std::invalid_argument("calibrate: --rows names no reference row");
   const sim::Calibration priors = sim::load_calibration(o.priors);
   SceneRenderer renderer(sc.scene, o.cache);
@@ -74,21 +76,25 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc, const s
     const double cpy = target.cpy * 1e-3, cal = target.cal * 1e-3, com = target.com * 1e-3;
     costs_problem.A.push_back({f.scanned / cpy, f.copied / cpy, f.runs_encoded / cpy, 0, 0, 0});
     costs_problem.b.push_back(1.0);
-    costs_problem.A.push_back({0, 0, 0, f.composited / cal, f.runs_decoded / cal, f.rows_updated / cal});
+    costs_problem.A.push_back(
+        {0, 0, 0, f.composited / cal, f.runs_decoded / cal, f.rows_updated / cal});
     costs_problem.b.push_back(1.0);
     net_problem.A.push_back({f.latencies / com, f.bytes / com});
     net_problem.b.push_back(1.0);
   }
   FitResult out;
   const std::vector<double> x = solve_nonnegative(costs_problem);
-  for (std::size_t j = 0; j < names.size(); ++j) sim::cost_parameter(out.costs, names[j]) = x[j];
+  for (std::size_t j = 0; j < names.size(); ++j)
+    sim::cost_parameter(out.costs, names[j]) = x[j];
   if (o.network) {
     std::vector<double> y = solve_nonnegative(net_problem);
     if (!(y[0] > 0)) {
       // The rows cannot separate latency from bandwidth (the fit wants latency <= 0): keep the
       // prior latency and fit the bandwidth alone, saying so.
-      fmt::print(stderr, "calibrate --network: latency not identifiable from these rows; keeping the prior {} s\n",
-                 platform.latency_s);
+      fmt::print(
+          stderr,
+          "calibrate --network: latency not identifiable from these rows; keeping the prior {} s\n",
+          platform.latency_s);
       LeastSquaresProblem bw = net_problem;
       for (std::size_t i = 0; i < bw.A.size(); ++i) {
         bw.b[i] -= bw.A[i][0] * platform.latency_s;
@@ -98,25 +104,32 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc, const s
       bw.scale = {net_problem.scale[1]};
       y = {platform.latency_s, solve_nonnegative(bw)[0]};
     }
-    if (!(y[1] > 0)) throw std::runtime_error("calibrate --network: the fit gave a non-positive bandwidth");
+    if (!(y[1] > 0))
+      throw std::runtime_error("calibrate --network: the fit gave a non-positive bandwidth");
     out.network = sim::NetworkOverride{y[0], 1.0 / y[1]};
   }
   for (const auto& [row, f] : rows) {
     const ReferenceRow& t = ref.rows.at(row);
-    out.cells.push_back({row, "cpy", t.cpy, 1e3 * (x[0] * f.scanned + x[1] * f.copied + x[2] * f.runs_encoded)});
-    out.cells.push_back({row, "cal", t.cal, 1e3 * (x[3] * f.composited + x[4] * f.runs_decoded + x[5] * f.rows_updated)});
+    out.cells.push_back(
+        {row, "cpy", t.cpy, 1e3 * (x[0] * f.scanned + x[1] * f.copied + x[2] * f.runs_encoded)});
+    out.cells.push_back(
+        {row, "cal", t.cal,
+         1e3 * (x[3] * f.composited + x[4] * f.runs_decoded + x[5] * f.rows_updated)});
     if (out.network)
-      out.cells.push_back({row, "com", t.com,
-                           1e3 * (out.network->latency_s * f.latencies + f.bytes / out.network->bandwidth_Bps)});
+      out.cells.push_back(
+          {row, "com", t.com,
+           1e3 * (out.network->latency_s * f.latencies + f.bytes / out.network->bandwidth_Bps)});
   }
   return out;
 }
 
-void write_calibration(const std::string& path, const FitResult& fit, const FitOptions& o, const std::string& command) {
+void write_calibration(const std::string& path, const FitResult& fit, const FitOptions& o,
+                       const std::string& command) {
   toml::table meta;
   meta.insert("command", command);
   toml::array rows;
-  for (const std::string& r : o.rows) rows.push_back(r);
+  for (const std::string& r : o.rows)
+    rows.push_back(r);
   meta.insert("rows", rows);
   meta.insert("priors", o.priors);
   meta.insert("code_version", std::string(SORTLAST_GIT));
@@ -141,14 +154,19 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   std::ostringstream body;
   body << root;
   write_atomically(path, [&](std::ostream& os) {
-    os << "# Per-operation compute costs on one Pentium III 1 GHz CPU, in seconds: FITTED, not measured.\n"
+    os << "# Per-operation compute costs on one Pentium III 1 GHz CPU, in seconds: FITTED, not "
+          "measured.\n"
        << "# Written by: " << command << "\n"
-       << "# Method: least squares (relative residuals, weak pull towards the priors in " << o.priors << ",\n"
-       << "# costs >= 0) of the named reference rows' T_cpy and T_cal against the kernels' work counters\n"
+       << "# Method: least squares (relative residuals, weak pull towards the priors in "
+       << o.priors << ",\n"
+       << "# costs >= 0) of the named reference rows' T_cpy and T_cal against the kernels' work "
+          "counters\n"
        << "# (mean per processor over the scenario's views); with --network also T_com against a\n"
        << "# contention-free exchange model (latency per message, bytes / bandwidth).\n"
-       << "# Only the rows listed in [calibration] were used; every other row is a held-out prediction.\n"
-       << "# [fit] gives, per fitted cell, [paper ms, fitted ms]. Regenerate with the command above.\n\n"
+       << "# Only the rows listed in [calibration] were used; every other row is a held-out "
+          "prediction.\n"
+       << "# [fit] gives, per fitted cell, [paper ms, fitted ms]. Regenerate with the command "
+          "above.\n\n"
        << body.str() << '\n';
   });
 }

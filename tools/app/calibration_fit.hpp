@@ -32,8 +32,8 @@ struct FitResult {
   std::vector<Cell> cells;
 };
 
-FitResult fit_calibration(const ReferenceTable& ref, const Scenario& scenario, const sim::PlatformSpec& platform,
-                          const FitOptions& options);
+FitResult fit_calibration(const ReferenceTable& ref, const Scenario& scenario,
+                          const sim::PlatformSpec& platform, const FitOptions& options);
 
 // Writes the calibration file (TOML, atomically) with the command that produced it.
 void write_calibration(const std::string& path, const FitResult& fit, const FitOptions& options,

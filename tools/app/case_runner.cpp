@@ -13,10 +13,14 @@ namespace sortlast::app {
 
 MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
   MachineSpec m;
-  m.platform = sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform, sc.run.platform_dir);
-  const std::string costs = !ov.costs.empty() ? ov.costs : !sc.run.costs.empty() ? sc.run.costs : m.platform.calibration;
+  m.platform =
+      sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform, sc.run.platform_dir);
+  const std::string costs = !ov.costs.empty()       ? ov.costs
+                            : !sc.run.costs.empty() ? sc.run.costs
+                                                    : m.platform.calibration;
   if (costs.empty())
-    throw std::runtime_error(fmt::format("{}: no calibration file (set platform.calibration or run.costs)", m.platform.file));
+    throw std::runtime_error(fmt::format(
+        "{}: no calibration file (set platform.calibration or run.costs)", m.platform.file));
   m.calibration = sim::load_calibration(costs);
   if (m.calibration.network) {
     m.platform.latency_s = m.calibration.network->latency_s;
@@ -33,21 +37,25 @@ struct LiveCase {
   CaseTrace trace;
 };
 
-CaseTrace finish_live(LiveCase& live, const std::vector<Image>& subimages, const BinarySwapSchedule& schedule) {
+CaseTrace finish_live(LiveCase& live, const std::vector<Image>& subimages,
+                      const BinarySwapSchedule& schedule) {
   CaseTrace& t = live.trace;
   for (int r = 0; r < schedule.processors(); ++r)
     for (int k = 1; k <= schedule.stages(); ++k) {
-      StageRecord& rec = t.processors[static_cast<std::size_t>(r)].stages[static_cast<std::size_t>(k - 1)];
+      StageRecord& rec =
+          t.processors[static_cast<std::size_t>(r)].stages[static_cast<std::size_t>(k - 1)];
       const StageStep st = schedule.step(r, k);
       rec.partner = st.partner;
       rec.partner_depth = st.partner_depth;
     }
   const Image final_image = gather(live.compositors);
   const auto order = schedule.order().front_to_back(schedule.processors());
-  t.image_max_abs_error = max_abs_difference(final_image, composite_reference_double(subimages, order));
+  t.image_max_abs_error =
+      max_abs_difference(final_image, composite_reference_double(subimages, order));
   t.nonblank_final = final_image.count_nonblank();
   double p0 = 0;
-  for (const Image& im : subimages) p0 += double(im.count_nonblank());
+  for (const Image& im : subimages)
+    p0 += double(im.count_nonblank());
   t.nonblank_p0_mean = p0 / double(subimages.size());
   return t;
 }
@@ -63,7 +71,9 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
                                     renderer.visibility(spec.n, spec.view));
   const std::string key = renderer.cache_key(spec.n, spec.view) + " method=" + spec.method;
   const std::string trace_file =
-      (std::filesystem::path(cache.directory) / fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size()))).string();
+      (std::filesystem::path(cache.directory) /
+       fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
+          .string();
 
   sim::SimulationConfig config;
   config.platform = machine.platform;
@@ -86,24 +96,29 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   std::vector<sim::ActorTimeline> timelines;
   std::vector<std::unique_ptr<sim::WorkSource>> sources;
   if (replayed) {
-    for (const ProcessorTrace& p : trace.processors) sources.push_back(std::make_unique<sim::ReplayWork>(p));
+    for (const ProcessorTrace& p : trace.processors)
+      sources.push_back(std::make_unique<sim::ReplayWork>(p));
     timelines = simulation.run(schedule, sources);
   } else {
     const RenderedView rv = renderer.render(spec.n, spec.view);
     std::vector<Image> subimages;
-    for (const SparseSubimage& s : rv.subimages) subimages.push_back(s.to_dense());
+    for (const SparseSubimage& s : rv.subimages)
+      subimages.push_back(s.to_dense());
     LiveCase live;
     live.trace.key = key;
     live.trace.processors.resize(static_cast<std::size_t>(spec.n));
     live.compositors.reserve(static_cast<std::size_t>(spec.n));
     for (int r = 0; r < spec.n; ++r) {
       live.compositors.emplace_back(method, schedule, r, subimages[static_cast<std::size_t>(r)]);
-      live.trace.processors[static_cast<std::size_t>(r)].prepare = live.compositors.back().prepare();
-      live.trace.processors[static_cast<std::size_t>(r)].final_region = live.compositors.back().owned();
+      live.trace.processors[static_cast<std::size_t>(r)].prepare =
+          live.compositors.back().prepare();
+      live.trace.processors[static_cast<std::size_t>(r)].final_region =
+          live.compositors.back().owned();
     }
     for (int r = 0; r < spec.n; ++r)
-      sources.push_back(std::make_unique<sim::LiveWork>(live.compositors[static_cast<std::size_t>(r)],
-                                                        live.trace.processors[static_cast<std::size_t>(r)]));
+      sources.push_back(
+          std::make_unique<sim::LiveWork>(live.compositors[static_cast<std::size_t>(r)],
+                                          live.trace.processors[static_cast<std::size_t>(r)]));
     timelines = simulation.run(schedule, sources);
     trace = finish_live(live, subimages, schedule);
     if (cache.enabled) write_trace(trace_file, trace);
@@ -115,12 +130,14 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   j["view"] = spec.view;
   nlohmann::json per_proc = nlohmann::json::array();
   for (const sim::Breakdown& b : sim::breakdowns(timelines))
-    per_proc.push_back({b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3});
+    per_proc.push_back(
+        {b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3});
   j["breakdown_ms_per_proc"] = per_proc;
   nlohmann::json bytes = nlohmann::json::array();
   for (int k = 0; k < schedule.stages(); ++k) {
     nlohmann::json stage = nlohmann::json::array();
-    for (const sim::ActorTimeline& a : timelines) stage.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);
+    for (const sim::ActorTimeline& a : timelines)
+      stage.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);
     bytes.push_back(stage);
   }
   j["bytes_per_stage_per_proc"] = bytes;

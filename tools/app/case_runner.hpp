@@ -1,10 +1,10 @@
 #pragma once
 // One simulated case: one view of the scene, n processors, one method, on the scenario's
 // machine. Runs in a process of its own (SimGrid cannot reset its engine).
-#include "scenario.hpp"
-#include "scene.hpp"
 #include "cost_model.hpp"
 #include "platform.hpp"
+#include "scenario.hpp"
+#include "scene.hpp"
 #include "timeline.hpp"
 
 #include <nlohmann/json.hpp>
@@ -35,7 +35,7 @@ MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overri
 
 // Per-processor breakdown (ms), per-stage bytes sent per processor, and the trace's pixel
 // measurements, as JSON; `wall_s` is the only wall-clock field.
-nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec, const RunOverrides& overrides,
-                        const CacheOptions& cache);
+nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
+                        const RunOverrides& overrides, const CacheOptions& cache);
 
 } // namespace sortlast::app

@@ -18,14 +18,16 @@ std::vector<double> solve_dense(std::vector<std::vector<double>> M, std::vector<
     std::swap(r[c], r[piv]);
     for (std::size_t i = c + 1; i < n; ++i) {
       const double f = M[i][c] / M[c][c];
-      for (std::size_t k = c; k < n; ++k) M[i][k] -= f * M[c][k];
+      for (std::size_t k = c; k < n; ++k)
+        M[i][k] -= f * M[c][k];
       r[i] -= f * r[c];
     }
   }
   std::vector<double> y(n);
   for (std::size_t i = n; i-- > 0;) {
     double s = r[i];
-    for (std::size_t k = i + 1; k < n; ++k) s -= M[i][k] * y[k];
+    for (std::size_t k = i + 1; k < n; ++k)
+      s -= M[i][k] * y[k];
     y[i] = s / M[i][i];
   }
   return y;
@@ -46,7 +48,8 @@ std::vector<double> solve_nonnegative(const LeastSquaresProblem& p) {
       const std::size_t ja = free[a];
       for (std::size_t i = 0; i < p.A.size(); ++i) {
         r[a] += p.A[i][ja] * p.b[i];
-        for (std::size_t c = 0; c < free.size(); ++c) M[a][c] += p.A[i][ja] * p.A[i][free[c]];
+        for (std::size_t c = 0; c < free.size(); ++c)
+          M[a][c] += p.A[i][ja] * p.A[i][free[c]];
       }
       const double w = p.lambda / (p.scale[ja] * p.scale[ja]);
       M[a][a] += w;

@@ -10,7 +10,7 @@ namespace sortlast::app {
 struct LeastSquaresProblem {
   std::vector<std::vector<double>> A; // one row per equation
   std::vector<double> b;
-  std::vector<double> prior, scale;   // one per unknown
+  std::vector<double> prior, scale; // one per unknown
   double lambda = 1e-6;
 };
 

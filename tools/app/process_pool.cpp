@@ -13,7 +13,8 @@ pid_t spawn(const ChildJob& job) {
   std::vector<std::string> args{"sortlast"};
   args.insert(args.end(), job.args.begin(), job.args.end());
   std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
+  for (std::string& a : args)
+    argv.push_back(a.data());
   argv.push_back(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("cannot fork a child process");

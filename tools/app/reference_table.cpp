@@ -1,6 +1,7 @@
 #include "reference_table.hpp"
 
 #include "method.hpp"
+#include "toml_file.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -24,21 +25,17 @@ double& ReferenceRow::part(const std::string& name) {
 }
 
 ReferenceTable load_reference(const std::string& file) {
-  if (!std::filesystem::exists(file)) throw std::runtime_error(fmt::format("{}: no such reference file", file));
-  toml::table root;
-  try {
-    root = toml::parse_file(file);
-  } catch (const toml::parse_error& e) {
-    throw std::runtime_error(fmt::format("{}:{}: {}", file, e.source().begin.line, e.description()));
-  }
+  const toml::table root = sim::parse_toml_file(file, "reference file");
   ReferenceTable t;
   t.file = file;
   const auto scenario = root["scenario"].value<std::string>();
-  if (!scenario) throw std::runtime_error(fmt::format("{}: scenario: missing (path of the scenario)", file));
+  if (!scenario)
+    throw std::runtime_error(fmt::format("{}: scenario: missing (path of the scenario)", file));
   t.scenario = (std::filesystem::path(file).parent_path() / *scenario).lexically_normal().string();
   t.n = root["n"].value_or(0);
   const toml::table* rows = root["rows"].as_table();
-  if (!rows || rows->empty()) throw std::runtime_error(fmt::format("{}: rows: missing table of method rows", file));
+  if (!rows || rows->empty())
+    throw std::runtime_error(fmt::format("{}: rows: missing table of method rows", file));
   for (auto&& [k, v] : *rows) {
     const std::string name(k.str());
     const auto line = v.source().begin.line;
@@ -48,12 +45,15 @@ ReferenceTable load_reference(const std::string& file) {
       throw std::runtime_error(fmt::format("{}:{}: rows.{}: {}", file, line, name, e.what()));
     }
     const toml::table* r = v.as_table();
-    if (!r) throw std::runtime_error(fmt::format("{}:{}: rows.{}: expected {{ cpy = ..., ... }}", file, line, name));
+    if (!r)
+      throw std::runtime_error(
+          fmt::format("{}:{}: rows.{}: expected {{ cpy = ..., ... }}", file, line, name));
     ReferenceRow row;
     for (const char* part : {"cpy", "syn", "com", "cal", "fin", "all"}) {
       const auto x = (*r)[part].value<double>();
       if (!x || *x < 0)
-        throw std::runtime_error(fmt::format("{}:{}: rows.{}.{}: expected milliseconds >= 0", file, line, name, part));
+        throw std::runtime_error(
+            fmt::format("{}:{}: rows.{}.{}: expected milliseconds >= 0", file, line, name, part));
       row.part(part) = *x;
     }
     t.order.push_back(name);

@@ -2,9 +2,10 @@
 
 #include "image.hpp"
 #include "method.hpp"
-#include "platform.hpp"
 #include "phantoms.hpp"
+#include "platform.hpp"
 #include "schedule.hpp"
+#include "toml_file.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -231,7 +232,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
   if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
   for (int v : run.n)
     if (!is_power_of_two(v) || v > 4096)
-      r.fail(r.node("n"), "n", fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
+      r.fail(r.node("n"), "n",
+             fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
   if (const toml::node* m = r.node("methods")) {
     const toml::array* arr = m->as_array();
     if (!arr || arr->empty()) r.fail(m, "methods", "expected a list of method names");
@@ -253,7 +255,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     }
   }
   if (auto p = r.get<std::string>("platform", "a platform name or path")) run.platform = *p;
-  if (auto c = r.get<std::string>("costs", "a calibration file path")) run.costs = (dir / *c).lexically_normal().string();
+  if (auto c = r.get<std::string>("costs", "a calibration file path"))
+    run.costs = (dir / *c).lexically_normal().string();
   if (auto ppn = r.get<int>("processors_per_node", "1 or 2")) {
     require(r, "processors_per_node", *ppn == 1 || *ppn == 2, "expected 1 or 2");
     run.processors_per_node = *ppn;
@@ -273,7 +276,9 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     for (int n : run.n) {
       const int nodes = (n + run.processors_per_node - 1) / run.processors_per_node;
       if (nodes > spec.max_nodes)
-        r.fail(r.node("n"), "n", fmt::format("n = {} needs {} nodes, platform {} has {}", n, nodes, spec.name, spec.max_nodes));
+        r.fail(r.node("n"), "n",
+               fmt::format("n = {} needs {} nodes, platform {} has {}", n, nodes, spec.name,
+                           spec.max_nodes));
     }
   } catch (const std::runtime_error& err) {
     if (dynamic_cast<const ScenarioError*>(&err)) throw;
@@ -293,13 +298,11 @@ std::string read_output(const std::string& file, const toml::table& t) {
 } // namespace
 
 Scenario load_scenario(const std::string& path) {
-  if (!std::filesystem::exists(path))
-    throw ScenarioError(fmt::format("{}: no such scenario file", path));
   toml::table root;
   try {
-    root = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    throw ScenarioError(fmt::format("{}:{}: {}", path, e.source().begin.line, e.description()));
+    root = sim::parse_toml_file(path, "scenario file");
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(e.what());
   }
   Scenario sc;
   sc.path = path;
@@ -316,7 +319,8 @@ Scenario load_scenario(const std::string& path) {
     sc.run.platform_dir = default_platform_dir(path);
   }
   if (sc.run.methods.empty())
-    for (const Method& m : all_methods()) sc.run.methods.emplace_back(m.name);
+    for (const Method& m : all_methods())
+      sc.run.methods.emplace_back(m.name);
   if (output) sc.run.output = read_output(path, *output);
   return sc;
 }

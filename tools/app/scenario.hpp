@@ -35,15 +35,15 @@ struct SceneSpec {
 
 // What to simulate on the scene: methods, processor counts and the machine.
 struct RunSpec {
-  std::vector<int> n{1};           // processor counts
-  std::vector<std::string> methods; // default: all seven
+  std::vector<int> n{1};                // processor counts
+  std::vector<std::string> methods;     // default: all seven
   std::string platform = "myrinet2000"; // a name under platforms/ or a path
-  std::string platform_dir;        // where platform names are looked up
-  std::string model = "CM02";      // SimGrid network model: CM02 | LV08 | SMPI
-  std::string costs;               // calibration file (default: the platform's)
+  std::string platform_dir;             // where platform names are looked up
+  std::string model = "CM02";           // SimGrid network model: CM02 | LV08 | SMPI
+  std::string costs;                    // calibration file (default: the platform's)
   int processors_per_node = 1;
   bool crosstraffic = true;
-  std::string output;              // results file (default: none; --out overrides)
+  std::string output; // results file (default: none; --out overrides)
 };
 
 struct Scenario {

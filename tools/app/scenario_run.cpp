@@ -18,7 +18,8 @@ const char* kParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
 
 double mean(const std::vector<double>& v) {
   double s = 0;
-  for (double x : v) s += x;
+  for (double x : v)
+    s += x;
   return v.empty() ? 0 : s / double(v.size());
 }
 } // namespace
@@ -44,7 +45,8 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
     const auto& procs = v["breakdown_ms_per_proc"];
     double lo = 1e300, hi = -1e300, view_parts[6] = {0, 0, 0, 0, 0, 0};
     for (const auto& p : procs) {
-      for (int i = 0; i < 6; ++i) view_parts[i] += p[static_cast<std::size_t>(i)].get<double>() / double(procs.size());
+      for (int i = 0; i < 6; ++i)
+        view_parts[i] += p[static_cast<std::size_t>(i)].get<double>() / double(procs.size());
       lo = std::min(lo, p[5].get<double>());
       hi = std::max(hi, p[5].get<double>());
     }
@@ -57,7 +59,8 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
     all_spread = std::max(all_spread, hi - lo);
     for (std::size_t k = 0; k < stages; ++k) {
       std::vector<double> b;
-      for (const auto& x : v["bytes_per_stage_per_proc"][k]) b.push_back(x.get<double>());
+      for (const auto& x : v["bytes_per_stage_per_proc"][k])
+        b.push_back(x.get<double>());
       const double m = mean(b);
       double var = 0, mx = 0;
       for (double x : b) {
@@ -75,7 +78,8 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
     wall += v["wall_s"].get<double>();
   }
   nlohmann::json b;
-  for (int i = 0; i < 6; ++i) b[kParts[i]] = parts[i];
+  for (int i = 0; i < 6; ++i)
+    b[kParts[i]] = parts[i];
   c["breakdown_ms"] = b;
   c["breakdown_ms_per_view"] = per_view;
   c["t_all_spread_ms"] = all_spread; // max over views of (max - min) T_all across processors
@@ -95,7 +99,8 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const MachineSpec machine = resolve_machine(sc, o.overrides);
   const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
-  for (const std::string& m : methods) method_by_name(m);
+  for (const std::string& m : methods)
+    method_by_name(m);
   const int views = sc.scene.sweep.views;
 
   // Render once, here, what the children will read from the cache.
@@ -110,7 +115,8 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
       }
   }
 
-  const std::string tmp_dir = (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
+  const std::string tmp_dir =
+      (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
   std::filesystem::create_directories(tmp_dir);
   struct Job {
     std::string method;
@@ -125,10 +131,11 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
         Job j{m, n, v, fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v)};
         ChildJob c;
         c.label = fmt::format("{} n={} view={}", m, n, v);
-        c.args = {"case", sc.path, "--method", m, "--n", std::to_string(n), "--view", std::to_string(v),
-                  "--out", j.out, "--cache-dir", o.cache.directory};
+        c.args = {"case",   sc.path,           "--method", m,     "--n",         std::to_string(n),
+                  "--view", std::to_string(v), "--out",    j.out, "--cache-dir", o.cache.directory};
         if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
-        if (!o.overrides.platform.empty()) c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
+        if (!o.overrides.platform.empty())
+          c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
         if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
         jobs.push_back(j);
         children.push_back(c);
@@ -173,7 +180,8 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
   r["machine"]["costs_s"] = costs;
   r["cases"] = nlohmann::json::array();
   for (int n : sc.run.n)
-    for (const std::string& m : methods) r["cases"].push_back(aggregate_case(sc, machine, grouped[{n, m}]));
+    for (const std::string& m : methods)
+      r["cases"].push_back(aggregate_case(sc, machine, grouped[{n, m}]));
   r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }

@@ -43,7 +43,8 @@ double gap(const std::map<std::string, double>& t, const char* from, const char*
 
 nlohmann::json compare_with_reference(const nlohmann::json& results, const ReferenceTable& ref) {
   const auto ours = cases_by_method(results, ref.n);
-  std::vector<std::string> cal_rows = results["machine"]["calibration_rows"].get<std::vector<std::string>>();
+  std::vector<std::string> cal_rows =
+      results["machine"]["calibration_rows"].get<std::vector<std::string>>();
   nlohmann::json rows = nlohmann::json::array();
   std::map<std::string, double> our_all, paper_all;
   for (const std::string& name : ref.order) {
@@ -53,7 +54,8 @@ nlohmann::json compare_with_reference(const nlohmann::json& results, const Refer
     row["method"] = name;
     row["calibration"] = std::find(cal_rows.begin(), cal_rows.end(), name) != cal_rows.end();
     for (const std::string& part : kParts) {
-      const double o = it->second["breakdown_ms"][part].get<double>(), p = ref.rows.at(name).part(part);
+      const double o = it->second["breakdown_ms"][part].get<double>(),
+                   p = ref.rows.at(name).part(part);
       row["ours_ms"][part] = o;
       row["paper_ms"][part] = p;
       row["relative_error"][part] = p > 0 ? o / p - 1.0 : 0.0;
@@ -68,8 +70,10 @@ nlohmann::json compare_with_reference(const nlohmann::json& results, const Refer
   c["calibration"] = error_summary(rows, true);
   auto order = [](const std::map<std::string, double>& t) {
     std::vector<std::string> names;
-    for (const auto& [k, v] : t) names.push_back(k);
-    std::stable_sort(names.begin(), names.end(), [&](const auto& a, const auto& b) { return t.at(a) > t.at(b); });
+    for (const auto& [k, v] : t)
+      names.push_back(k);
+    std::stable_sort(names.begin(), names.end(),
+                     [&](const auto& a, const auto& b) { return t.at(a) > t.at(b); });
     return names;
   };
   c["ranking"] = {{"ours", order(our_all)}, {"paper", order(paper_all)}};
@@ -83,52 +87,70 @@ nlohmann::json compare_with_reference(const nlohmann::json& results, const Refer
       }
   c["ranking"]["concordant_pairs"] = concordant;
   c["ranking"]["pairs"] = pairs;
-  const std::pair<const char*, const char*> gaps[] = {
-      {"BS", "BSLBR"}, {"BSLBR", "BSLMBR"}, {"BSLMBR", "BSLMBRC"}, {"BS", "BSBRC"}, {"BSLBR", "BSLBRC"}};
+  const std::pair<const char*, const char*> gaps[] = {{"BS", "BSLBR"},
+                                                      {"BSLBR", "BSLMBR"},
+                                                      {"BSLMBR", "BSLMBRC"},
+                                                      {"BS", "BSBRC"},
+                                                      {"BSLBR", "BSLBRC"}};
   for (const auto& [from, to] : gaps)
-    c["gaps"].push_back({{"from", from}, {"to", to}, {"ours", gap(our_all, from, to)}, {"paper", gap(paper_all, from, to)}});
+    c["gaps"].push_back({{"from", from},
+                         {"to", to},
+                         {"ours", gap(our_all, from, to)},
+                         {"paper", gap(paper_all, from, to)}});
   return c;
 }
 
-std::string format_comparison(const nlohmann::json& results, const nlohmann::json& c, const ReferenceTable& ref) {
+std::string format_comparison(const nlohmann::json& results, const nlohmann::json& c,
+                              const ReferenceTable& ref) {
   std::string s;
   const auto& m = results["machine"];
   s += fmt::format("Table 2 reproduction: {} n = {}, platform {}, model {}, costs {}\n",
-                   results["cases"].empty() ? "" : results["cases"][0]["volume"].get<std::string>(), ref.n,
-                   m["platform"].get<std::string>(), m["model"].get<std::string>(),
+                   results["cases"].empty() ? "" : results["cases"][0]["volume"].get<std::string>(),
+                   ref.n, m["platform"].get<std::string>(), m["model"].get<std::string>(),
                    m["calibration_file"].get<std::string>());
-  s += fmt::format("reference: {}   (* = row used for calibration; all other rows are held out)\n\n", ref.file);
+  s += fmt::format(
+      "reference: {}   (* = row used for calibration; all other rows are held out)\n\n", ref.file);
   s += fmt::format("{:<9} {:<6}", "method", "");
-  for (const std::string& p : kParts) s += fmt::format(" {:>8}", "T_" + p);
+  for (const std::string& p : kParts)
+    s += fmt::format(" {:>8}", "T_" + p);
   s += "\n";
   for (const auto& r : c["rows"]) {
-    const std::string name = r["method"].get<std::string>() + (r["calibration"].get<bool>() ? " *" : "");
+    const std::string name =
+        r["method"].get<std::string>() + (r["calibration"].get<bool>() ? " *" : "");
     s += fmt::format("{:<9} {:<6}", name, "ours");
-    for (const std::string& p : kParts) s += fmt::format(" {:>8.2f}", r["ours_ms"][p].get<double>());
+    for (const std::string& p : kParts)
+      s += fmt::format(" {:>8.2f}", r["ours_ms"][p].get<double>());
     s += fmt::format("\n{:<9} {:<6}", "", "paper");
-    for (const std::string& p : kParts) s += fmt::format(" {:>8.2f}", r["paper_ms"][p].get<double>());
+    for (const std::string& p : kParts)
+      s += fmt::format(" {:>8.2f}", r["paper_ms"][p].get<double>());
     s += fmt::format("\n{:<9} {:<6}", "", "error");
-    for (const std::string& p : kParts) s += fmt::format(" {:>7.0f}%", 100 * r["relative_error"][p].get<double>());
+    for (const std::string& p : kParts)
+      s += fmt::format(" {:>7.0f}%", 100 * r["relative_error"][p].get<double>());
     s += "\n";
   }
   auto summary = [&](const char* key, const char* title) {
     const auto& h = c[key];
     if (h["all"]["rows"].get<int>() == 0) return;
-    s += fmt::format("\n{} ({} rows): mean |error| of T_all {:.0f} %, worst {:.0f} %; per part mean |error|:", title,
-                     h["all"]["rows"].get<int>(), 100 * h["all"]["mean_abs"].get<double>(),
-                     100 * h["all"]["max_abs"].get<double>());
+    s += fmt::format(
+        "\n{} ({} rows): mean |error| of T_all {:.0f} %, worst {:.0f} %; per part mean |error|:",
+        title, h["all"]["rows"].get<int>(), 100 * h["all"]["mean_abs"].get<double>(),
+        100 * h["all"]["max_abs"].get<double>());
     for (const std::string& p : kParts)
       if (p != "all") s += fmt::format(" T_{} {:.0f} %", p, 100 * h[p]["mean_abs"].get<double>());
   };
   summary("held_out", "HELD-OUT");
   summary("calibration", "calibration");
-  s += fmt::format("\n\nranking by T_all, slowest first: ours  {}\n", fmt::join(c["ranking"]["ours"].get<std::vector<std::string>>(), " > "));
-  s += fmt::format("                                 paper {}\n", fmt::join(c["ranking"]["paper"].get<std::vector<std::string>>(), " > "));
-  s += fmt::format("pairs in the same order: {} of {}\n", c["ranking"]["concordant_pairs"].get<int>(), c["ranking"]["pairs"].get<int>());
+  s += fmt::format("\n\nranking by T_all, slowest first: ours  {}\n",
+                   fmt::join(c["ranking"]["ours"].get<std::vector<std::string>>(), " > "));
+  s += fmt::format("                                 paper {}\n",
+                   fmt::join(c["ranking"]["paper"].get<std::vector<std::string>>(), " > "));
+  s += fmt::format("pairs in the same order: {} of {}\n",
+                   c["ranking"]["concordant_pairs"].get<int>(), c["ranking"]["pairs"].get<int>());
   s += "relative change of T_all:";
   for (const auto& g : c["gaps"])
-    s += fmt::format("  {} -> {}: ours {:+.0f} %, paper {:+.0f} %;", g["from"].get<std::string>(), g["to"].get<std::string>(),
-                     100 * g["ours"].get<double>(), 100 * g["paper"].get<double>());
+    s += fmt::format("  {} -> {}: ours {:+.0f} %, paper {:+.0f} %;", g["from"].get<std::string>(),
+                     g["to"].get<std::string>(), 100 * g["ours"].get<double>(),
+                     100 * g["paper"].get<double>());
   s += "\n";
   return s;
 }

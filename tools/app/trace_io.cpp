@@ -10,13 +10,16 @@ namespace sortlast {
 
 // nlohmann's ADL hooks for the kernels' plain structs.
 void to_json(nlohmann::json& j, const WorkCounters& c) {
-  j = {c.scanned, c.copied, c.runs_encoded, c.composited, c.runs_decoded, c.rows_updated, c.bytes_produced};
+  j = {c.scanned,      c.copied,       c.runs_encoded,  c.composited,
+       c.runs_decoded, c.rows_updated, c.bytes_produced};
 }
 void from_json(const nlohmann::json& j, WorkCounters& c) {
   if (!j.is_array() || j.size() != 7) throw std::runtime_error("work counters: expected 7 numbers");
   c = {j[0], j[1], j[2], j[3], j[4], j[5], j[6]};
 }
-void to_json(nlohmann::json& j, const Region& r) { j = {r.x0, r.x1, r.y_first, r.y_step, r.rows}; }
+void to_json(nlohmann::json& j, const Region& r) {
+  j = {r.x0, r.x1, r.y_first, r.y_step, r.rows};
+}
 void from_json(const nlohmann::json& j, Region& r) {
   if (!j.is_array() || j.size() != 5) throw std::runtime_error("region: expected 5 numbers");
   r = {j[0], j[1], j[2], j[3], j[4]};
@@ -33,7 +36,8 @@ void to_json(nlohmann::json& j, const StageRecord& s) {
 }
 void from_json(const nlohmann::json& j, StageRecord& s) {
   s.partner = j.at("partner");
-  s.partner_depth = j.at("partner_in_front").get<bool>() ? Depth::ReceivedInFront : Depth::ReceivedBehind;
+  s.partner_depth =
+      j.at("partner_in_front").get<bool>() ? Depth::ReceivedInFront : Depth::ReceivedBehind;
   s.header_bytes_sent = j.at("header_bytes");
   s.payload_bytes_sent = j.at("payload_bytes");
   s.bytes_received = j.at("bytes_received");

@@ -10,9 +10,9 @@
 namespace sortlast::app {
 
 struct CaseTrace {
-  std::string key;                  // what the trace was recorded for
+  std::string key; // what the trace was recorded for
   std::vector<ProcessorTrace> processors;
-  double image_max_abs_error = 0;   // gathered image vs double-precision serial reference
+  double image_max_abs_error = 0; // gathered image vs double-precision serial reference
   std::uint64_t nonblank_final = 0;
   double nonblank_p0_mean = 0;
 };

@@ -11,7 +11,8 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
   cmd->add_option("--model", o.model, "network model: CM02, LV08 or SMPI (overrides the scenario)")
       ->check(CLI::IsMember({"CM02", "LV08", "SMPI"}));
   cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
-  cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)")->check(CLI::ExistingFile);
+  cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)")
+      ->check(CLI::ExistingFile);
 }
 
 inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {
@@ -19,7 +20,8 @@ inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {
   cmd->add_option("--jobs", o.jobs, "cases simulated in parallel (one process each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--cache-dir", o.cache.directory, "subimage and work-trace cache")->capture_default_str();
+  cmd->add_option("--cache-dir", o.cache.directory, "subimage and work-trace cache")
+      ->capture_default_str();
 }
 
 } // namespace sortlast::cli

@@ -20,17 +20,22 @@ struct Table2Options {
 
 void register_table2(CLI::App& app) {
   auto o = std::make_shared<Table2Options>();
-  CLI::App* cmd = app.add_subcommand("table2", "Reproduce the study's Table 2 and print it beside the paper's");
-  cmd->add_option("--reference", o->reference, "reference table")->check(CLI::ExistingFile)->capture_default_str();
-  cmd->add_option("--scenario", o->scenario, "scenario (default: the one the reference names)")->check(CLI::ExistingFile);
+  CLI::App* cmd =
+      app.add_subcommand("table2", "Reproduce the study's Table 2 and print it beside the paper's");
+  cmd->add_option("--reference", o->reference, "reference table")
+      ->check(CLI::ExistingFile)
+      ->capture_default_str();
+  cmd->add_option("--scenario", o->scenario, "scenario (default: the one the reference names)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "results file (default: the scenario's [output] json)");
   add_run_options(cmd, o->run);
   cmd->callback([o] {
     const app::ReferenceTable ref = app::load_reference(o->reference);
     const app::Scenario sc = app::load_scenario(o->scenario.empty() ? ref.scenario : o->scenario);
     if (std::find(sc.run.n.begin(), sc.run.n.end(), ref.n) == sc.run.n.end())
-      throw std::runtime_error(fmt::format("{}: the reference is for n = {}, the scenario {} does not run it",
-                                           ref.file, ref.n, sc.path));
+      throw std::runtime_error(
+          fmt::format("{}: the reference is for n = {}, the scenario {} does not run it", ref.file,
+                      ref.n, sc.path));
     app::RunOptions run = o->run;
     run.methods = ref.order;
     nlohmann::json results = app::run_scenario(sc, run);
@@ -38,9 +43,11 @@ void register_table2(CLI::App& app) {
     results["comparison"] = comparison;
     results["comparison"]["reference"] = ref.file;
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
-    if (!out.empty()) app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
+    if (!out.empty())
+      app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
     fmt::print("{}", app::format_comparison(results, comparison, ref));
-    fmt::print("wall {:.1f} s{}\n", results["wall_s"].get<double>(), out.empty() ? "" : ", results in " + out);
+    fmt::print("wall {:.1f} s{}\n", results["wall_s"].get<double>(),
+               out.empty() ? "" : ", results in " + out);
   });
 }
 

@@ -1,0 +1,20 @@
+#include "toml_file.hpp"
+
+#include <filesystem>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace sortlast::sim {
+
+toml::table parse_toml_file(const std::string& file, const std::string& what) {
+  if (!std::filesystem::exists(file))
+    throw std::runtime_error(fmt::format("{}: no such {}", file, what));
+  try {
+    return toml::parse_file(file);
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(
+        fmt::format("{}:{}: {}", file, e.source().begin.line, e.description()));
+  }
+}
+
+} // namespace sortlast::sim
