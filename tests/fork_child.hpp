@@ -2,6 +2,7 @@
 // SimGrid allows one simulation per process, so every simulating test runs it in a forked
 // child and gets its results back as JSON through a pipe (as WRENCH's tests fork).
 #include <cstdio>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,8 @@ namespace sortlast::testing {
 template <class Fn> nlohmann::json in_child(Fn&& fn) {
   int fds[2];
   if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  std::cout.flush(); // or the child would print the parent's buffered output again
+  std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {

@@ -1,6 +1,9 @@
 // The SimGrid simulation: protocol timing against closed forms, live against replay,
 // the breakdown's invariants, and configuration errors. Each simulation runs in a child.
+#include "analytic_model.hpp"
+#include "dag_model.hpp"
 #include "fork_child.hpp"
+#include "network_bound.hpp"
 #include "simulation.hpp"
 #include "synthetic.hpp"
 
@@ -239,4 +242,157 @@ TEST_CASE("bad simulation settings are refused before anything runs", "[sim][bad
   REQUIRE_THAT(
       in_child([&] { return replay(cfg, fixed_trace(2, 8, 8)); })["error"].get<std::string>(),
       Contains("processors_per_node = 3"));
+}
+
+namespace {
+nlohmann::json dag_json(const SimulationConfig& cfg, const std::vector<ProcessorTrace>& trace) {
+  const DagResult d = dag_model(trace, cfg.platform, cfg.processors_per_node, cfg.costs);
+  nlohmann::json j = nlohmann::json::array();
+  for (const Breakdown& b : d.per_processor)
+    j.push_back({b.cpy, b.syn, b.com, b.cal, b.fin, b.all()});
+  return j;
+}
+
+std::vector<ProcessorTrace> kernel_trace(const char* method, int n, int w, int h,
+                                         std::uint64_t seed) {
+  const auto scene = random_blob_scene(w, h, n, seed);
+  return run_in_process(method_by_name(method), scene,
+                        VisibilityOrder::uniform(binary_swap_stages(n), true))
+      .processors;
+}
+
+void require_close(const nlohmann::json& a, const nlohmann::json& b, double rel) {
+  REQUIRE(a.size() == b.size());
+  for (std::size_t r = 0; r < a.size(); ++r)
+    for (std::size_t i = 0; i < 6; ++i) {
+      const double x = a[r][i].get<double>(), y = b[r][i].get<double>();
+      INFO("processor " << r << " part " << i << ": " << x << " vs " << y);
+      REQUIRE(std::fabs(x - y) <= rel * std::max(std::fabs(y), 1e-6) + 1e-12);
+    }
+}
+} // namespace
+
+TEST_CASE("CM02 matches the closed form L + S/B over stiff and extreme ranges", "[sim][numerics]") {
+  // B from 1 kb/s to 10 Tb/s, S from 1 byte to 4 GiB, latency 0 or 10 us; the TCP window bound
+  // gamma / (2 L) (SimGrid's default gamma) caps the rate, and the closed form includes it.
+  for (double B : {125.0, 1.25e7, 1.25e12}) // bytes/s
+    for (double L : {0.0, 1e-5})
+      for (std::uint64_t S : {std::uint64_t{1}, std::uint64_t{65536}, std::uint64_t{4} << 30}) {
+        SimulationConfig cfg;
+        cfg.platform = test_platform();
+        cfg.platform.bandwidth_Bps = cfg.platform.backbone_bandwidth_Bps = B;
+        cfg.platform.latency_s = L;
+        cfg.crosstraffic = false;
+        const auto j = in_child([&] { return replay(cfg, fixed_trace(2, 16, S)); });
+        REQUIRE_FALSE(j.contains("error"));
+        const Route route{L, B};
+        const double expect = transfer_seconds(route, 16) + transfer_seconds(route, double(S));
+        INFO("B " << B << " L " << L << " S " << S);
+        const double got = j[0][2].get<double>();
+        REQUIRE(std::isfinite(got));
+        REQUIRE(got > 0);
+        REQUIRE(got == Approx(expect).epsilon(1e-6)); // SimGrid's timing precision is ~1e-9 s
+      }
+}
+
+TEST_CASE("1024 processors: every stage costs one exchange, T_all = s times it",
+          "[sim][numerics]") {
+  SimulationConfig cfg;
+  cfg.platform = test_platform();
+  cfg.crosstraffic = false;
+  const auto j = in_child([&] { return replay(cfg, fixed_trace(1024, 16, 100000)); });
+  REQUIRE_FALSE(j.contains("error"));
+  const Route route{cfg.platform.latency_s, cfg.platform.bandwidth_Bps};
+  const double stage = transfer_seconds(route, 16) + transfer_seconds(route, 100000);
+  for (const auto& p : j)
+    REQUIRE(p[5].get<double>() == Approx(10 * stage).epsilon(1e-6));
+}
+
+TEST_CASE("the dag model equals CM02 without link sharing and bounds it from below otherwise",
+          "[sim][dag]") {
+  SimulationConfig cfg;
+  cfg.platform = test_platform();
+  cfg.costs = test_costs();
+  cfg.crosstraffic = false;
+  for (const char* m : {"BS", "BSLMBRC"}) {
+    for (int n : {2, 64}) {
+      const auto trace = kernel_trace(m, n, 128, 96, 5 + static_cast<std::uint64_t>(n));
+      // with one processor per node, each NIC direction carries one flow at a time
+      const auto sim = in_child([&] { return replay(cfg, trace, method_by_name(m).splitting); });
+      REQUIRE_FALSE(sim.contains("error"));
+      INFO(m << " n " << n);
+      require_close(dag_json(cfg, trace), sim, 1e-6);
+    }
+  }
+  cfg.crosstraffic = true; // acknowledgement flows now share the reverse direction
+  const auto trace = kernel_trace("BS", 8, 128, 96, 3);
+  const auto sim = in_child([&] { return replay(cfg, trace); });
+  const auto dag = dag_json(cfg, trace);
+  for (std::size_t r = 0; r < dag.size(); ++r)
+    REQUIRE(dag[r][5].get<double>() <= sim[r][5].get<double>() * (1 + 1e-9));
+  REQUIRE(dag[0][5].get<double>() < sim[0][5].get<double>()); // and strictly, here
+}
+
+TEST_CASE("the dag's critical path runs from a first pack to the last absorb", "[dag]") {
+  SimulationConfig cfg;
+  cfg.platform = test_platform();
+  cfg.costs = test_costs();
+  auto trace = fixed_trace(8, 16, 1000);
+  trace[5].stages[0].pack.copied = 50000; // processor 5 is slow at stage 1
+  const DagResult d = dag_model(trace, cfg.platform, 1, cfg.costs);
+  REQUIRE_FALSE(d.critical_path.empty());
+  REQUIRE(d.critical_path.front().phase == "pack");
+  REQUIRE(d.critical_path.front().rank == 5); // the delay that sets T_all
+  REQUIRE(d.critical_path.back().phase == "absorb");
+  REQUIRE(d.critical_path.back().end == Approx(d.t_all));
+  for (std::size_t i = 1; i < d.critical_path.size(); ++i)
+    REQUIRE(d.critical_path[i].start == Approx(d.critical_path[i - 1].end));
+}
+
+TEST_CASE("analytic N_all: the recurrence, and Ma's halving every three stages", "[analytic]") {
+  // p = P0 (one processor holds everything): P_k = P_(k-1) (1 - 2^(k-2) P_(k-1) / p)
+  REQUIRE(takeuchi_nall(1000, 1000, 2) == Approx(500));
+  REQUIRE(takeuchi_nall(1000, 1000, 4) == Approx(500 + 0.5 * 1000 * 0.5));
+  REQUIRE(ma_nall(1000, 8) == Approx(500 * (1 + std::pow(2, -1.0 / 3) + std::pow(2, -2.0 / 3))));
+  REQUIRE(p0_block_model(4096, 64) == Approx(256));
+  // Dense, fully overlapping subimages satisfy the model's assumption of uniform density:
+  // BS sends half of its region at every stage, P_(k-1)/2 = A / 2^k, exactly the recurrence with
+  // p = A and P_0 = A.
+  const int w = 64, h = 64, n = 16;
+  std::vector<Image> dense;
+  for (int i = 0; i < n; ++i)
+    dense.push_back(random_sparse(w, h, 1.0, 50 + static_cast<std::uint64_t>(i)));
+  const InProcessResult r =
+      run_in_process(method_by_name("BS"), dense, VisibilityOrder::uniform(4, true));
+  double sent = 0;
+  for (const auto& p : r.processors)
+    for (const auto& s : p.stages)
+      sent += double(s.pixels_sent) / n;
+  const double A = w * h;
+  // the recurrence with p = A, P0 = A halves the non-blank pixels per region at each stage
+  double pk = A, nall = 0;
+  for (int k = 1; k <= 4; ++k, pk /= 2)
+    nall += pk / 2;
+  REQUIRE(sent == Approx(nall));
+  REQUIRE(takeuchi_nall(A, A, n) == Approx(nall)); // p = A (final image), P0 = A: exact
+  double payload = 0;
+  for (const auto& p : r.processors)
+    for (const auto& s : p.stages)
+      payload += double(s.payload_bytes_sent) / n;
+  REQUIRE(payload == Approx(16 * takeuchi_nall(A, A, n))); // bytes = 16 N_all
+
+  // Blob scenes break the uniform-density assumption: the model is off, by more than 1 %
+  const auto blobs = random_blob_scene(128, 128, n, 8);
+  const InProcessResult rb =
+      run_in_process(method_by_name("BSLMBRC"), blobs, VisibilityOrder::uniform(4, true));
+  double nonblank_sent = 0, p0 = 0;
+  for (std::size_t i = 0; i < rb.processors.size(); ++i) {
+    p0 += double(blobs[i].count_nonblank()) / n;
+    for (const auto& st : rb.processors[i].stages)
+      nonblank_sent += double(st.pack.copied) / n;
+  }
+  const double model = takeuchi_nall(double(rb.final_image.count_nonblank()), p0, n);
+  INFO("blobs: measured " << nonblank_sent << " non-blank pixels sent per processor, model "
+                          << model);
+  REQUIRE(std::fabs(model / nonblank_sent - 1) > 0.01);
 }

@@ -1,0 +1,94 @@
+#include "dag_model.hpp"
+
+#include "network_bound.hpp"
+
+#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/topological_sort.hpp>
+#include <stdexcept>
+
+namespace sortlast::sim {
+
+namespace {
+enum Phase { kPack = 0, kExchange = 1, kAbsorb = 2 };
+const char* kPhaseNames[] = {"pack", "exchange", "absorb"};
+} // namespace
+
+DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec& platform, int ppn,
+                    const CostModel& costs) {
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
+  const int n = static_cast<int>(trace.size());
+  const int s = n == 0 ? 0 : static_cast<int>(trace[0].stages.size());
+  auto id = [&](int r, int k, int phase) {
+    return static_cast<std::size_t>((r * s + (k - 1)) * 3 + phase);
+  };
+  Graph g(static_cast<std::size_t>(n * s * 3));
+  std::vector<double> weight(static_cast<std::size_t>(n * s * 3), 0.0);
+  for (int r = 0; r < n; ++r) {
+    if (static_cast<int>(trace[static_cast<std::size_t>(r)].stages.size()) != s)
+      throw std::invalid_argument("dag model: processors disagree on the number of stages");
+    for (int k = 1; k <= s; ++k) {
+      const StageRecord& mine =
+          trace[static_cast<std::size_t>(r)].stages[static_cast<std::size_t>(k - 1)];
+      const StageRecord& theirs =
+          trace.at(static_cast<std::size_t>(mine.partner)).stages[static_cast<std::size_t>(k - 1)];
+      const Route route = route_between(platform, r, mine.partner, ppn);
+      // header both ways at once, then data both ways at once (if any)
+      const double header = transfer_seconds(
+          route, double(std::max(mine.header_bytes_sent, theirs.header_bytes_sent)));
+      const std::uint64_t payload = std::max(mine.payload_bytes_sent, theirs.payload_bytes_sent);
+      weight[id(r, k, kPack)] = costs.pack_seconds(mine.pack);
+      weight[id(r, k, kExchange)] =
+          header + (payload > 0 ? transfer_seconds(route, double(payload)) : 0.0);
+      weight[id(r, k, kAbsorb)] = costs.absorb_seconds(mine.absorb);
+      if (k > 1) boost::add_edge(id(r, k - 1, kAbsorb), id(r, k, kPack), g);
+      boost::add_edge(id(r, k, kPack), id(r, k, kExchange), g);
+      boost::add_edge(id(mine.partner, k, kPack), id(r, k, kExchange), g); // the partner is ready
+      boost::add_edge(id(r, k, kExchange), id(r, k, kAbsorb), g);
+    }
+  }
+  std::vector<std::size_t> order;
+  boost::topological_sort(g, std::back_inserter(order)); // reverse topological order
+  std::vector<double> start(weight.size(), 0.0), end(weight.size(), 0.0);
+  std::vector<long> pred(weight.size(), -1);
+  for (auto it = order.rbegin(); it != order.rend(); ++it) {
+    const std::size_t v = *it;
+    for (auto [e, e_end] = boost::in_edges(v, g); e != e_end; ++e) {
+      const std::size_t u = boost::source(*e, g);
+      if (pred[v] < 0 || end[u] > start[v]) { // the latest predecessor sets the start
+        start[v] = end[u];
+        pred[v] = static_cast<long>(u);
+      }
+    }
+    end[v] = start[v] + weight[v];
+  }
+  DagResult out;
+  std::size_t last = 0;
+  for (int r = 0; r < n && s > 0; ++r)
+    if (end[id(r, s, kAbsorb)] >= out.t_all) {
+      out.t_all = end[id(r, s, kAbsorb)];
+      last = id(r, s, kAbsorb);
+    }
+  for (int r = 0; r < n; ++r) {
+    Breakdown b;
+    for (int k = 1; k <= s; ++k) {
+      b.cpy += weight[id(r, k, kPack)];
+      b.syn += start[id(r, k, kExchange)] - end[id(r, k, kPack)];
+      b.com += weight[id(r, k, kExchange)];
+      b.cal += weight[id(r, k, kAbsorb)];
+    }
+    b.fin = s > 0 ? out.t_all - end[id(r, s, kAbsorb)] : 0.0;
+    out.per_processor.push_back(b);
+  }
+  for (long v = s > 0 ? static_cast<long>(last) : -1; v >= 0;
+       v = pred[static_cast<std::size_t>(v)]) {
+    const auto u = static_cast<std::size_t>(v);
+    const int phase = static_cast<int>(u % 3),
+              k = static_cast<int>((u / 3) % static_cast<std::size_t>(s)) + 1,
+              r = static_cast<int>(u / 3 / static_cast<std::size_t>(s));
+    out.critical_path.insert(out.critical_path.begin(),
+                             {r, k, kPhaseNames[phase], start[u], end[u]});
+  }
+  return out;
+}
+
+} // namespace sortlast::sim

@@ -1,0 +1,33 @@
+#pragma once
+// The compositing run as a task graph (Boost.Graph): per processor and stage a pack, an exchange
+// and an absorb vertex; edges for the processor's own order and for the partner dependency of
+// each exchange. Weights come from the work trace and a contention-free network (see
+// network_bound.hpp). The longest path gives T_all; per-processor slack gives T_syn and T_fin.
+// It equals SimGrid's CM02 when no two transfers share a link at once, and is a lower bound
+// otherwise (e.g. with network/crosstraffic, whose acknowledgements share the reverse links).
+#include "cost_model.hpp"
+#include "inprocess.hpp"
+#include "platform.hpp"
+#include "timeline.hpp"
+
+#include <string>
+#include <vector>
+
+namespace sortlast::sim {
+
+struct CriticalStep {
+  int rank, stage;
+  std::string phase; // pack | exchange | absorb
+  double start, end;
+};
+
+struct DagResult {
+  std::vector<Breakdown> per_processor; // seconds
+  double t_all = 0;
+  std::vector<CriticalStep> critical_path; // first to last
+};
+
+DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec& platform,
+                    int processors_per_node, const CostModel& costs);
+
+} // namespace sortlast::sim
