@@ -8,6 +8,7 @@ endif()
 
 # Scenario files, scene rendering with its cache, and result writers: shared by the commands.
 add_library(sortlast_app STATIC
+  app/accuracy.cpp
   app/atomic_file.cpp
   app/calibration_fit.cpp
   app/case_runner.cpp
@@ -29,6 +30,7 @@ target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplus
 
 add_executable(sortlast
   main.cpp
+  cli/accuracy_command.cpp
   cli/calibrate_command.cpp
   cli/case_command.cpp
   cli/demo_command.cpp

@@ -19,6 +19,7 @@ int run(int argc, char** argv) {
   sortlast::cli::register_run(app);
   sortlast::cli::register_table2(app);
   sortlast::cli::register_calibrate(app);
+  sortlast::cli::register_accuracy(app);
   sortlast::cli::register_case(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.

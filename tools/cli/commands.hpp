@@ -11,6 +11,7 @@ void register_case(CLI::App& app);
 void register_run(CLI::App& app);
 void register_table2(CLI::App& app);
 void register_calibrate(CLI::App& app);
+void register_accuracy(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

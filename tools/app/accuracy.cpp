@@ -1,0 +1,246 @@
+#include "accuracy.hpp"
+
+#include "analytic_model.hpp"
+#include "dag_model.hpp"
+#include "trace_io.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <map>
+
+namespace sortlast::app {
+
+namespace {
+using clock = std::chrono::steady_clock;
+double since(clock::time_point t) {
+  return std::chrono::duration<double>(clock::now() - t).count();
+}
+
+nlohmann::json breakdown_ms(const sim::Breakdown& b) {
+  return {{"cpy", b.cpy * 1e3}, {"syn", b.syn * 1e3}, {"com", b.com * 1e3},
+          {"cal", b.cal * 1e3}, {"fin", b.fin * 1e3}, {"all", b.all() * 1e3}};
+}
+
+std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int view,
+                       const std::string& method) {
+  const std::string key = r.cache_key(n, view) + " method=" + method;
+  return (std::filesystem::path(cache.directory) /
+          fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
+      .string();
+}
+
+// The dag model over every view of one (method, n), from the recorded traces.
+sim::Breakdown dag_case(const Scenario& sc, SceneRenderer& r, const CacheOptions& cache,
+                        const MachineSpec& m, const std::string& method, int n) {
+  sim::Breakdown mean;
+  const int views = sc.scene.sweep.views;
+  for (int v = 0; v < views; ++v) {
+    const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
+    const sim::DagResult d =
+        sim::dag_model(t.processors, m.platform, sc.run.processors_per_node, m.calibration.costs);
+    for (const sim::Breakdown& b : d.per_processor) {
+      const double w = 1.0 / (double(views) * double(d.per_processor.size()));
+      mean.cpy += w * b.cpy, mean.syn += w * b.syn, mean.com += w * b.com, mean.cal += w * b.cal,
+          mean.fin += w * b.fin;
+    }
+  }
+  return mean;
+}
+
+// p and measured P0 of one (method, n), means over the views' traces.
+std::pair<double, double> sparsity_case(const Scenario& sc, SceneRenderer& r,
+                                        const CacheOptions& cache, const std::string& method,
+                                        int n) {
+  double p = 0, p0 = 0;
+  const int views = sc.scene.sweep.views;
+  for (int v = 0; v < views; ++v) {
+    const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
+    p += double(t.nonblank_final) / views;
+    p0 += t.nonblank_p0_mean / views;
+  }
+  return {p, p0};
+}
+
+nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
+  SceneRenderer renderer(sc.scene, o.run.cache);
+  const Method& m = method_by_name(o.fig11_method);
+  nlohmann::json out = nlohmann::json::array();
+  const int views = sc.scene.sweep.views;
+  for (int n : o.fig11_n) {
+    double sent = 0, bytes = 0, p = 0, p0 = 0;
+    for (int v = 0; v < views; ++v) {
+      const RenderedView rv = renderer.render(n, v);
+      std::vector<Image> dense;
+      for (const SparseSubimage& s : rv.subimages) {
+        dense.push_back(s.to_dense());
+        p0 += double(s.nonblank()) / (double(n) * views);
+      }
+      const InProcessResult r = run_in_process(m, std::move(dense), rv.order);
+      p += double(r.final_image.count_nonblank()) / views;
+      for (const ProcessorTrace& t : r.processors)
+        for (const StageRecord& st : t.stages) {
+          // pixels that carry data: the non-blank ones with RLE, all footprint pixels without
+          sent +=
+              double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent) / (double(n) * views);
+          bytes += double(st.bytes_sent()) / (double(n) * views);
+        }
+    }
+    out.push_back({{"n", n},
+                   {"method", o.fig11_method},
+                   {"nonblank_final", p},
+                   {"nonblank_p0_mean", p0},
+                   {"nall_measured", sent},
+                   {"bytes_measured", bytes},
+                   {"nall_takeuchi_p0_model",
+                    n > 1 ? sim::takeuchi_nall(p, sim::p0_block_model(p, n), n) : 0.0},
+                   {"nall_takeuchi_p0_measured", n > 1 ? sim::takeuchi_nall(p, p0, n) : 0.0},
+                   {"nall_ma", n > 1 ? sim::ma_nall(p0, n) : 0.0}});
+  }
+  return out;
+}
+} // namespace
+
+const std::vector<std::string>& ladder_models() {
+  static const std::vector<std::string> models{
+      "analytic-p0model", "analytic", "dag", "simgrid-CM02", "simgrid-LV08", "simgrid-SMPI", "ns3"};
+  return models;
+}
+
+nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
+  std::vector<std::string> models = o.models.empty() ? ladder_models() : o.models;
+  for (const std::string& m : models)
+    if (std::find(ladder_models().begin(), ladder_models().end(), m) == ladder_models().end())
+      throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}",
+                                              m, fmt::join(ladder_models(), ", ")));
+  const MachineSpec machine = resolve_machine(sc, o.run.overrides);
+  const std::vector<std::string>& methods = o.run.methods.empty() ? sc.run.methods : o.run.methods;
+
+  // Warm-up, not timed: render and record the work traces every model below reads.
+  RunOptions warm = o.run;
+  warm.overrides.model = "CM02";
+  warm.quiet = true;
+  run_scenario(sc, warm);
+
+  SceneRenderer renderer(sc.scene, o.run.cache);
+  nlohmann::json out;
+  out["scenario"] = sc.path;
+  out["code_version"] = SORTLAST_GIT;
+  out["platform"] = machine.platform.name;
+  out["calibration_file"] = machine.calibration.file;
+  if (o.reference) out["reference"] = o.reference->file;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const std::string& model : models) {
+    nlohmann::json row;
+    row["model"] = model;
+    row["cases"] = nlohmann::json::array();
+    const auto t0 = clock::now();
+    if (model.rfind("simgrid-", 0) == 0) {
+      RunOptions run = o.run;
+      run.overrides.model = model.substr(8);
+      run.quiet = true;
+      const nlohmann::json r = run_scenario(sc, run);
+      for (const auto& c : r["cases"])
+        row["cases"].push_back({{"method", c["method"]},
+                                {"n", c["n"]},
+                                {"breakdown_ms", c["breakdown_ms"]},
+                                {"wall_s", c["wall_s"]}});
+    } else if (model == "ns3") {
+      row["status"] = "not run: SimGrid's ns-3 binding needs an XML <cluster> platform, which "
+                      "sortlast does not "
+                      "generate yet; no number is reported rather than an untrustworthy one";
+    } else {
+      for (int n : sc.run.n)
+        for (const std::string& method : methods) {
+          const auto tc = clock::now();
+          sim::Breakdown b;
+          if (model == "dag") {
+            b = dag_case(sc, renderer, o.run.cache, machine, method, n);
+          } else {
+            const auto [p, p0] = sparsity_case(sc, renderer, o.run.cache, method, n);
+            const double P0 = model == "analytic" ? p0 : sim::p0_block_model(p, n);
+            b = n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
+                                                machine.calibration.costs, machine.platform)
+                      : sim::Breakdown{};
+          }
+          row["cases"].push_back({{"method", method},
+                                  {"n", n},
+                                  {"breakdown_ms", breakdown_ms(b)},
+                                  {"wall_s", since(tc)}});
+        }
+    }
+    row["wall_s"] = since(t0);
+    rows.push_back(row);
+  }
+  // errors: against the paper where it has the case, else against the highest model that ran
+  const nlohmann::json* best = nullptr;
+  for (const auto& r : rows)
+    if (!r["cases"].empty()) best = &r;
+  for (auto& r : rows) {
+    double sum = 0;
+    int count = 0;
+    for (auto& c : r["cases"]) {
+      const std::string method = c["method"];
+      const int n = c["n"];
+      double ref = std::nan("");
+      std::string against;
+      if (o.reference && o.reference->n == n && o.reference->rows.count(method)) {
+        ref = o.reference->rows.at(method).all;
+        against = "paper";
+      } else if (best) {
+        for (const auto& bc : (*best)["cases"])
+          if (bc["method"] == method && bc["n"] == n) ref = bc["breakdown_ms"]["all"];
+        against = (*best)["model"];
+      }
+      const double err =
+          ref > 0 ? c["breakdown_ms"]["all"].get<double>() / ref - 1.0 : std::nan("");
+      c["error_vs_reference"] = err;
+      c["reference"] = against;
+      if (std::isfinite(err)) sum += std::fabs(err), ++count;
+    }
+    r["mean_abs_error"] = count ? sum / count : std::nan("");
+  }
+  out["models"] = rows;
+  out["fig11"] = fig11(sc, o);
+  return out;
+}
+
+std::string format_accuracy(const nlohmann::json& a) {
+  std::vector<const nlohmann::json*> rows;
+  for (const auto& r : a["models"])
+    rows.push_back(&r);
+  std::stable_sort(rows.begin(), rows.end(), [](const nlohmann::json* x, const nlohmann::json* y) {
+    return (*x)["wall_s"].get<double>() < (*y)["wall_s"].get<double>();
+  });
+  std::string s = fmt::format("accuracy of {} on {} (errors of T_all against {}), fastest first\n",
+                              a["scenario"].get<std::string>(), a["platform"].get<std::string>(),
+                              a.contains("reference") ? "the paper" : "the highest model that ran");
+  s += fmt::format("{:<18} {:>10} {:>12}   T_all per case, ms (error)\n", "model", "wall s",
+                   "mean |err|");
+  for (const auto* r : rows) {
+    s += fmt::format("{:<18} {:>10.3f} ", (*r)["model"].get<std::string>(),
+                     (*r)["wall_s"].get<double>());
+    if ((*r)["cases"].empty()) {
+      s += fmt::format("{:>12}   {}\n", "-", (*r).value("status", std::string()));
+      continue;
+    }
+    s += fmt::format("{:>11.0f}%  ", 100 * (*r)["mean_abs_error"].get<double>());
+    for (const auto& c : (*r)["cases"])
+      s += fmt::format(" {} {:.1f} ({:+.0f}%)", c["method"].get<std::string>(),
+                       c["breakdown_ms"]["all"].get<double>(),
+                       100 * c["error_vs_reference"].get<double>());
+    s += "\n";
+  }
+  s += "\nFig. 11: pixels sent per processor, measured vs models (" +
+       a["fig11"][0]["method"].get<std::string>() + ")\n";
+  s += fmt::format("{:>5} {:>12} {:>14} {:>16} {:>10}\n", "n", "measured", "Takeuchi p0=pn^-2/3",
+                   "Takeuchi p0 meas.", "Ma");
+  for (const auto& f : a["fig11"])
+    s += fmt::format("{:>5} {:>12.0f} {:>14.0f} {:>16.0f} {:>10.0f}\n", f["n"].get<int>(),
+                     f["nall_measured"].get<double>(), f["nall_takeuchi_p0_model"].get<double>(),
+                     f["nall_takeuchi_p0_measured"].get<double>(), f["nall_ma"].get<double>());
+  return s;
+}
+
+} // namespace sortlast::app

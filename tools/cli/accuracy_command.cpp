@@ -1,0 +1,63 @@
+// `sortlast accuracy SCENARIO.toml`: every case under each model of the ladder, with errors
+// and the models' own run times.
+#include "commands.hpp"
+#include "machine_options.hpp"
+
+#include "app/accuracy.hpp"
+#include "app/atomic_file.hpp"
+
+#include <fmt/format.h>
+
+namespace sortlast::cli {
+
+namespace {
+struct AccuracyCommandOptions {
+  std::string scenario, out, reference;
+  std::string models;
+  app::AccuracyOptions accuracy;
+};
+} // namespace
+
+void register_accuracy(CLI::App& app) {
+  auto o = std::make_shared<AccuracyCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "accuracy", "Run a scenario under each model of the ladder: error against run time");
+  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--models", o->models,
+                  "comma-separated subset of: analytic-p0model, analytic, dag, simgrid-CM02, "
+                  "simgrid-LV08, simgrid-SMPI, ns3 (default: all)");
+  cmd->add_option("--reference", o->reference,
+                  "reference table (errors against the paper where it has the case)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "write the accuracy report as JSON");
+  cmd->add_option("--fig11-n", o->accuracy.fig11_n, "processor counts for Fig. 11")
+      ->delimiter(',')
+      ->check(power_of_two());
+  cmd->add_option("--fig11-method", o->accuracy.fig11_method,
+                  "method whose traffic Fig. 11 measures")
+      ->capture_default_str();
+  add_run_options(cmd, o->accuracy.run);
+  cmd->callback([o] {
+    const app::Scenario sc = app::load_scenario(o->scenario);
+    app::AccuracyOptions a = o->accuracy;
+    if (!o->models.empty()) {
+      std::string item;
+      for (char c : o->models + ",")
+        if (c == ',') {
+          if (!item.empty()) a.models.push_back(item);
+          item.clear();
+        } else {
+          item += c;
+        }
+    }
+    if (!o->reference.empty()) a.reference = app::load_reference(o->reference);
+    const nlohmann::json j = app::run_accuracy(sc, a);
+    if (!o->out.empty())
+      app::write_atomically(o->out, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
+    fmt::print("{}", app::format_accuracy(j));
+  });
+}
+
+} // namespace sortlast::cli
