@@ -1,0 +1,124 @@
+#!/usr/bin/python3
+"""Figures from sortlast's JSON results (matplotlib, PNG). Runs with Debian's python3 (python3-matplotlib).
+
+  tools/plot.py accuracy ACCURACY.json --png error-vs-time.png   error of T_all against run time (log x)
+  tools/plot.py fig9 RESULTS.json --png fig9.png                 per stage: max bytes sent, std across processors
+  tools/plot.py fig11 ACCURACY.json --png fig11.png              bytes per processor: measured vs models
+  tools/plot.py breakdown RESULTS.json --png breakdown.png       stacked T_cpy..T_fin per method
+"""
+import argparse
+import json
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def fail(msg):
+    print(f"plot.py: error: {msg}", file=sys.stderr)
+    sys.exit(1)
+
+
+def load(path, key):
+    try:
+        with open(path) as f:
+            doc = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: {e}")
+    if key not in doc:
+        fail(f"{path}: no '{key}' (expected a sortlast {'accuracy' if key == 'models' else 'results'} file)")
+    return doc
+
+
+def save(fig, path):
+    tmp = f"{path}.tmp.{os.getpid()}.png"
+    fig.tight_layout()
+    fig.savefig(tmp, dpi=120)
+    os.replace(tmp, path)  # never a half-written figure
+    print(f"wrote {path}")
+
+
+def accuracy(args):
+    doc = load(args.input, "models")
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    for m in doc["models"]:
+        if not m["cases"]:
+            continue
+        err = 100 * m["mean_abs_error"]
+        ax.scatter(max(m["wall_s"], 1e-4), err, s=40)
+        ax.annotate(m["model"], (max(m["wall_s"], 1e-4), err), textcoords="offset points", xytext=(5, 4), fontsize=8)
+    ax.set_xscale("log")
+    ax.set_xlabel("model run time, s (log)")
+    ax.set_ylabel("mean |error| of T_all, %")
+    ax.set_title(f"error vs run time: {os.path.basename(doc['scenario'])}")
+    ax.grid(True, which="both", alpha=0.3)
+    save(fig, args.png)
+
+
+def fig9(args):
+    doc = load(args.input, "cases")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    for c in doc["cases"]:
+        stages = range(1, len(c["stages"]) + 1)
+        label = f"{c['method']} n={c['n']}"
+        a1.plot(stages, [s["bytes_max"] / 1024 for s in c["stages"]], marker="o", label=label)
+        a2.plot(stages, [s["bytes_std"] / 1024 for s in c["stages"]], marker="o", label=label)
+    a1.set_title("maximum bytes sent by a processor")
+    a2.set_title("standard deviation across processors")
+    for a in (a1, a2):
+        a.set_xlabel("stage")
+        a.set_ylabel("KiB")
+        a.grid(True, alpha=0.3)
+    a1.legend(fontsize=7)
+    save(fig, args.png)
+
+
+def fig11(args):
+    doc = load(args.input, "fig11")
+    rows = doc["fig11"]
+    n = [r["n"] for r in rows]
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    ax.plot(n, [16 * r["nall_measured"] / 1024 for r in rows], "o-", label=f"measured ({rows[0]['method']})")
+    ax.plot(n, [16 * r["nall_takeuchi_p0_model"] / 1024 for r in rows], "s--", label="Takeuchi, P0 = p n^-2/3")
+    ax.plot(n, [16 * r["nall_takeuchi_p0_measured"] / 1024 for r in rows], "^--", label="Takeuchi, P0 measured")
+    ax.plot(n, [16 * r["nall_ma"] / 1024 for r in rows], "v:", label="Ma et al.")
+    ax.set_xscale("log", base=2)
+    ax.set_xlabel("processors n")
+    ax.set_ylabel("KiB sent per processor (16 B x N_all)")
+    ax.legend(fontsize=8)
+    ax.grid(True, alpha=0.3)
+    save(fig, args.png)
+
+
+def breakdown(args):
+    doc = load(args.input, "cases")
+    parts = ["cpy", "syn", "com", "cal", "fin"]
+    cases = doc["cases"]
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    bottom = [0.0] * len(cases)
+    for p in parts:
+        vals = [c["breakdown_ms"][p] for c in cases]
+        ax.bar([f"{c['method']}\nn={c['n']}" for c in cases], vals, bottom=bottom, label=f"T_{p}")
+        bottom = [b + v for b, v in zip(bottom, vals)]
+    ax.set_ylabel("ms")
+    ax.legend(fontsize=8)
+    save(fig, args.png)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="figure", required=True)
+    for name, fn in [("accuracy", accuracy), ("fig9", fig9), ("fig11", fig11), ("breakdown", breakdown)]:
+        p = sub.add_parser(name)
+        p.add_argument("input")
+        p.add_argument("--png", required=True)
+        p.set_defaults(fn=fn)
+    args = ap.parse_args()
+    args.fn(args)
+
+
+if __name__ == "__main__":
+    main()
