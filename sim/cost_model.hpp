@@ -31,6 +31,7 @@ struct CostModel {
 
 // Network values a calibration may override in its platform (written by `calibrate --network`).
 struct NetworkOverride {
+  std::string platform; // the platform the values were fitted for: applied to it alone
   double latency_s = 0;
   double bandwidth_Bps = 0;
 };

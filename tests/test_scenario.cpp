@@ -1,4 +1,5 @@
 // Scenario files: defaults, and a clear error naming file, line and key for bad input.
+#include "app/case_runner.hpp"
 #include "app/scenario.hpp"
 #include "temp_dir.hpp"
 
@@ -77,4 +78,17 @@ TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") 
   }
   REQUIRE_THROWS_WITH(load_scenario(dir.file("missing.toml")),
                       Contains("missing.toml: no such scenario file"));
+}
+
+TEST_CASE("a calibration's network override applies to its own platform only", "[scenario][platform]") {
+  const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
+  const MachineSpec myri = resolve_machine(s, {});
+  RunOverrides fe;
+  fe.platform = "fastethernet";
+  const MachineSpec eth = resolve_machine(s, fe);
+  REQUIRE(eth.platform.name == "fastethernet");
+  REQUIRE(eth.platform.bandwidth_Bps == 11e6); // platforms/fastethernet.toml, untouched
+  REQUIRE(eth.calibration.costs.copy_per_pixel == myri.calibration.costs.copy_per_pixel);
+  if (myri.calibration.network) REQUIRE(myri.platform.bandwidth_Bps == myri.calibration.network->bandwidth_Bps);
+  REQUIRE_THROWS_WITH(resolve_machine(s, RunOverrides{"NS9", "", ""}), Contains("network model 'NS9'"));
 }

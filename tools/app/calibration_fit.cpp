@@ -106,7 +106,7 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     }
     if (!(y[1] > 0))
       throw std::runtime_error("calibrate --network: the fit gave a non-positive bandwidth");
-    out.network = sim::NetworkOverride{y[0], 1.0 / y[1]};
+    out.network = sim::NetworkOverride{platform.name, y[0], 1.0 / y[1]};
   }
   for (const auto& [row, f] : rows) {
     const ReferenceRow& t = ref.rows.at(row);
@@ -146,6 +146,7 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   root.insert("costs", costs);
   if (fit.network) {
     toml::table net;
+    net.insert("platform", fit.network->platform);
     net.insert("latency_s", fit.network->latency_s);
     net.insert("bandwidth_Bps", fit.network->bandwidth_Bps);
     root.insert("network_override", net);

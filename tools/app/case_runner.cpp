@@ -22,7 +22,7 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
     throw std::runtime_error(fmt::format(
         "{}: no calibration file (set platform.calibration or run.costs)", m.platform.file));
   m.calibration = sim::load_calibration(costs);
-  if (m.calibration.network) {
+  if (m.calibration.network && m.calibration.network->platform == m.platform.name) {
     m.platform.latency_s = m.calibration.network->latency_s;
     m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
   }
