@@ -29,7 +29,7 @@ void BandwidthReport::Finalize() {
   fmt::print("{:<44} {:>12} {:>10} {:>10} {:>10}\n", "kernel", "Mpixel/s", "GB/s", "of copy",
              "of triad");
   for (const Row& r : rows_) {
-    if (r.name.rfind("baseline/", 0) == 0) continue;
+    if (r.name.rfind("baseline/", 0) == 0 || r.bytes_per_second <= 0) continue; // baselines, or no bytes counted
     fmt::print("{:<44} {:>12.1f} {:>10.2f} {:>9.0f}% {:>9.0f}%\n", r.name, r.items_per_second / 1e6,
                r.bytes_per_second / 1e9, 100 * r.bytes_per_second / copy,
                100 * r.bytes_per_second / triad);
