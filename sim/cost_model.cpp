@@ -62,7 +62,8 @@ Calibration load_calibration(const std::string& file) {
     NetworkOverride o;
     o.platform = (*net)["platform"].value_or(std::string());
     if (o.platform.empty())
-      throw std::runtime_error(fmt::format("{}: network_override.platform: missing (the platform it was fitted for)", file));
+      throw std::runtime_error(fmt::format(
+          "{}: network_override.platform: missing (the platform it was fitted for)", file));
     o.latency_s = (*net)["latency_s"].value_or(0.0);
     o.bandwidth_Bps = (*net)["bandwidth_Bps"].value_or(0.0);
     if (!(o.latency_s > 0) || !(o.bandwidth_Bps > 0))

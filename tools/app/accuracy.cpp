@@ -174,9 +174,13 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
     rows.push_back(row);
   }
   // errors: against the paper where it has the case, else against the highest model that ran
-  const nlohmann::json* best = nullptr;
+  const nlohmann::json* best = nullptr; // highest rung of the ladder that produced numbers
+  auto rung = [](const nlohmann::json& r) {
+    const auto& l = ladder_models();
+    return std::find(l.begin(), l.end(), r["model"].get<std::string>()) - l.begin();
+  };
   for (const auto& r : rows)
-    if (!r["cases"].empty()) best = &r;
+    if (!r["cases"].empty() && (!best || rung(r) > rung(*best))) best = &r;
   for (auto& r : rows) {
     double sum = 0;
     int count = 0;

@@ -13,7 +13,6 @@ namespace sortlast::cli {
 namespace {
 struct AccuracyCommandOptions {
   std::string scenario, out, reference;
-  std::string models;
   app::AccuracyOptions accuracy;
 };
 } // namespace
@@ -25,9 +24,10 @@ void register_accuracy(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "scenario file (TOML)")
       ->required()
       ->check(CLI::ExistingFile);
-  cmd->add_option("--models", o->models,
-                  "comma-separated subset of: analytic-p0model, analytic, dag, simgrid-CM02, "
-                  "simgrid-LV08, simgrid-SMPI, ns3 (default: all)");
+  cmd->add_option("--models", o->accuracy.models,
+                  "comma-separated subset of the ladder (default: all)")
+      ->delimiter(',')
+      ->check(CLI::IsMember(app::ladder_models()));
   cmd->add_option("--reference", o->reference,
                   "reference table (errors against the paper where it has the case)")
       ->check(CLI::ExistingFile);
@@ -42,16 +42,6 @@ void register_accuracy(CLI::App& app) {
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
     app::AccuracyOptions a = o->accuracy;
-    if (!o->models.empty()) {
-      std::string item;
-      for (char c : o->models + ",")
-        if (c == ',') {
-          if (!item.empty()) a.models.push_back(item);
-          item.clear();
-        } else {
-          item += c;
-        }
-    }
     if (!o->reference.empty()) a.reference = app::load_reference(o->reference);
     const nlohmann::json j = app::run_accuracy(sc, a);
     if (!o->out.empty())
