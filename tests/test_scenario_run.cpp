@@ -74,37 +74,49 @@ TEST_CASE("reduced Table 2: invariants of the breakdown, image and traffic", "[s
   REQUIRE(first.dump() == second.dump());
 
   // Fig. 9 from the results file
-  REQUIRE(std::system(fmt::format("/usr/bin/python3 {}/tools/plot.py fig9 {}/first.json --png {}/fig9.png > /dev/null",
-                                  SORTLAST_SOURCE_DIR, dir, dir)
-                          .c_str()) == 0);
+  REQUIRE(
+      std::system(
+          fmt::format(
+              "/usr/bin/python3 {}/tools/plot.py fig9 {}/first.json --png {}/fig9.png > /dev/null",
+              SORTLAST_SOURCE_DIR, dir, dir)
+              .c_str()) == 0);
   REQUIRE(std::filesystem::exists(dir + "/fig9.png"));
 }
 
-TEST_CASE("accuracy ladder on the reduced Table 2: every model reports, dag bounds CM02", "[scenario]") {
+TEST_CASE("accuracy ladder on the reduced Table 2: every model reports, dag bounds CM02",
+          "[scenario]") {
   const std::string dir = std::string(SORTLAST_TEST_OUT) + "/accuracy-run";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string out = dir + "/accuracy.json";
-  const std::string cmd = fmt::format("{} accuracy {}/tests/data/table2_reduced.toml --fig11-n 2,8 --jobs 2 --out {} "
-                                      "--cache-dir {}/cache > {}/log 2>&1",
-                                      SORTLAST_PROGRAM, SORTLAST_SOURCE_DIR, out, dir, dir);
+  const std::string cmd =
+      fmt::format("{} accuracy {}/tests/data/table2_reduced.toml --fig11-n 2,8 --jobs 2 --out {} "
+                  "--cache-dir {}/cache > {}/log 2>&1",
+                  SORTLAST_PROGRAM, SORTLAST_SOURCE_DIR, out, dir, dir);
   REQUIRE(std::system(cmd.c_str()) == 0);
   std::ifstream in(out);
   const nlohmann::json a = nlohmann::json::parse(in);
   std::map<std::string, nlohmann::json> models;
-  for (const auto& m : a["models"]) models[m["model"]] = m;
-  for (const char* m : {"analytic-p0model", "analytic", "dag", "simgrid-CM02", "simgrid-LV08", "simgrid-SMPI"}) {
+  for (const auto& m : a["models"])
+    models[m["model"]] = m;
+  for (const char* m :
+       {"analytic-p0model", "analytic", "dag", "simgrid-CM02", "simgrid-LV08", "simgrid-SMPI"}) {
     INFO(m);
     REQUIRE(models.count(m) == 1);
     REQUIRE(models[m]["cases"].size() == 7);
     REQUIRE(models[m]["wall_s"].get<double>() >= 0);
-    for (const auto& c : models[m]["cases"]) REQUIRE(std::isfinite(c["error_vs_reference"].get<double>()));
+    for (const auto& c : models[m]["cases"])
+      REQUIRE(std::isfinite(c["error_vs_reference"].get<double>()));
   }
   REQUIRE(models["ns3"]["cases"].empty()); // not run, and it says why
   REQUIRE(models["ns3"]["status"].get<std::string>().find("not run") != std::string::npos);
   for (std::size_t i = 0; i < 7; ++i) // crosstraffic is on: the dag is a lower bound
     REQUIRE(models["dag"]["cases"][i]["breakdown_ms"]["all"].get<double>() <=
             models["simgrid-CM02"]["cases"][i]["breakdown_ms"]["all"].get<double>() * (1 + 1e-9));
+  for (const auto& c : models["dag"]["cases"]) { // the critical path ends with the last absorb
+    REQUIRE_FALSE(c["critical_path_view0"].empty());
+    REQUIRE(c["critical_path_view0"].back()["phase"] == "absorb");
+  }
   REQUIRE(a["fig11"].size() == 2);
   for (const auto& f : a["fig11"]) {
     REQUIRE(f["nall_measured"].get<double>() > 0);
@@ -112,7 +124,11 @@ TEST_CASE("accuracy ladder on the reduced Table 2: every model reports, dag boun
   }
   // the plotting tool draws the figures from these files (Debian's python3-matplotlib)
   const std::string plot = fmt::format("/usr/bin/python3 {}/tools/plot.py", SORTLAST_SOURCE_DIR);
-  REQUIRE(std::system(fmt::format("{} accuracy {} --png {}/acc.png > /dev/null", plot, out, dir).c_str()) == 0);
-  REQUIRE(std::system(fmt::format("{} fig11 {} --png {}/fig11.png > /dev/null", plot, out, dir).c_str()) == 0);
+  REQUIRE(std::system(
+              fmt::format("{} accuracy {} --png {}/acc.png > /dev/null", plot, out, dir).c_str()) ==
+          0);
+  REQUIRE(std::system(
+              fmt::format("{} fig11 {} --png {}/fig11.png > /dev/null", plot, out, dir).c_str()) ==
+          0);
   REQUIRE(std::filesystem::file_size(dir + "/acc.png") > 1000);
 }

@@ -31,15 +31,26 @@ std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int v
       .string();
 }
 
-// The dag model over every view of one (method, n), from the recorded traces.
+// The dag model over every view of one (method, n), from the recorded traces; `critical` gets
+// the critical path of view 0 (which processors and stages set T_all).
 sim::Breakdown dag_case(const Scenario& sc, SceneRenderer& r, const CacheOptions& cache,
-                        const MachineSpec& m, const std::string& method, int n) {
+                        const MachineSpec& m, const std::string& method, int n,
+                        nlohmann::json& critical) {
   sim::Breakdown mean;
   const int views = sc.scene.sweep.views;
   for (int v = 0; v < views; ++v) {
     const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
     const sim::DagResult d =
         sim::dag_model(t.processors, m.platform, sc.run.processors_per_node, m.calibration.costs);
+    if (v == 0) {
+      critical = nlohmann::json::array();
+      for (const sim::CriticalStep& c : d.critical_path)
+        critical.push_back({{"rank", c.rank},
+                            {"stage", c.stage},
+                            {"phase", c.phase},
+                            {"start_ms", c.start * 1e3},
+                            {"end_ms", c.end * 1e3}});
+    }
     for (const sim::Breakdown& b : d.per_processor) {
       const double w = 1.0 / (double(views) * double(d.per_processor.size()));
       mean.cpy += w * b.cpy, mean.syn += w * b.syn, mean.com += w * b.com, mean.cal += w * b.cal,
@@ -148,15 +159,16 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
                                 {"wall_s", c["wall_s"]}});
     } else if (model == "ns3") {
       row["status"] = "not run: SimGrid's ns-3 binding needs an XML <cluster> platform, which "
-                      "sortlast does not "
-                      "generate yet; no number is reported rather than an untrustworthy one";
+                      "sortlast does not generate yet; no number is reported rather than an "
+                      "untrustworthy one";
     } else {
       for (int n : sc.run.n)
         for (const std::string& method : methods) {
           const auto tc = clock::now();
           sim::Breakdown b;
+          nlohmann::json critical;
           if (model == "dag") {
-            b = dag_case(sc, renderer, o.run.cache, machine, method, n);
+            b = dag_case(sc, renderer, o.run.cache, machine, method, n, critical);
           } else {
             const auto [p, p0] = sparsity_case(sc, renderer, o.run.cache, method, n);
             const double P0 = model == "analytic" ? p0 : sim::p0_block_model(p, n);
@@ -168,6 +180,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
                                   {"n", n},
                                   {"breakdown_ms", breakdown_ms(b)},
                                   {"wall_s", since(tc)}});
+          if (!critical.is_null()) row["cases"].back()["critical_path_view0"] = critical;
         }
     }
     row["wall_s"] = since(t0);
