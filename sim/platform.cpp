@@ -38,11 +38,11 @@ void reject_unknown(const toml::table& t, const std::string& file, const char* s
 } // namespace
 
 const std::string& check_network_model(const std::string& model) {
-  static const std::vector<std::string> models{"CM02", "LV08", "SMPI"};
+  static const std::vector<std::string> models{"CM02", "LV08", "SMPI", "ns-3"};
   for (const std::string& m : models)
     if (m == model) return m;
   throw std::invalid_argument(
-      fmt::format("network model '{}': expected one of CM02, LV08, SMPI", model));
+      fmt::format("network model '{}': expected one of CM02, LV08, SMPI, ns-3", model));
 }
 
 PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir) {
@@ -96,6 +96,18 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.smpi_bw_factor = (*n)["smpi_bw_factor"].value_or(std::string());
   s.smpi_lat_factor = (*n)["smpi_lat_factor"].value_or(std::string());
   return s;
+}
+
+std::string cluster_xml(const PlatformSpec& spec, int nodes) {
+  // ns-3 accepts only XML <cluster> platforms: the same hosts, NICs and backbone, declared.
+  return fmt::format(
+      "<?xml version='1.0'?>\n<!DOCTYPE platform SYSTEM \"https://simgrid.org/simgrid.dtd\">\n"
+      "<platform version=\"4.1\">\n  <cluster id=\"{}\" prefix=\"node-\" suffix=\"\" "
+      "radical=\"0-{}\" "
+      "speed=\"{}f\" core=\"{}\" bw=\"{}Bps\" lat=\"{}s\" bb_bw=\"{}Bps\" bb_lat=\"0s\" "
+      "sharing_policy=\"SPLITDUPLEX\" bb_sharing_policy=\"{}\"/>\n</platform>\n",
+      spec.name, nodes - 1, spec.host_speed_flops, spec.cores_per_node, spec.bandwidth_Bps,
+      spec.latency_s / 2, spec.backbone_bandwidth_Bps, spec.backbone);
 }
 
 void build_platform(const PlatformSpec& spec, int nodes) {

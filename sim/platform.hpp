@@ -31,6 +31,10 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
 // The network models a scenario may ask for; throws std::invalid_argument for others.
 const std::string& check_network_model(const std::string& model);
 
+// The same platform as a SimGrid XML <cluster> (for the ns-3 model, which accepts nothing else;
+// it has no loopback, so one processor per node only).
+std::string cluster_xml(const PlatformSpec& spec, int nodes);
+
 // Builds the platform in the current SimGrid engine: hosts "node-0" ... "node-(nodes-1)".
 void build_platform(const PlatformSpec& spec, int nodes);
 

@@ -2,9 +2,12 @@
 
 #include "compositing_actor.hpp"
 
+#include <cstdio>
 #include <fmt/format.h>
+#include <fstream>
 #include <simgrid/s4u.hpp>
 #include <stdexcept>
+#include <unistd.h>
 
 namespace sortlast::sim {
 
@@ -40,7 +43,17 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     if (!config_.platform.smpi_lat_factor.empty())
       sg4::Engine::set_config("smpi/lat-factor:" + config_.platform.smpi_lat_factor);
   }
-  build_platform(config_.platform, nodes);
+  if (config_.model == "ns-3") {
+    if (config_.processors_per_node != 1)
+      throw std::invalid_argument("the ns-3 model supports one processor per node only");
+    // SimGrid reads XML platforms from a file: write it beside the process, load, remove
+    const std::string xml = fmt::format("/tmp/sortlast-ns3-{}.xml", static_cast<long>(::getpid()));
+    { std::ofstream(xml) << cluster_xml(config_.platform, nodes); }
+    engine_->engine.load_platform(xml);
+    std::remove(xml.c_str());
+  } else {
+    build_platform(config_.platform, nodes);
+  }
 }
 
 Simulation::~Simulation() = default;

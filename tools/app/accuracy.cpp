@@ -158,9 +158,20 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
                                 {"breakdown_ms", c["breakdown_ms"]},
                                 {"wall_s", c["wall_s"]}});
     } else if (model == "ns3") {
-      row["status"] = "not run: SimGrid's ns-3 binding needs an XML <cluster> platform, which "
-                      "sortlast does not generate yet; no number is reported rather than an "
-                      "untrustworthy one";
+      // SimGrid's packet-level binding, on the same platform declared as an XML <cluster>
+      RunOptions run = o.run;
+      run.overrides.model = "ns-3";
+      run.quiet = true;
+      try {
+        const nlohmann::json r = run_scenario(sc, run);
+        for (const auto& c : r["cases"])
+          row["cases"].push_back({{"method", c["method"]},
+                                  {"n", c["n"]},
+                                  {"breakdown_ms", c["breakdown_ms"]},
+                                  {"wall_s", c["wall_s"]}});
+      } catch (const std::exception& e) {
+        row["status"] = fmt::format("failed: {}", e.what());
+      }
     } else {
       for (int n : sc.run.n)
         for (const std::string& method : methods) {
@@ -186,6 +197,27 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
     row["wall_s"] = since(t0);
     rows.push_back(row);
   }
+  // ns-3 is known to be fragile here (TCP connection set-up, slow start, a bus model of the
+  // cluster): say plainly when it disagrees with the flow models by more than a factor of 3,
+  // and keep it out of the role of reference.
+  const nlohmann::json* cm02 = nullptr;
+  for (const auto& r : rows)
+    if (r["model"] == "simgrid-CM02") cm02 = &r;
+  for (auto& r : rows) {
+    if (r["model"] != "ns3" || r["cases"].empty() || !cm02) continue;
+    double worst = 1;
+    for (std::size_t i = 0; i < r["cases"].size() && i < (*cm02)["cases"].size(); ++i) {
+      const double a = r["cases"][i]["breakdown_ms"]["all"],
+                   b = (*cm02)["cases"][i]["breakdown_ms"]["all"];
+      if (a > 0 && b > 0) worst = std::max(worst, std::max(a / b, b / a));
+    }
+    r["ratio_to_cm02_worst"] = worst;
+    r["credible"] = worst <= 3.0;
+    if (worst > 3.0)
+      r["status"] = fmt::format("NOT CREDIBLE: up to {:.0f} x the CM02 time for the same trace "
+                                "(packet-level TCP on SimGrid's ns-3 cluster mapping)",
+                                worst);
+  }
   // errors: against the paper where it has the case, else against the highest model that ran
   const nlohmann::json* best = nullptr; // highest rung of the ladder that produced numbers
   auto rung = [](const nlohmann::json& r) {
@@ -193,7 +225,8 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
     return std::find(l.begin(), l.end(), r["model"].get<std::string>()) - l.begin();
   };
   for (const auto& r : rows)
-    if (!r["cases"].empty() && (!best || rung(r) > rung(*best))) best = &r;
+    if (!r["cases"].empty() && r.value("credible", true) && (!best || rung(r) > rung(*best)))
+      best = &r;
   for (auto& r : rows) {
     double sum = 0;
     int count = 0;
@@ -242,6 +275,8 @@ std::string format_accuracy(const nlohmann::json& a) {
       s += fmt::format("{:>12}   {}\n", "-", (*r).value("status", std::string()));
       continue;
     }
+    if (r->contains("status"))
+      s += fmt::format("{:>12}   {}\n{:<29} ", "", (*r)["status"].get<std::string>(), "");
     s += fmt::format("{:>11.0f}%  ", 100 * (*r)["mean_abs_error"].get<double>());
     for (const auto& c : (*r)["cases"])
       s += fmt::format(" {} {:.1f} ({:+.0f}%)", c["method"].get<std::string>(),

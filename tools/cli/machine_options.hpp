@@ -8,8 +8,9 @@
 namespace sortlast::cli {
 
 inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
-  cmd->add_option("--model", o.model, "network model: CM02, LV08 or SMPI (overrides the scenario)")
-      ->check(CLI::IsMember({"CM02", "LV08", "SMPI"}));
+  cmd->add_option("--model", o.model,
+                  "network model: CM02, LV08, SMPI or ns-3 (overrides the scenario)")
+      ->check(CLI::IsMember({"CM02", "LV08", "SMPI", "ns-3"}));
   cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
   cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)")
       ->check(CLI::ExistingFile);
