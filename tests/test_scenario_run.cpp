@@ -108,10 +108,15 @@ TEST_CASE("accuracy ladder on the reduced Table 2: every model reports, dag boun
     for (const auto& c : models[m]["cases"])
       REQUIRE(std::isfinite(c["error_vs_reference"].get<double>()));
   }
-  // ns-3 runs, and its credibility against the flow model is judged and stated
-  REQUIRE(models["ns3"].contains("credible"));
-  if (!models["ns3"]["credible"].get<bool>())
-    REQUIRE(models["ns3"]["status"].get<std::string>().find("NOT CREDIBLE") != std::string::npos);
+  // ns-3 either ran, and its credibility against the flow model is judged and stated, or it
+  // failed (SimGrid's ns-3 binding aborts on some traces) and says so instead of a number
+  const std::string ns3_status = models["ns3"].value("status", std::string());
+  if (models["ns3"].contains("credible")) {
+    if (!models["ns3"]["credible"].get<bool>()) REQUIRE(ns3_status.find("NOT CREDIBLE") == 0);
+  } else {
+    REQUIRE(ns3_status.find("failed:") == 0);
+    REQUIRE(models["ns3"]["cases"].empty());
+  }
   for (std::size_t i = 0; i < 7; ++i) // crosstraffic is on: the dag is a lower bound
     REQUIRE(models["dag"]["cases"][i]["breakdown_ms"]["all"].get<double>() <=
             models["simgrid-CM02"]["cases"][i]["breakdown_ms"]["all"].get<double>() * (1 + 1e-9));
