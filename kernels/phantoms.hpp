@@ -29,6 +29,9 @@
 namespace sortlast {
 
 constexpr float kCtValueMax = 4095.0f;
+// Bump whenever a phantom's voxels change for the same name, size and seed: it is part of the
+// subimage cache key, so stale renders are never reused.
+constexpr int kPhantomVersion = 2;
 
 // Names accepted by make_phantom.
 const std::vector<std::string>& phantom_names();

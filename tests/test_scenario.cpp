@@ -29,6 +29,7 @@ TEST_CASE("the flagship scenario parses", "[scenario]") {
   const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
   REQUIRE(s.scene.volume == "belly");
   REQUIRE(s.run.n == std::vector<int>{64});
+  REQUIRE(s.run.reference.find("reference/table2.toml") != std::string::npos);
   REQUIRE(s.scene.sweep.views >= 8);
 }
 
@@ -80,7 +81,8 @@ TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") 
                       Contains("missing.toml: no such scenario file"));
 }
 
-TEST_CASE("a calibration's network override applies to its own platform only", "[scenario][platform]") {
+TEST_CASE("a calibration's network override applies to its own platform only",
+          "[scenario][platform]") {
   const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
   const MachineSpec myri = resolve_machine(s, {});
   RunOverrides fe;
@@ -89,6 +91,8 @@ TEST_CASE("a calibration's network override applies to its own platform only", "
   REQUIRE(eth.platform.name == "fastethernet");
   REQUIRE(eth.platform.bandwidth_Bps == 11e6); // platforms/fastethernet.toml, untouched
   REQUIRE(eth.calibration.costs.copy_per_pixel == myri.calibration.costs.copy_per_pixel);
-  if (myri.calibration.network) REQUIRE(myri.platform.bandwidth_Bps == myri.calibration.network->bandwidth_Bps);
-  REQUIRE_THROWS_WITH(resolve_machine(s, RunOverrides{"NS9", "", ""}), Contains("network model 'NS9'"));
+  if (myri.calibration.network)
+    REQUIRE(myri.platform.bandwidth_Bps == myri.calibration.network->bandwidth_Bps);
+  REQUIRE_THROWS_WITH(resolve_machine(s, RunOverrides{"NS9", "", ""}),
+                      Contains("network model 'NS9'"));
 }

@@ -255,6 +255,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     }
   }
   if (auto p = r.get<std::string>("platform", "a platform name or path")) run.platform = *p;
+  if (auto ref = r.get<std::string>("reference", "a reference table path"))
+    run.reference = (dir / *ref).lexically_normal().string();
   if (auto c = r.get<std::string>("costs", "a calibration file path"))
     run.costs = (dir / *c).lexically_normal().string();
   if (auto ppn = r.get<int>("processors_per_node", "1 or 2")) {

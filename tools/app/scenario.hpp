@@ -43,7 +43,8 @@ struct RunSpec {
   std::string costs;                    // calibration file (default: the platform's)
   int processors_per_node = 1;
   bool crosstraffic = true;
-  std::string output; // results file (default: none; --out overrides)
+  std::string output;    // results file (default: none; --out overrides)
+  std::string reference; // published values to compare with (e.g. the study's Table 2)
 };
 
 struct Scenario {

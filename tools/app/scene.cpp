@@ -73,6 +73,7 @@ std::string SceneRenderer::volume_identity() {
     } else {
       v["size"] = scene_.size;
       v["seed"] = scene_.seed;
+      v["phantom_version"] = kPhantomVersion;
     }
     identity_ = v.dump();
   }

@@ -42,7 +42,9 @@ void register_accuracy(CLI::App& app) {
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
     app::AccuracyOptions a = o->accuracy;
-    if (!o->reference.empty()) a.reference = app::load_reference(o->reference);
+    // the paper's values where the scenario (or --reference) names them
+    const std::string reference = !o->reference.empty() ? o->reference : sc.run.reference;
+    if (!reference.empty()) a.reference = app::load_reference(reference);
     const nlohmann::json j = app::run_accuracy(sc, a);
     if (!o->out.empty())
       app::write_atomically(o->out, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
