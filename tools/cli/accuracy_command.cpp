@@ -43,7 +43,11 @@ void register_accuracy(CLI::App& app) {
     const app::Scenario sc = app::load_scenario(o->scenario);
     app::AccuracyOptions a = o->accuracy;
     // the paper's values where the scenario (or --reference) names them
-    const std::string reference = !o->reference.empty() ? o->reference : sc.run.reference;
+    // (a scenario's reference is for its own platform: not used when --platform changes it)
+    const bool same_machine = o->accuracy.run.overrides.platform.empty();
+    const std::string reference = !o->reference.empty() ? o->reference
+                                  : same_machine        ? sc.run.reference
+                                                        : std::string();
     if (!reference.empty()) a.reference = app::load_reference(reference);
     const nlohmann::json j = app::run_accuracy(sc, a);
     if (!o->out.empty())
