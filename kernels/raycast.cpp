@@ -9,7 +9,7 @@
 namespace sortlast {
 
 SegmentedRayCaster::SegmentedRayCaster(const Volume& volume, const TransferFunction& tf,
-                                       RenderSettings settings)
+                                       const RenderSettings& settings)
     : volume_(volume), settings_(settings), table_(tf, settings.step) {
   if (settings_.brick < 1) throw std::invalid_argument("render: brick size must be >= 1");
   if (!(settings_.termination > 0.0f && settings_.termination <= 1.0f))
