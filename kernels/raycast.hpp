@@ -37,7 +37,8 @@ struct RenderStats {
 
 class SegmentedRayCaster {
 public:
-  SegmentedRayCaster(const Volume& volume, const TransferFunction& tf, const RenderSettings& settings);
+  SegmentedRayCaster(const Volume& volume, const TransferFunction& tf,
+                     const RenderSettings& settings);
 
   // One subimage per sub-volume of `decomposition`, rank order.
   std::vector<SparseSubimage> render(const Camera& camera, const KdDecomposition& decomposition,
