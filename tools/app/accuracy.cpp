@@ -147,20 +147,11 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
     row["model"] = model;
     row["cases"] = nlohmann::json::array();
     const auto t0 = clock::now();
-    if (model.rfind("simgrid-", 0) == 0) {
+    if (model.rfind("simgrid-", 0) == 0 || model == "ns3") {
+      // the SimGrid rungs: the same cases under another network model (ns3: SimGrid's
+      // packet-level binding, on the same platform declared as an XML <cluster>)
       RunOptions run = o.run;
-      run.overrides.model = model.substr(8);
-      run.quiet = true;
-      const nlohmann::json r = run_scenario(sc, run);
-      for (const auto& c : r["cases"])
-        row["cases"].push_back({{"method", c["method"]},
-                                {"n", c["n"]},
-                                {"breakdown_ms", c["breakdown_ms"]},
-                                {"wall_s", c["wall_s"]}});
-    } else if (model == "ns3") {
-      // SimGrid's packet-level binding, on the same platform declared as an XML <cluster>
-      RunOptions run = o.run;
-      run.overrides.model = "ns-3";
+      run.overrides.model = model == "ns3" ? "ns-3" : model.substr(8);
       run.quiet = true;
       try {
         const nlohmann::json r = run_scenario(sc, run);
@@ -170,6 +161,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
                                   {"breakdown_ms", c["breakdown_ms"]},
                                   {"wall_s", c["wall_s"]}});
       } catch (const std::exception& e) {
+        if (model != "ns3") throw; // only ns-3 is known to abort; anything else is a real error
         row["status"] = fmt::format("failed: {}", e.what());
       }
     } else {
