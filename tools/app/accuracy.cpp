@@ -25,10 +25,7 @@ nlohmann::json breakdown_ms(const sim::Breakdown& b) {
 
 std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int view,
                        const std::string& method) {
-  const std::string key = r.cache_key(n, view) + " method=" + method;
-  return (std::filesystem::path(cache.directory) /
-          fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
-      .string();
+  return trace_file(r, cache, CaseSpec{method, n, view}); // the file run_case records
 }
 
 // The dag model over every view of one (method, n), from the recorded traces; `critical` gets

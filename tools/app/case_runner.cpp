@@ -61,6 +61,17 @@ CaseTrace finish_live(LiveCase& live, const std::vector<Image>& subimages,
 }
 } // namespace
 
+std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
+  return renderer.cache_key(spec.n, spec.view) + " method=" + spec.method;
+}
+
+std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec) {
+  const std::string key = trace_key(renderer, spec);
+  return (std::filesystem::path(cache.directory) /
+          fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
+      .string();
+}
+
 nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
                         const CacheOptions& cache) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -69,11 +80,8 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   SceneRenderer renderer(sc.scene, cache);
   const BinarySwapSchedule schedule(method.splitting, sc.scene.width, sc.scene.height, spec.n,
                                     renderer.visibility(spec.n, spec.view));
-  const std::string key = renderer.cache_key(spec.n, spec.view) + " method=" + spec.method;
-  const std::string trace_file =
-      (std::filesystem::path(cache.directory) /
-       fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
-          .string();
+  const std::string key = trace_key(renderer, spec);
+  const std::string trace_path = trace_file(renderer, cache, spec);
 
   sim::SimulationConfig config;
   config.platform = machine.platform;
@@ -85,9 +93,9 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
 
   CaseTrace trace;
   bool replayed = false;
-  if (cache.enabled && std::filesystem::exists(trace_file)) {
+  if (cache.enabled && std::filesystem::exists(trace_path)) {
     try {
-      trace = read_trace(trace_file);
+      trace = read_trace(trace_path);
       replayed = trace.key == key && trace.processors.size() == static_cast<std::size_t>(spec.n);
     } catch (const std::runtime_error& e) {
       fmt::print(stderr, "sortlast: warning: {} (recording it again)\n", e.what());
@@ -121,7 +129,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
                                           live.trace.processors[static_cast<std::size_t>(r)]));
     timelines = simulation.run(schedule, sources);
     trace = finish_live(live, subimages, schedule);
-    if (cache.enabled) write_trace(trace_file, trace);
+    if (cache.enabled) write_trace(trace_path, trace);
   }
 
   nlohmann::json j;

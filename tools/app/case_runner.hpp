@@ -33,6 +33,10 @@ struct MachineSpec {
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 
+// The work trace of a case: its key (subimage cache key + method) and file in the cache.
+std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec);
+std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec);
+
 // Per-processor breakdown (ms), per-stage bytes sent per processor, and the trace's pixel
 // measurements, as JSON; `wall_s` is the only wall-clock field.
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,

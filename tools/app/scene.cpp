@@ -80,17 +80,8 @@ std::string SceneRenderer::volume_identity() {
   return *identity_;
 }
 
-Camera SceneRenderer::camera(int view) const {
-  Box3 bounds;
-  if (scene_.volume == "raw")
-    bounds = {{0, 0, 0}, scene_.raw.dims};
-  else if (volume_)
-    bounds = volume_->bounds();
-  else if (scene_.volume != "nrrd")
-    bounds = {{0, 0, 0}, scene_.size};
-  else
-    throw std::logic_error("camera of a NRRD volume before loading it");
-  return orbit_camera(bounds, scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size);
+Camera SceneRenderer::camera(int view) {
+  return orbit_camera(bounds(), scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size);
 }
 
 std::string SceneRenderer::cache_key(int n, int view) {

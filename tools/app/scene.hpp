@@ -40,7 +40,7 @@ public:
   RenderedView render(int n, int view);
   // The canonical description hashed into the cache key (JSON text).
   std::string cache_key(int n, int view);
-  Camera camera(int view) const;
+  Camera camera(int view); // (may load a NRRD volume for its extent)
   // Front/back flags of the k-d decomposition for n processors at a view (no rendering).
   VisibilityOrder visibility(int n, int view);
   const Volume& volume(); // built or loaded on first use
