@@ -12,12 +12,13 @@ float dot(const Vec3& a, const Vec3& b) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width, int height) {
+Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width, int height,
+                const Spacing& spacing) {
   Camera c;
   c.width = width;
   c.height = height;
   for (std::size_t a = 0; a < 3; ++a)
-    c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]);
+    c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]) * spacing[a];
   const double pi = 3.14159265358979323846;
   const double theta = 2.0 * pi * view / sweep.views + sweep.azimuth_offset_deg * pi / 180.0;
   const double phi = sweep.elevation_deg * pi / 180.0;
@@ -46,13 +47,15 @@ void Camera::project(const Vec3& p, float& px, float& py) const {
 }
 
 Camera orbit_camera(const Box3& volume, const ViewSweep& sweep, int view, int width, int height,
-                    float pixel_size) {
+                    float pixel_size, const Spacing& spacing) {
   if (sweep.views < 1) throw std::invalid_argument("view sweep: views must be >= 1");
   if (view < 0 || view >= sweep.views)
     throw std::invalid_argument(
         fmt::format("view {} outside the sweep's [0, {})", view, sweep.views));
   if (width < 1 || height < 1) throw std::invalid_argument("camera: empty screen");
-  Camera c = oriented(volume, sweep, view, width, height);
+  for (float s : spacing)
+    if (!(s > 0.0f)) throw std::invalid_argument("camera: voxel spacing must be > 0");
+  Camera c = oriented(volume, sweep, view, width, height, spacing);
   if (pixel_size > 0.0f) {
     c.pixel_size = pixel_size;
     return c;
@@ -60,11 +63,11 @@ Camera orbit_camera(const Box3& volume, const ViewSweep& sweep, int view, int wi
   // Fit: the largest half-extent of the projected corners over the whole sweep, 2 % margin.
   float need = 0.0f;
   for (int v = 0; v < sweep.views; ++v) {
-    const Camera o = oriented(volume, sweep, v, width, height);
+    const Camera o = oriented(volume, sweep, v, width, height, spacing);
     for (int corner = 0; corner < 8; ++corner) {
       Vec3 q;
       for (std::size_t a = 0; a < 3; ++a)
-        q[a] = float((corner >> a) & 1 ? volume.hi[a] : volume.lo[a]) - o.center[a];
+        q[a] = float((corner >> a) & 1 ? volume.hi[a] : volume.lo[a]) * spacing[a] - o.center[a];
       need = std::max({need, std::fabs(dot(q, o.right)) / (0.5f * float(width)),
                        std::fabs(dot(q, o.up)) / (0.5f * float(height))});
     }

@@ -1,8 +1,10 @@
 #pragma once
 // Orthographic camera orbiting a volume. View v of a sweep of V views looks along azimuth
 // 2 pi v / V around the volume's z axis, tilted down by the elevation; screen up is +z at zero
-// elevation. The scale (voxel units per pixel) is either given or fitted so that the whole
-// volume stays on screen at every view of the sweep, hence constant over the sweep.
+// elevation. The camera lives in physical space (voxel position * spacing, see volume.hpp):
+// the scale (physical units per pixel; voxel units for unit spacing) is either given or fitted
+// so that the whole volume stays on screen at every view of the sweep, hence constant over the
+// sweep.
 // (Perspective is not offered: with a perspective eye the front/back order of deeper k-d
 // splits depends on where each split plane lies, not on the level alone.)
 #include "volume.hpp"
@@ -15,8 +17,8 @@ using Vec3 = std::array<float, 3>;
 
 struct Camera {
   int width = 0, height = 0;
-  float pixel_size = 1.0f; // voxel units per pixel
-  Vec3 center{0, 0, 0};    // volume centre, on the screen's centre
+  float pixel_size = 1.0f; // physical units per pixel
+  Vec3 center{0, 0, 0};    // volume centre (physical units), on the screen's centre
   Vec3 direction{1, 0, 0}; // the way rays travel (unit)
   Vec3 right{0, 1, 0}, up{0, 0, 1};
 
@@ -32,8 +34,8 @@ struct ViewSweep {
   float azimuth_offset_deg = 0.0f;
 };
 
-// pixel_size <= 0 means "fit the volume".
+// pixel_size <= 0 means "fit the volume". `volume` is in voxel units, `spacing` the voxel size.
 Camera orbit_camera(const Box3& volume, const ViewSweep& sweep, int view, int width, int height,
-                    float pixel_size);
+                    float pixel_size, const Spacing& spacing = {1.0f, 1.0f, 1.0f});
 
 } // namespace sortlast

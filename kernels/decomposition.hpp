@@ -7,6 +7,12 @@
 // the two sibling halves of one split: which one is in front follows from the view direction
 // and that split's axis alone (for an orthographic view, the sign of the direction's component
 // along it).
+//
+// Boxes are in voxel indices. With voxel spacing the physical boxes are these scaled by a
+// positive factor per axis: the midpoint split is the physical midpoint too, and the sign of
+// a direction's component along an axis is the same in voxel and physical space, so the
+// front/back order does not depend on the spacing (the ray caster maps rays into voxel space
+// by dividing by the spacing, which keeps every sign).
 #include "schedule.hpp"
 #include "volume.hpp"
 

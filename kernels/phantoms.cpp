@@ -159,7 +159,7 @@ std::array<int, 3> phantom_default_dims(const std::string& name) {
 Volume make_phantom(const std::string& name, std::array<int, 3> dims, std::uint64_t seed,
                     int threads) {
   const Shape shape = shape_of(name, seed);
-  Volume v(dims[0], dims[1], dims[2], kCtValueMax);
+  Volume v(dims[0], dims[1], dims[2], kCtValueMax, kCtStorageToHu);
   parallel_for(dims[2], threads > 0 ? threads : default_threads(), [&](int k) {
     const float z = (k + 0.5f) / dims[2] * 2.0f - 1.0f;
     for (int j = 0; j < dims[1]; ++j) {

@@ -1,7 +1,8 @@
 #pragma once
 // Procedural volumes, generated deterministically at any size. Values are 12-bit CT-like
 // numbers (value = Hounsfield units + 1024: air 0, fat ~924, water 1024, soft tissue
-// 1040-1090, contrast-enhanced blood ~1224, bone 1700-2000), value_max 4095.
+// 1040-1090, contrast-enhanced blood ~1224, bone 1700-2000), value_max 4095; their value map
+// is kCtStorageToHu (slope 1, intercept -1024), so HU transfer functions apply to them too.
 //
 // What each is meant to resemble, and what it cannot:
 // - belly (512 x 512 x 730 at full size): an abdomen CT, z along the body axis: elliptic body

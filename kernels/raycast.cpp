@@ -10,7 +10,8 @@ namespace sortlast {
 
 SegmentedRayCaster::SegmentedRayCaster(const Volume& volume, const TransferFunction& tf,
                                        const RenderSettings& settings)
-    : volume_(volume), settings_(settings), table_(tf, settings.step) {
+    : volume_(volume), settings_(settings),
+      table_(tf, settings.step, volume.value_max(), volume.to_value()) {
   if (settings_.brick < 1) throw std::invalid_argument("render: brick size must be >= 1");
   if (!(settings_.termination > 0.0f && settings_.termination <= 1.0f))
     throw std::invalid_argument("render: termination opacity must be in (0, 1]");
@@ -69,7 +70,12 @@ Box3 SegmentedRayCaster::visible_part(const Box3& box) const {
 
 void SegmentedRayCaster::cast_row(const Camera& camera, const Box3& box, int y, int x0, int x1,
                                   Pixel* out, RenderStats& stats) const {
-  const Vec3& d = camera.direction;
+  // Rays live in physical space (p = voxel position * spacing); each is mapped to voxel space
+  // (origin / spacing, direction / spacing) keeping its parameter t, so samples stay at
+  // t = k * step in physical units while boxes, bricks and interpolation stay in voxels. With
+  // unit spacing both divisions are exact and the ray is the one in voxel space.
+  const Vec3& s = volume_.spacing();
+  const Vec3 d{camera.direction[0] / s[0], camera.direction[1] / s[1], camera.direction[2] / s[2]};
   const float step = settings_.step;
   const int B = settings_.brick;
   const float inv_max = 1.0f / volume_.value_max();
@@ -79,7 +85,8 @@ void SegmentedRayCaster::cast_row(const Camera& camera, const Box3& box, int y, 
     hi[a] = float(box.hi[a]);
   }
   for (int x = x0; x < x1; ++x) {
-    const Vec3 o = camera.ray_origin(x, y);
+    const Vec3 po = camera.ray_origin(x, y);
+    const Vec3 o{po[0] / s[0], po[1] / s[1], po[2] / s[2]};
     // slab test: the parameter range where the ray is inside the box
     double t0 = -1e30, t1 = 1e30;
     bool miss = false;
@@ -155,10 +162,11 @@ std::vector<SparseSubimage> SegmentedRayCaster::render(const Camera& camera,
     j.box = visible_part(decomposition.leaf(r));
     if (j.box.empty()) continue;
     float px0 = 1e30f, py0 = 1e30f, px1 = -1e30f, py1 = -1e30f;
-    for (int c = 0; c < 8; ++c) {
-      const Vec3 q{float((c & 1) ? j.box.hi[0] : j.box.lo[0]),
-                   float((c & 2) ? j.box.hi[1] : j.box.lo[1]),
-                   float((c & 4) ? j.box.hi[2] : j.box.lo[2])};
+    const Vec3& s = volume_.spacing();
+    for (int c = 0; c < 8; ++c) { // the box's corners, in physical units
+      const Vec3 q{float((c & 1) ? j.box.hi[0] : j.box.lo[0]) * s[0],
+                   float((c & 2) ? j.box.hi[1] : j.box.lo[1]) * s[1],
+                   float((c & 4) ? j.box.hi[2] : j.box.lo[2]) * s[2]};
       float px, py;
       camera.project(q, px, py);
       px0 = std::min(px0, px);

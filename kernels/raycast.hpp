@@ -22,7 +22,7 @@
 namespace sortlast {
 
 struct RenderSettings {
-  float step = 1.0f; // sample spacing, voxel units
+  float step = 1.0f; // sample spacing along a ray, physical units (voxels for unit spacing)
   int brick = 16;    // empty-space skipping granularity, voxels
   float termination = 1.0f - 1.0f / 1048576.0f;
   int threads = 0;        // 0: all cores

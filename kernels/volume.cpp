@@ -7,7 +7,8 @@
 
 namespace sortlast {
 
-Volume::Volume(int nx, int ny, int nz, float value_max) : dims_{nx, ny, nz}, value_max_(value_max) {
+Volume::Volume(int nx, int ny, int nz, float value_max, ValueMap to_value)
+    : dims_{nx, ny, nz}, value_max_(value_max) {
   if (nx < 1 || ny < 1 || nz < 1)
     throw std::invalid_argument(
         fmt::format("volume dimensions {} x {} x {}: each must be >= 1", nx, ny, nz));
@@ -16,7 +17,25 @@ Volume::Volume(int nx, int ny, int nz, float value_max) : dims_{nx, ny, nz}, val
         fmt::format("volume {} x {} x {} has more than 2^31 voxels", nx, ny, nz));
   if (!(value_max > 0.0f))
     throw std::invalid_argument(fmt::format("volume value_max {} must be > 0", value_max));
+  set_to_value(to_value);
   data_.assign(static_cast<std::size_t>(nx) * ny * nz, 0);
+}
+
+void Volume::set_spacing(const Spacing& spacing) {
+  for (float s : spacing)
+    if (!(std::isfinite(s) && s > 0.0f))
+      throw std::invalid_argument(fmt::format("voxel spacing {} x {} x {}: each must be > 0",
+                                              spacing[0], spacing[1], spacing[2]));
+  spacing_ = spacing;
+}
+
+void Volume::set_to_value(const ValueMap& map) {
+  if (!(std::isfinite(map.slope) && map.slope != 0.0 && std::isfinite(map.intercept)))
+    throw std::invalid_argument(fmt::format(
+        "value map slope {}, intercept {}: expected a finite non-zero slope and a finite "
+        "intercept",
+        map.slope, map.intercept));
+  to_value_ = map;
 }
 
 float Volume::sample(float x, float y, float z) const {

@@ -185,3 +185,68 @@ TEST_CASE("sparse subimages round-trip and store only their spans", "[render]") 
     REQUIRE(s.mbr_area() < static_cast<std::int64_t>(im.area()));
   }
 }
+
+namespace {
+// A 40 x 40 x 20 volume holding an ellipsoid of voxels with radii 14, 14, 7 (a sphere of radius
+// 14 once the z spacing is 2), seen from the side (view 0 looks along +x, screen up is +z) at
+// one physical unit per pixel. Returns the footprint's width and height in pixels.
+std::pair<int, int> side_footprint(const Spacing& spacing) {
+  Volume vol(40, 40, 20, kCtValueMax, kCtStorageToHu);
+  for (int k = 0; k < 20; ++k)
+    for (int j = 0; j < 40; ++j)
+      for (int i = 0; i < 40; ++i) {
+        const float x = (i + 0.5f - 20) / 14, y = (j + 0.5f - 20) / 14, z = (k + 0.5f - 10) / 7;
+        vol.at(i, j, k) = x * x + y * y + z * z < 1.0f ? 1800 : 0;
+      }
+  vol.set_spacing(spacing);
+  // in HU: opaque from about 200 HU (the ellipsoid is 776 HU, outside -1024 HU)
+  const TransferFunction tf({{-1024, 0, 0, 0, 0}, {0, 0, 0, 0, 0}, {200, 1, 1, 1, 1}},
+                            TfUnits::Value);
+  const SegmentedRayCaster caster(vol, tf, RenderSettings{});
+  const Camera cam = orbit_camera(vol.bounds(), ViewSweep{4, 0.0f, 0.0f}, 0, 64, 64, 1.0f, spacing);
+  const Image img = caster.render_whole(cam).to_dense();
+  int x0 = 64, x1 = -1, y0 = 64, y1 = -1;
+  for (int y = 0; y < 64; ++y)
+    for (int x = 0; x < 64; ++x)
+      if (img.at(x, y).a > 0.5f) {
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+  return {x1 - x0 + 1, y1 - y0 + 1};
+}
+} // namespace
+
+TEST_CASE("voxel spacing: an ellipsoid of voxels that is a sphere renders as a circle",
+          "[render][spacing]") {
+  const auto [w, h] = side_footprint({1.0f, 1.0f, 2.0f});
+  INFO("with spacing 1 x 1 x 2: " << w << " x " << h << " pixels");
+  REQUIRE(w == Approx(28).margin(2));
+  REQUIRE(std::abs(w - h) <= 2);
+  // the same voxels without the spacing are squashed to an ellipse, half as high
+  const auto [w1, h1] = side_footprint({1.0f, 1.0f, 1.0f});
+  INFO("without spacing: " << w1 << " x " << h1 << " pixels");
+  REQUIRE(w1 == Approx(28).margin(2));
+  REQUIRE(h1 == Approx(14).margin(2));
+}
+
+TEST_CASE("anisotropic spacing: segments still composite to the whole-volume render",
+          "[render][spacing]") {
+  Volume vol = make_phantom("skull", {48, 40, 24});
+  vol.set_spacing({0.75f, 1.25f, 2.5f});
+  const SegmentedRayCaster caster(vol, default_transfer_function("skull"), RenderSettings{});
+  const ViewSweep sweep{6, 25.0f, 10.0f};
+  for (int view : {0, 2, 5}) {
+    const Camera cam = orbit_camera(vol.bounds(), sweep, view, 64, 64, 0.0f, vol.spacing());
+    const Image whole = caster.render_whole(cam).to_dense();
+    REQUIRE(whole.count_nonblank() > 300);
+    for (int n : {2, 8, 64}) {
+      const KdDecomposition kd(vol.bounds(), n);
+      const double err =
+          max_abs_difference(composite_segments(caster.render(cam, kd), kd, cam), whole);
+      INFO("view " << view << " n " << n << ": max abs error " << err);
+      REQUIRE(err <= 1e-4);
+    }
+  }
+}
