@@ -31,6 +31,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage
 find_package(Threads REQUIRED)
 
 add_subdirectory(kernels)

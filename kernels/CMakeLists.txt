@@ -9,6 +9,10 @@ add_library(sortlast_kernels STATIC
   transfer_function.cpp
   volume.cpp
   volume_io.cpp
+  voxel_decode.cpp
+  inflate.cpp
+  nrrd_io.cpp
+  metaimage_io.cpp
   compositor.cpp
   footprint.cpp
   image.cpp
@@ -21,4 +25,4 @@ add_library(sortlast_kernels STATIC
   synthetic.cpp
 )
 target_include_directories(sortlast_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortlast_kernels PUBLIC fmt::fmt Threads::Threads)
+target_link_libraries(sortlast_kernels PUBLIC fmt::fmt Threads::Threads PRIVATE ZLIB::ZLIB)

@@ -13,9 +13,11 @@ add_executable(sortlast-tests
   test_render.cpp
   test_scenario.cpp
   test_scene.cpp
+  test_volume_io.cpp
+  test_realdata.cpp
   test_platform_files.cpp
 )
-target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2)
+target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB) # zlib: test inputs
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
 add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_scenario_run.cpp)
@@ -29,7 +31,10 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
                      PROPERTIES LABELS scenario TIMEOUT 900)
 
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
-catch_discover_tests(sortlast-tests PROPERTIES LABELS unit)
+catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]" PROPERTIES LABELS unit)
+# Real CT volumes from ../shared/data (not part of the project; the tests skip where absent).
+catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "
+                     PROPERTIES LABELS realdata TIMEOUT 600)
 
 # The command line's contract: --version and --help succeed, misuse exits with code 2.
 add_test(NAME cli.version COMMAND sortlast --version)

@@ -33,6 +33,40 @@ TEST_CASE("the flagship scenario parses", "[scenario]") {
   REQUIRE(s.scene.sweep.views >= 8);
 }
 
+TEST_CASE("file volumes: spacing, rescale, HU transfer functions, MetaImage", "[scenario]") {
+  const TempDir dir("scenario-files");
+  const Scenario raw = load_scenario(dir.write(
+      "r.toml",
+      "[scene]\nvolume = \"raw\"\nrescale = [2.5, -100]\n[scene.raw]\nfile = "
+      "\"v.raw\"\ndims = [4, 5, 6]\ntype = \"int16\"\nendian = \"big\"\nspacing = [0.5, "
+      "0.5, 2]\n[scene.transfer_function]\nunits = \"hu\"\npoints = [[-1000, 0, 0, 0, 0], "
+      "[1000, 1, 1, 1, 1]]\n"));
+  REQUIRE(raw.scene.raw.type == VoxelType::I16);
+  REQUIRE(raw.scene.raw.endian == Endian::Big);
+  REQUIRE(raw.scene.raw.spacing == Spacing{0.5f, 0.5f, 2.0f});
+  REQUIRE(raw.scene.rescale == ValueMap{2.5, -100.0});
+  REQUIRE(raw.scene.tf_units == TfUnits::Value);
+  REQUIRE(raw.scene.transfer_function.front().value == -1000.0f);
+  const Scenario mha = load_scenario(dir.write(
+      "m.toml", "[scene]\nvolume = \"metaimage\"\n[scene.metaimage]\nfile = \"ct/v.mha\"\n"));
+  REQUIRE(mha.scene.volume_file == dir.file("ct/v.mha"));
+  REQUIRE_FALSE(mha.scene.rescale);
+  REQUIRE(mha.scene.tf_units == TfUnits::Normalised);
+}
+
+TEST_CASE("the real CT scenarios parse", "[scenario]") {
+  for (const char* name : {"cranium-ct", "chest-ct"}) {
+    const Scenario s =
+        load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+    REQUIRE(s.scene.volume == "nrrd");
+    REQUIRE(s.scene.volume_file.find("shared/data/") != std::string::npos);
+    REQUIRE(s.scene.width == 512);
+    REQUIRE(s.scene.sweep.views == 12);
+    REQUIRE(s.run.n == std::vector<int>{64});
+    REQUIRE(s.run.methods.size() == 7);
+  }
+}
+
 TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") {
   const TempDir dir("scenario-bad");
   struct Case {
@@ -62,7 +96,28 @@ TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") 
        "scene.raw.dims: expected [nx, ny, nz]"},
       {"[scene]\nvolume = \"raw\"\n[scene.raw]\nfile = \"v.raw\"\ndims = [2, 2, 2]\ntype = "
        "\"float\"\n",
-       "voxel type 'float': expected uint8 or uint16"},
+       "a.toml:6: scene.raw.type: voxel type 'float': expected uint8, uint16, int16 or float32"},
+      {"[scene]\nvolume = \"raw\"\n[scene.raw]\nfile = \"v.raw\"\ndims = [2, 2, 2]\nspacing = "
+       "[1, 0, 1]\n",
+       "a.toml:6: scene.raw.spacing: expected [sx, sy, sz] of positive numbers"},
+      {"[scene]\nvolume = \"nrrd\"\nrescale = [0, 5]\n[scene.nrrd]\nfile = \"v.nrrd\"\n",
+       "a.toml:3: scene.rescale: expected [slope, intercept]"},
+      {"[scene]\nvolume = \"nrrd\"\nrescale = [1]\n[scene.nrrd]\nfile = \"v.nrrd\"\n",
+       "a.toml:3: scene.rescale: expected [slope, intercept]"},
+      {"[scene]\nvolume = \"belly\"\nrescale = [1, -1024]\n",
+       "a.toml:3: scene.rescale: only for volumes from files"},
+      {"[scene]\nvolume = \"metaimage\"\n", "scene.metaimage: missing table [scene.metaimage]"},
+      {"[scene]\nvolume = \"nrrd\"\n[scene.metaimage]\nfile = \"v.mha\"\n",
+       "a.toml:3: scene.metaimage: only for volume = \"metaimage\""},
+      {"[scene]\nvolume = \"metaimage\"\n[scene.metaimage]\nfile = \"v.mha\"\nbogus = 2\n",
+       "a.toml:5: scene.metaimage.bogus: unknown key"},
+      {"[scene]\nvolume = \"belly\"\n[scene.transfer_function]\nunits = \"kelvin\"\npoints = "
+       "[[0, 0, 0, 0, 0], [1, 1, 1, 1, 1]]\n",
+       "a.toml:4: scene.transfer_function.units: 'kelvin': expected \"normalised\""},
+      {"[scene]\nvolume = \"belly\"\n[scene.transfer_function]\npoints = [[-1000, 0, 0, 0, 0], "
+       "[1000, 1, 1, 1, 1]]\n",
+       "scene.transfer_function.points: transfer function point 0: a normalised value must be in "
+       "[0, 1]"},
       {"[scene]\nvolume = \"belly\"\n[scene.transfer_function]\npoints = [[0.5, 0, 0, 0, 0], [0.2, "
        "1, 1, 1, 1]]\n",
        "scene.transfer_function.points: transfer function point 1: values must increase"},

@@ -56,7 +56,8 @@ TEST_CASE("raw volume errors: size mismatch, unreadable file", "[scene][volume-i
   REQUIRE_THROWS_WITH(
       load_raw({dir.file("none.raw"), {1, 1, 1}, VoxelType::U8, Endian::Little, 0.0f}),
       Contains("none.raw: cannot open"));
-  REQUIRE_THROWS_WITH(parse_voxel_type("int32"), Contains("expected uint8 or uint16"));
+  REQUIRE_THROWS_WITH(parse_voxel_type("int32"),
+                      Contains("expected uint8, uint16, int16 or float32"));
   REQUIRE_THROWS_WITH(parse_endian("middle"), Contains("expected little or big"));
 }
 
@@ -84,11 +85,11 @@ TEST_CASE("NRRD errors name the file and the field", "[scene][volume-io][bad-inp
   REQUIRE_THROWS_WITH(load_nrrd(dir.write("x.nrrd", "P5\n")), Contains("x.nrrd: not a NRRD file"));
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("g.nrrd",
-                          "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: gzip\n\n")),
-      Contains("g.nrrd: encoding 'gzip' not supported"));
+                          "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\nencoding: hex\n\n")),
+      Contains("g.nrrd: encoding 'hex' not supported"));
   REQUIRE_THROWS_WITH(
-      load_nrrd(dir.write("t.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 2 2 2\n\n")),
-      Contains("t.nrrd: type 'float' not supported"));
+      load_nrrd(dir.write("t.nrrd", "NRRD0004\ntype: double\ndimension: 3\nsizes: 2 2 2\n\n")),
+      Contains("t.nrrd: type 'double' not supported"));
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("dim.nrrd", "NRRD0004\ntype: uchar\ndimension: 2\nsizes: 2 2\n\n")),
       Contains("dimension is 2, expected 3"));
@@ -159,4 +160,47 @@ TEST_CASE("cache keys of file volumes follow the file's content", "[scene][cache
   const std::string before = SceneRenderer(spec, {true, dir.file("c")}).cache_key(2, 0);
   write_raw16(dir, "v.raw", true); // same size and name, other content
   REQUIRE(SceneRenderer(spec, {true, dir.file("c")}).cache_key(2, 0) != before);
+}
+
+TEST_CASE("cache keys follow spacing, rescale, voxel type and transfer function units",
+          "[scene][cache]") {
+  const TempDir dir("cache-keys");
+  SceneSpec spec;
+  spec.volume = "raw";
+  spec.raw = {write_raw16(dir, "v.raw", false), {6, 5, 4}, VoxelType::U16, Endian::Little, 0.0f};
+  spec.width = spec.height = 16;
+  auto key_with = [&](auto&& change) {
+    SceneSpec s = spec;
+    change(s);
+    return SceneRenderer(s, {true, dir.file("c")}).cache_key(2, 0);
+  };
+  const std::string key = key_with([](SceneSpec&) {});
+  REQUIRE(key_with([](SceneSpec&) {}) == key); // deterministic
+  REQUIRE(key_with([](SceneSpec& s) { s.raw.spacing = {1.0f, 1.0f, 2.0f}; }) != key);
+  REQUIRE(key_with([](SceneSpec& s) { s.rescale = ValueMap{1.0, -1024.0}; }) != key);
+  REQUIRE(key_with([](SceneSpec& s) { s.raw.type = VoxelType::I16; }) != key);
+  REQUIRE(key_with([](SceneSpec& s) {
+            s.transfer_function = {{0, 0, 0, 0, 0}, {1, 1, 1, 1, 0.5f}};
+          }) != key_with([](SceneSpec& s) {
+            s.transfer_function = {{0, 0, 0, 0, 0}, {1, 1, 1, 1, 0.5f}};
+            s.tf_units = TfUnits::Value;
+          }));
+
+  // a detached NRRD: the key follows the data file and the header's spacing
+  std::string data(6 * 5 * 4, '\x07');
+  dir.write("d.raw", data);
+  const std::string head = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 6 5 4\nencoding: "
+                           "raw\ndata file: d.raw\n";
+  SceneSpec nrrd;
+  nrrd.volume = "nrrd";
+  nrrd.volume_file = dir.write("d.nhdr", head);
+  nrrd.width = nrrd.height = 16;
+  auto nrrd_key = [&] { return SceneRenderer(nrrd, {true, dir.file("c")}).cache_key(2, 0); };
+  const std::string k0 = nrrd_key();
+  data[3] = '\x09';
+  dir.write("d.raw", data);
+  const std::string k1 = nrrd_key();
+  REQUIRE(k1 != k0);
+  dir.write("d.nhdr", head + "spacings: 1 1 3\n");
+  REQUIRE(nrrd_key() != k1);
 }

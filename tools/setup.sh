@@ -13,6 +13,7 @@ packages=(
   libcli11-dev            # command line
   nlohmann-json3-dev      # results files
   libpng-dev              # PNG images
+  zlib1g-dev              # gzip NRRD and compressed MetaImage volumes
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
 )

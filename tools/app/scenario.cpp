@@ -7,6 +7,8 @@
 #include "schedule.hpp"
 #include "toml_file.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <set>
@@ -96,9 +98,18 @@ void require(Reader& r, const std::string& key, bool ok, const std::string& what
   if (!ok) r.fail(r.node(key), key, what);
 }
 
-std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t) {
+std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t, TfUnits& units) {
   Reader r(scene.file(), t, "scene.transfer_function");
   const toml::node* n = r.node("points");
+  if (auto u = r.get<std::string>("units", "\"normalised\" or \"hu\"")) {
+    if (*u == "hu")
+      units = TfUnits::Value;
+    else if (*u == "normalised")
+      units = TfUnits::Normalised;
+    else
+      r.fail(r.node("units"), "units",
+             fmt::format("'{}': expected \"normalised\" (values in [0, 1]) or \"hu\"", *u));
+  }
   r.reject_unknown();
   const toml::array* arr = n ? n->as_array() : nullptr;
   if (!arr || arr->size() < 2)
@@ -115,7 +126,7 @@ std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t)
     pts.push_back({f[0], f[1], f[2], f[3], f[4]});
   }
   try {
-    TransferFunction check(pts);
+    TransferFunction check(pts, units);
   } catch (const std::invalid_argument& e) {
     r.fail(n, "points", e.what());
   }
@@ -126,21 +137,23 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   Reader r(file, t, "scene");
   SceneSpec s;
   const auto volume = r.get<std::string>("volume", "a string");
-  if (!volume) r.fail(nullptr, "volume", "missing (a phantom name, \"raw\" or \"nrrd\")");
+  if (!volume)
+    r.fail(nullptr, "volume", "missing (a phantom name, \"raw\", \"nrrd\" or \"metaimage\")");
   s.volume = *volume;
   const auto& names = phantom_names();
   const bool phantom = std::find(names.begin(), names.end(), s.volume) != names.end();
-  if (!phantom && s.volume != "raw" && s.volume != "nrrd") {
+  if (!phantom && s.volume != "raw" && s.volume != "nrrd" && s.volume != "metaimage") {
     std::string valid;
     for (const auto& n : names)
       valid += n + ", ";
-    r.fail(r.node("volume"), "volume", fmt::format("'{}' is not {}raw or nrrd", s.volume, valid));
+    r.fail(r.node("volume"), "volume",
+           fmt::format("'{}' is not {}raw, nrrd or metaimage", s.volume, valid));
   }
   if (phantom) s.size = phantom_default_dims(s.volume);
   if (auto size = r.get_list<int>("size", "[nx, ny, nz] of positive integers", 3); !size.empty()) {
     require(r, "size", size.size() == 3 && size[0] > 0 && size[1] > 0 && size[2] > 0 && phantom,
             phantom ? "expected [nx, ny, nz] of positive integers"
-                    : "only phantoms take a size (raw and nrrd volumes have their own)");
+                    : "only phantoms take a size (volumes from files have their own)");
     s.size = {size[0], size[1], size[2]};
   }
   if (auto seed = r.get<std::int64_t>("seed", "an integer"))
@@ -168,7 +181,8 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     s.pixel_size = *ps;
   }
   if (auto st = r.get<float>("step", "a number")) {
-    require(r, "step", *st > 0.0f && *st <= 16.0f, "expected a sampling step in (0, 16] voxels");
+    require(r, "step", *st > 0.0f && *st <= 16.0f,
+            "expected a sampling step in (0, 16] (voxels, or mm with spacing)");
     s.step = *st;
   }
   if (auto bg = r.get_list<float>("background", "[r, g, b] in [0, 1]", 3); !bg.empty()) {
@@ -181,6 +195,13 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   if (auto vm = r.get<float>("value_max", "a positive number")) {
     require(r, "value_max", *vm > 0.0f, "expected a positive number");
     s.value_max = *vm;
+  }
+  if (auto rs = r.get_list<double>("rescale", "[slope, intercept]", 2); !rs.empty()) {
+    require(r, "rescale",
+            rs.size() == 2 && std::isfinite(rs[0]) && rs[0] != 0.0 && std::isfinite(rs[1]),
+            "expected [slope, intercept] (HU = slope * file value + intercept), slope non-zero");
+    require(r, "rescale", !phantom, "only for volumes from files (phantoms are in HU already)");
+    s.rescale = ValueMap{rs[0], rs[1]};
   }
   const auto dir = std::filesystem::path(file).parent_path();
   auto resolve = [&](const std::string& f) { return (dir / f).lexically_normal().string(); };
@@ -197,29 +218,52 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     s.raw.dims = {dims[0], dims[1], dims[2]};
     try {
       s.raw.type = parse_voxel_type(
-          rr.get<std::string>("type", "\"uint8\" or \"uint16\"").value_or("uint8"));
+          rr.get<std::string>("type", "\"uint8\", \"uint16\", \"int16\" or \"float32\"")
+              .value_or("uint8"));
+    } catch (const std::invalid_argument& e) {
+      rr.fail(rr.node("type"), "type", e.what());
+    }
+    try {
       s.raw.endian =
           parse_endian(rr.get<std::string>("endian", "\"little\" or \"big\"").value_or("little"));
     } catch (const std::invalid_argument& e) {
-      rr.fail(nullptr, "type/endian", e.what());
+      rr.fail(rr.node("endian"), "endian", e.what());
+    }
+    if (auto sp = rr.get_list<float>("spacing", "[sx, sy, sz] of positive numbers", 3);
+        !sp.empty()) {
+      if (sp.size() != 3 ||
+          !std::all_of(sp.begin(), sp.end(), [](float v) { return std::isfinite(v) && v > 0; }))
+        rr.fail(rr.node("spacing"), "spacing",
+                "expected [sx, sy, sz] of positive numbers (voxel size, e.g. mm)");
+      s.raw.spacing = {sp[0], sp[1], sp[2]};
     }
     rr.reject_unknown();
   } else if (s.volume == "raw") {
-    r.fail(nullptr, "raw", "missing table [scene.raw] with file, dims, type, endian");
+    r.fail(nullptr, "raw", "missing table [scene.raw] with file, dims, type, endian, spacing");
   }
-  if (const toml::table* nrrd = r.subtable("nrrd")) {
-    Reader nr(file, *nrrd, "scene.nrrd");
-    if (s.volume != "nrrd") r.fail(r.node("nrrd"), "nrrd", "only for volume = \"nrrd\"");
-    const auto f = nr.get<std::string>("file", "a path");
-    if (!f) nr.fail(nullptr, "file", "missing (path of the .nrrd file, relative to the scenario)");
-    s.nrrd_file = resolve(*f);
-    nr.reject_unknown();
-  } else if (s.volume == "nrrd") {
-    r.fail(nullptr, "nrrd", "missing table [scene.nrrd] with file");
+  // [scene.nrrd] and [scene.metaimage]: a header file, relative to the scenario (a misplaced
+  // table is named before a missing one)
+  for (const char* kind : {"nrrd", "metaimage"})
+    if (r.subtable(kind) && s.volume != kind)
+      r.fail(r.node(kind), kind, fmt::format("only for volume = \"{}\"", kind));
+  for (const char* kind : {"nrrd", "metaimage"}) {
+    const std::string k = kind;
+    if (const toml::table* ft = r.subtable(k)) {
+      Reader fr(file, *ft, "scene." + k);
+      const auto f = fr.get<std::string>("file", "a path");
+      if (!f)
+        fr.fail(nullptr, "file",
+                fmt::format("missing (path of the {} file, relative to the scenario)",
+                            k == "nrrd" ? ".nrrd/.nhdr" : ".mha/.mhd"));
+      s.volume_file = resolve(*f);
+      fr.reject_unknown();
+    } else if (s.volume == k) {
+      r.fail(nullptr, k, fmt::format("missing table [scene.{}] with file", k));
+    }
   }
   s.raw.value_max = s.value_max;
   if (const toml::table* tf = r.subtable("transfer_function"))
-    s.transfer_function = read_transfer_function(r, *tf);
+    s.transfer_function = read_transfer_function(r, *tf, s.tf_units);
   r.reject_unknown();
   return s;
 }

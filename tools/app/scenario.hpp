@@ -19,17 +19,19 @@ struct ScenarioError : std::runtime_error {
 };
 
 struct SceneSpec {
-  std::string volume;                     // a phantom name, "raw" or "nrrd"
+  std::string volume;                     // a phantom name, "raw", "nrrd" or "metaimage"
   std::array<int, 3> size{0, 0, 0};       // phantom size (default: the study's)
   std::uint64_t seed = 1;                 // phantom seed (blobs)
-  RawSpec raw;                            // volume = "raw"
-  std::string nrrd_file;                  // volume = "nrrd"
-  float value_max = 0.0f;                 // raw/nrrd normalisation (0: the type's maximum)
+  RawSpec raw;                            // volume = "raw" (with its spacing)
+  std::string volume_file;                // volume = "nrrd" | "metaimage": the header file
+  float value_max = 0.0f;                 // raw/nrrd/metaimage normalisation (0: the type's)
+  std::optional<ValueMap> rescale;        // file values -> HU (slope, intercept), files only
   std::vector<TfPoint> transfer_function; // empty: the phantom's default
+  TfUnits tf_units = TfUnits::Normalised; // the points' value axis: [0, 1] or HU
   int width = 512, height = 512;
   ViewSweep sweep;
-  float pixel_size = 0.0f; // voxel units per pixel; 0 fits the volume
-  float step = 1.0f;       // ray sampling step, voxel units
+  float pixel_size = 0.0f; // physical units (voxels, or mm with spacing) per pixel; 0 fits
+  float step = 1.0f;       // ray sampling step, physical units
   std::array<float, 3> background{0, 0, 0};
 };
 

@@ -41,8 +41,13 @@ SceneRenderer::SceneRenderer(SceneSpec scene, CacheOptions cache)
 SceneRenderer::~SceneRenderer() = default;
 
 TransferFunction SceneRenderer::transfer_function() const {
-  if (!scene_.transfer_function.empty()) return TransferFunction(scene_.transfer_function);
+  if (!scene_.transfer_function.empty())
+    return TransferFunction(scene_.transfer_function, scene_.tf_units);
   return default_transfer_function(scene_.volume);
+}
+
+bool SceneRenderer::from_file() const {
+  return scene_.volume == "raw" || scene_.volume == "nrrd" || scene_.volume == "metaimage";
 }
 
 const Volume& SceneRenderer::volume() {
@@ -50,9 +55,13 @@ const Volume& SceneRenderer::volume() {
     if (scene_.volume == "raw")
       volume_ = std::make_unique<Volume>(load_raw(scene_.raw));
     else if (scene_.volume == "nrrd")
-      volume_ = std::make_unique<Volume>(load_nrrd(scene_.nrrd_file, scene_.value_max));
+      volume_ = std::make_unique<Volume>(load_nrrd(scene_.volume_file, scene_.value_max));
+    else if (scene_.volume == "metaimage")
+      volume_ = std::make_unique<Volume>(load_metaimage(scene_.volume_file, scene_.value_max));
     else
       volume_ = std::make_unique<Volume>(make_phantom(scene_.volume, scene_.size, scene_.seed));
+    // the scene's rescale maps the file's values to HU, after the loader's storage map
+    if (scene_.rescale) volume_->set_to_value(volume_->to_value().then(*scene_.rescale));
   }
   return *volume_;
 }
@@ -64,16 +73,30 @@ std::string SceneRenderer::volume_identity() {
     if (scene_.volume == "raw") {
       v["content"] = file_content_hash(scene_.raw.file);
       v["dims"] = scene_.raw.dims;
-      v["type"] = scene_.raw.type == VoxelType::U8 ? "uint8" : "uint16";
+      v["type"] = voxel_type_name(scene_.raw.type);
       v["endian"] = scene_.raw.endian == Endian::Little ? "little" : "big";
       v["value_max"] = scene_.value_max;
-    } else if (scene_.volume == "nrrd") {
-      v["content"] = file_content_hash(scene_.nrrd_file);
-      v["value_max"] = scene_.value_max;
+    } else if (scene_.volume == "nrrd" || scene_.volume == "metaimage") {
+      // the header (type, sizes, spacing, encoding) and the voxels as loaded, so that a change
+      // to a detached data file re-renders too
+      v["header"] = file_content_hash(scene_.volume_file);
+      const Volume& vol = volume();
+      v["voxels"] = fmt::format(
+          "{:016x}", fnv1a64(vol.data().data(), vol.data().size() * sizeof(std::uint16_t)));
+      v["dims"] = vol.dims();
+      v["value_max"] = vol.value_max();
     } else {
       v["size"] = scene_.size;
       v["seed"] = scene_.seed;
       v["phantom_version"] = kPhantomVersion;
+    }
+    if (from_file()) { // spacing and value map as rendered (phantoms: always 1 and HU + 1024)
+      v["spacing"] = spacing();
+      if (scene_.rescale) v["rescale"] = {scene_.rescale->slope, scene_.rescale->intercept};
+      if (scene_.volume != "raw") {
+        const ValueMap& m = volume().to_value();
+        v["to_value"] = {m.slope, m.intercept};
+      }
     }
     identity_ = v.dump();
   }
@@ -81,7 +104,14 @@ std::string SceneRenderer::volume_identity() {
 }
 
 Camera SceneRenderer::camera(int view) {
-  return orbit_camera(bounds(), scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size);
+  return orbit_camera(bounds(), scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size,
+                      spacing());
+}
+
+Spacing SceneRenderer::spacing() {
+  if (scene_.volume == "raw") return scene_.raw.spacing;
+  if (from_file()) return volume().spacing(); // from the header
+  return {1.0f, 1.0f, 1.0f};
 }
 
 std::string SceneRenderer::cache_key(int n, int view) {
@@ -93,6 +123,7 @@ std::string SceneRenderer::cache_key(int n, int view) {
   for (const TfPoint& p : tfn.points())
     tf.push_back({p.value, p.r, p.g, p.b, p.alpha});
   k["transfer_function"] = tf;
+  if (tfn.units() != TfUnits::Normalised) k["transfer_function_units"] = "hu";
   k["screen"] = {scene_.width, scene_.height};
   k["views"] = scene_.sweep.views;
   k["view"] = view;
@@ -108,7 +139,7 @@ std::string SceneRenderer::cache_key(int n, int view) {
 
 Box3 SceneRenderer::bounds() {
   if (scene_.volume == "raw") return {{0, 0, 0}, scene_.raw.dims};
-  if (scene_.volume == "nrrd") return volume().bounds(); // its extent comes from the header
+  if (from_file()) return volume().bounds(); // its extent comes from the header
   return {{0, 0, 0}, scene_.size};
 }
 

@@ -40,15 +40,18 @@ public:
   RenderedView render(int n, int view);
   // The canonical description hashed into the cache key (JSON text).
   std::string cache_key(int n, int view);
-  Camera camera(int view); // (may load a NRRD volume for its extent)
+  Camera camera(int view); // (may load a NRRD or MetaImage volume for its extent and spacing)
   // Front/back flags of the k-d decomposition for n processors at a view (no rendering).
   VisibilityOrder visibility(int n, int view);
   const Volume& volume(); // built or loaded on first use
 
 private:
   TransferFunction transfer_function() const;
-  std::string volume_identity(); // phantom parameters, or the data file's content hash
-  Box3 bounds();                 // the volume's extent (loads a NRRD header's volume)
+  std::string volume_identity(); // phantom parameters, or the data's content hash, plus spacing,
+                                 // voxel type and value map for volumes from files
+  Box3 bounds();                 // the volume's extent (loads a NRRD/MetaImage volume)
+  Spacing spacing();             // the voxel size (1 for phantoms)
+  bool from_file() const;        // raw, NRRD or MetaImage
 
   SceneSpec scene_;
   CacheOptions cache_;
