@@ -51,6 +51,13 @@ endforeach()
 add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
 set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
 
+# A truncated volume file: exit code 1, one line on stderr, nothing rendered.
+add_test(NAME cli.bad_volume
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast>
+                 "-DARGS=render;${CMAKE_CURRENT_SOURCE_DIR}/data/bad_volume.toml;--no-cache;--png;${CMAKE_CURRENT_BINARY_DIR}/bad_volume.png"
+                 -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+set_tests_properties(cli.bad_volume PROPERTIES LABELS unit)
+
 # `sortlast render` end to end on a reduced flagship scene.
 add_test(NAME cli.render
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast>
