@@ -7,12 +7,17 @@
 
 namespace sortlast {
 
-Image::Image(int width, int height) : width_(width), height_(height) {
+namespace {
+std::size_t checked_area(int width, int height) {
   if (width < 1 || width > kMaxImageSide || height < 1 || height > kMaxImageSide)
     throw std::invalid_argument(fmt::format("image size {} x {}: each side must be in [1, {}]",
                                             width, height, kMaxImageSide));
-  pixels_.resize(static_cast<std::size_t>(width) * static_cast<std::size_t>(height));
+  return static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
 }
+} // namespace
+
+Image::Image(int width, int height)
+    : width_(width), height_(height), pixels_(checked_area(width, height)) {}
 
 std::size_t Image::count_nonblank() const {
   return static_cast<std::size_t>(

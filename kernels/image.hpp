@@ -1,10 +1,10 @@
 #pragma once
 // A W x H row-major image of premultiplied pixels, any size from 1 x 1 to 16384 x 16384.
-#include "pixel.hpp"
+// A new image is blank and costs memory only where pixels are later written.
+#include "pixel_buffer.hpp"
 
 #include <cstddef>
 #include <string>
-#include <vector>
 
 namespace sortlast {
 
@@ -24,8 +24,8 @@ public:
   const Pixel& at(int x, int y) const { return pixels_[index(x, y)]; }
   Pixel* row(int y) { return pixels_.data() + index(0, y); }
   const Pixel* row(int y) const { return pixels_.data() + index(0, y); }
-  std::vector<Pixel>& pixels() { return pixels_; }
-  const std::vector<Pixel>& pixels() const { return pixels_; }
+  PixelBuffer& pixels() { return pixels_; }
+  const PixelBuffer& pixels() const { return pixels_; }
 
   std::size_t count_nonblank() const;
 
@@ -36,7 +36,7 @@ private:
   }
   int width_ = 0;
   int height_ = 0;
-  std::vector<Pixel> pixels_;
+  PixelBuffer pixels_; // blank until written (see pixel_buffer.hpp)
 };
 
 // Checks that every pixel is finite, has opacity in [0, 1] and premultiplied colour in

@@ -40,23 +40,41 @@ Image composite_reference(const std::vector<Image>& subimages, const std::vector
   return out;
 }
 
-ImageD composite_reference_double(const std::vector<Image>& subimages,
-                                  const std::vector<int>& order) {
+namespace {
+template <class T>
+WideImage<T> composite_wide(const std::vector<Image>& subimages, const std::vector<int>& order) {
   check_inputs(subimages, order);
-  ImageD out{subimages[0].width(), subimages[0].height(),
-             std::vector<PixelD>(subimages[0].area(), PixelD{0, 0, 0, 0})};
+  WideImage<T> out{
+      subimages[0].width(), subimages[0].height(),
+      std::vector<std::array<T, 4>>(subimages[0].area(), std::array<T, 4>{0, 0, 0, 0})};
   for (int i : order) {
     const auto& layer = subimages[static_cast<std::size_t>(i)].pixels();
     for (std::size_t p = 0; p < out.pixels.size(); ++p) {
-      PixelD& o = out.pixels[p];
-      const double t = 1.0 - o[3];
-      o[0] += t * layer[p].r;
-      o[1] += t * layer[p].g;
-      o[2] += t * layer[p].b;
-      o[3] += t * layer[p].a;
+      std::array<T, 4>& o = out.pixels[p];
+      const T t = T(1) - o[3];
+      o[0] += t * T(layer[p].r);
+      o[1] += t * T(layer[p].g);
+      o[2] += t * T(layer[p].b);
+      o[3] += t * T(layer[p].a);
     }
   }
   return out;
+}
+
+double gamma(double k) {
+  const double ku = k * std::ldexp(1.0, -24);
+  return ku / (1.0 - ku);
+}
+} // namespace
+
+ImageD composite_reference_double(const std::vector<Image>& subimages,
+                                  const std::vector<int>& order) {
+  return composite_wide<double>(subimages, order);
+}
+
+ImageLD composite_reference_long_double(const std::vector<Image>& subimages,
+                                        const std::vector<int>& order) {
+  return composite_wide<long double>(subimages, order);
 }
 
 double max_abs_difference(const Image& a, const Image& b) {
@@ -84,10 +102,33 @@ double max_abs_difference(const Image& a, const ImageD& b) {
   return m;
 }
 
-double over_error_bound(long long layers) {
-  const double u = std::ldexp(1.0, -24);
-  const double k = 3.0 * static_cast<double>(layers) * u;
-  return k / (1.0 - k);
+ErrorBound linear_composite_bound(long long layers) {
+  const double n = static_cast<double>(layers);
+  return {gamma(n + 2), gamma(2 * (n + 2)), 6 * n * std::ldexp(1.0, -150)};
+}
+
+ErrorBound tree_composite_bound(long long layers) {
+  const double d = std::ceil(std::log2(static_cast<double>(std::max(1LL, layers))));
+  return {gamma(3 * d), gamma(1.5 * d * (d + 1)),
+          6 * static_cast<double>(layers) * std::ldexp(1.0, -150)};
+}
+
+double error_to_bound_ratio(const Image& computed, const ImageLD& exact, const ErrorBound& bound) {
+  if (computed.width() != exact.width || computed.height() != exact.height)
+    throw std::invalid_argument("error_to_bound_ratio: images differ in size");
+  double worst = 0;
+  for (std::size_t p = 0; p < computed.area(); ++p) {
+    const Pixel& c = computed.pixels()[p];
+    const auto& e = exact.pixels[p];
+    const double a = static_cast<double>(e[3]);
+    const double got[4] = {c.r, c.g, c.b, c.a};
+    for (int ch = 0; ch < 4; ++ch) {
+      const double limit = (ch == 3 ? bound.alpha : bound.colour) * a + bound.absolute;
+      const double err = static_cast<double>(std::fabs(static_cast<long double>(got[ch]) - e[ch]));
+      if (err > 0) worst = std::max(worst, limit > 0 ? err / limit : HUGE_VAL);
+    }
+  }
+  return worst;
 }
 
 } // namespace sortlast

@@ -7,7 +7,7 @@
 namespace sortlast {
 
 SparseSubimage SparseSubimage::from_rect(int width, int height, const Rect& rect,
-                                         const std::vector<Pixel>& rect_pixels) {
+                                         const Pixel* rect_pixels) {
   SparseSubimage s;
   s.width_ = width;
   s.height_ = height;
@@ -18,7 +18,7 @@ SparseSubimage SparseSubimage::from_rect(int width, int height, const Rect& rect
   WorkCounters unused;
   Rect br = Rect::empty_rect();
   for (int y = rect.y0; y < rect.y1; ++y) {
-    const Pixel* row = rect_pixels.data() + static_cast<std::size_t>(y - rect.y0) * rw;
+    const Pixel* row = rect_pixels + static_cast<std::size_t>(y - rect.y0) * rw;
     Span local = scan_row(row, 0, rw, unused);
     if (!local.empty()) {
       local = {local.x0 + rect.x0, local.x1 + rect.x0};
@@ -32,7 +32,7 @@ SparseSubimage SparseSubimage::from_rect(int width, int height, const Rect& rect
     const Span sp = spans[static_cast<std::size_t>(y - rect.y0)];
     s.spans_.push_back(sp);
     s.offsets_.push_back(s.pixels_.size());
-    const Pixel* row = rect_pixels.data() + static_cast<std::size_t>(y - rect.y0) * rw;
+    const Pixel* row = rect_pixels + static_cast<std::size_t>(y - rect.y0) * rw;
     if (!sp.empty())
       s.pixels_.insert(s.pixels_.end(), row + (sp.x0 - rect.x0), row + (sp.x1 - rect.x0));
   }
@@ -41,7 +41,7 @@ SparseSubimage SparseSubimage::from_rect(int width, int height, const Rect& rect
 
 SparseSubimage SparseSubimage::from_image(const Image& image) {
   return from_rect(image.width(), image.height(), Rect{0, 0, image.width(), image.height()},
-                   image.pixels());
+                   image.pixels().data());
 }
 
 Span SparseSubimage::span(int y) const {

@@ -15,7 +15,11 @@ public:
   SparseSubimage() = default;
   // From a dense rectangle of pixels covering `rect` of a width x height screen (row-major).
   static SparseSubimage from_rect(int width, int height, const Rect& rect,
-                                  const std::vector<Pixel>& rect_pixels);
+                                  const Pixel* rect_pixels);
+  static SparseSubimage from_rect(int width, int height, const Rect& rect,
+                                  const std::vector<Pixel>& rect_pixels) {
+    return from_rect(width, height, rect, rect_pixels.data());
+  }
   static SparseSubimage from_image(const Image& image);
 
   int width() const { return width_; }

@@ -38,7 +38,7 @@ void CompositingActor::operator()() {
     const StageStep step = schedule_.step(rank_, k);
     StageTiming t;
     t.partner = step.partner;
-    t.start = sg4::Engine::get_clock();
+    t.start = sg4::Engine::get_clock() - origin_;
 
     sent_.push_back(work_.pack(k));
     const PackedStage& mine = sent_.back();
@@ -74,7 +74,7 @@ void CompositingActor::operator()() {
     t.cal = compute(costs_.absorb_seconds(work_.absorb(k, *theirs)));
     timeline_.stages.push_back(t);
   }
-  timeline_.end = sg4::Engine::get_clock();
+  timeline_.end = sg4::Engine::get_clock() - origin_;
 }
 
 } // namespace sortlast::sim

@@ -15,9 +15,10 @@ namespace sortlast::sim {
 class CompositingActor {
 public:
   CompositingActor(int rank, const BinarySwapSchedule& schedule, WorkSource& work,
-                   const CostModel& costs, double host_speed, ActorTimeline& timeline)
+                   const CostModel& costs, double host_speed, double origin,
+                   ActorTimeline& timeline)
       : rank_(rank), schedule_(schedule), work_(work), costs_(costs), speed_(host_speed),
-        timeline_(timeline) {}
+        origin_(origin), timeline_(timeline) {}
   void operator()();
 
 private:
@@ -29,6 +30,7 @@ private:
   WorkSource& work_;
   const CostModel& costs_;
   double speed_;
+  double origin_; // the case's time zero on the engine's clock: timelines are relative to it
   ActorTimeline& timeline_;
   std::vector<PackedStage> sent_; // kept until the end: the partner may still read them
 };

@@ -33,7 +33,15 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     throw std::invalid_argument(fmt::format("n = {} needs {} nodes, platform {} has {}", processors,
                                             nodes, config_.platform.name,
                                             config_.platform.max_nodes));
+  const EnginePrecision& prec = config_.precision;
+  if (!(prec.clock_s > 0 && prec.clock_s <= 1e-6) || !(prec.sharing > 0 && prec.sharing <= 1))
+    throw std::invalid_argument(fmt::format(
+        "precision: surf/precision {} s must lie in (0, 1e-6], maxmin/precision {} in (0, 1]",
+        prec.clock_s, prec.sharing));
   engine_ = std::make_unique<EngineHolder>();
+  // before the platform exists: SimGrid reads them when it builds its models
+  sg4::Engine::set_config("surf/precision", prec.clock_s);
+  sg4::Engine::set_config("maxmin/precision", prec.sharing);
   sg4::Engine::set_config("network/model:" + config_.model);
   sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
   sg4::Engine::set_config("contexts/stack-size:256"); // KiB: pixels live on the heap
@@ -63,12 +71,13 @@ std::vector<ActorTimeline> Simulation::run(const BinarySwapSchedule& schedule,
   if (static_cast<int>(sources.size()) != processors_ || schedule.processors() != processors_)
     throw std::invalid_argument("simulation: sources, schedule and processor count disagree");
   std::vector<ActorTimeline> timelines(sources.size());
+  const double origin = sg4::Engine::get_clock();
   for (int r = 0; r < processors_; ++r) {
     // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
     sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", r / config_.processors_per_node));
     sg4::Actor::create(fmt::format("p{}", r), host,
                        CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)],
-                                        config_.costs, config_.platform.host_speed_flops,
+                                        config_.costs, config_.platform.host_speed_flops, origin,
                                         timelines[static_cast<std::size_t>(r)]));
   }
   engine_->engine.run();

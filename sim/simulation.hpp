@@ -4,6 +4,7 @@
 // processor and returns what each measured.
 #include "cost_model.hpp"
 #include "platform.hpp"
+#include "precision.hpp"
 #include "schedule.hpp"
 #include "timeline.hpp"
 #include "work_source.hpp"
@@ -16,6 +17,7 @@ namespace sortlast::sim {
 
 struct SimulationConfig {
   PlatformSpec platform;
+  EnginePrecision precision;
   std::string model = "CM02";  // CM02 | LV08 | SMPI
   bool crosstraffic = true;    // SimGrid's network/crosstraffic (acknowledgement flows)
   int processors_per_node = 1; // 2: both CPUs of a node, sharing its NIC
@@ -31,7 +33,10 @@ public:
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
 
-  // Runs one compositing: sources[r] feeds processor r. Returns one timeline per processor.
+  // Runs one compositing: sources[r] feeds processor r. Returns one timeline per processor,
+  // measured from the clock at the call (its own origin). It may be called again on the same
+  // engine (cases one after another); a later case's times then lose at most one ulp of the
+  // engine's clock per clock reading (docs/numerics.md).
   std::vector<ActorTimeline> run(const BinarySwapSchedule& schedule,
                                  std::vector<std::unique_ptr<WorkSource>>& sources);
 

@@ -7,7 +7,7 @@ namespace sortlast::sim {
 
 struct StageTiming {
   int partner = 0;
-  double start = 0; // simulated time the stage began
+  double start = 0; // simulated time the stage began, from the case's origin
   double cpy = 0;   // packing (charged compute)
   double syn = 0;   // blocked until the partner was ready: transfer start - post
   double com = 0;   // transfers: header, then data
@@ -17,7 +17,7 @@ struct StageTiming {
 
 struct ActorTimeline {
   std::vector<StageTiming> stages;
-  double end = 0; // simulated time the actor finished its last stage
+  double end = 0; // simulated time the actor finished its last stage, from the case's origin
 };
 
 // The study's five-part breakdown of one processor, in seconds.

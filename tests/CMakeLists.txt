@@ -1,4 +1,6 @@
 include(Catch)
+# A CTest entry whose name matches no Catch2 case would otherwise pass without running anything.
+set(no_case_ran "No test cases matched|No tests ran")
 
 add_executable(sortlast-tests
   main.cpp
@@ -18,23 +20,30 @@ add_executable(sortlast-tests
   test_platform_files.cpp
 )
 target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB) # zlib: test inputs
-target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
-add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_scenario_run.cpp)
+add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp)
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(sortlast-sim-tests sortlast)
-catch_discover_tests(sortlast-sim-tests TEST_SPEC "~[scenario]" PROPERTIES LABELS unit)
+catch_discover_tests(sortlast-sim-tests TEST_SPEC "~[scenario]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
+# Heavier numerical sweeps (n up to 1024 over four link rates): label `heavy`.
+catch_discover_tests(sortlast-sim-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900)
 # Heavier end-to-end scenario runs: label `scenario` (ctest -L unit skips them).
 catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scenario: "
-                     PROPERTIES LABELS scenario TIMEOUT 900)
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS scenario TIMEOUT 900)
 
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
-catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]" PROPERTIES LABELS unit)
+catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
+# Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method): label `heavy`.
+catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900 RUN_SERIAL TRUE)
 # Real CT volumes from ../shared/data (not part of the project; the tests skip where absent).
 catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "
-                     PROPERTIES LABELS realdata TIMEOUT 600)
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS realdata TIMEOUT 600)
 
 # The command line's contract: --version and --help succeed, misuse exits with code 2.
 add_test(NAME cli.version COMMAND sortlast --version)

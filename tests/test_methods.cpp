@@ -36,13 +36,14 @@ TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64",
     const VisibilityOrder order = mixed_order(binary_swap_stages(n));
     const auto ftb = order.front_to_back(n);
     const Image ref_float = composite_reference(scene, ftb);
-    const ImageD ref_double = composite_reference_double(scene, ftb);
-    const double bound = over_error_bound(n);
+    const ImageLD exact = composite_reference_long_double(scene, ftb);
+    REQUIRE(error_to_bound_ratio(ref_float, exact, linear_composite_bound(n)) <= 1.0);
     for (const Method& m : all_methods()) {
       INFO(fmt::format("method {} n {}", m.name, n));
       const InProcessResult r = run_in_process(m, scene, order);
-      REQUIRE(max_abs_difference(r.final_image, ref_double) <= bound);
-      REQUIRE(max_abs_difference(r.final_image, ref_float) <= 2 * bound);
+      REQUIRE(error_to_bound_ratio(r.final_image, exact, tree_composite_bound(n)) <= 1.0);
+      REQUIRE(max_abs_difference(r.final_image, ref_float) <=
+              tree_composite_bound(n).max_abs() + linear_composite_bound(n).max_abs());
       REQUIRE(total_sent(r) == total_received(r));
       for (const auto& p : r.processors) {
         REQUIRE(p.stages.size() == static_cast<std::size_t>(binary_swap_stages(n)));
@@ -67,7 +68,7 @@ TEST_CASE("the final image does depend on the visibility order", "[methods]") {
     flipped[static_cast<std::size_t>(b)] = !mixed_order(3).low_in_front(b);
   const InProcessResult r =
       run_in_process(method_by_name("BSLMBRC"), scene, VisibilityOrder(flipped));
-  REQUIRE(max_abs_difference(r.final_image, ref) > 100 * over_error_bound(n));
+  REQUIRE(max_abs_difference(r.final_image, ref) > 100 * tree_composite_bound(n).max_abs());
 }
 
 TEST_CASE("dense images: every method sends half its current region per stage", "[methods]") {

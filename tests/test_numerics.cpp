@@ -1,80 +1,213 @@
-// Stiff and extreme cases: many layers, tiny alpha, odd and huge screens, degenerate images.
+// Stiff and extreme cases, measured against the exact (long double) result and the error bounds
+// derived for the code as written (kernels/reference.hpp, docs/numerics.md): many layers of low
+// alpha, alpha near 1, tiny alpha and denormals, a layer sequence that makes every rounding of
+// the linear path go the same way, odd and huge screens, degenerate images.
 #include "inprocess.hpp"
 #include "naive.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <fmt/format.h>
+#include <fstream>
+#include <functional>
 
 using namespace sortlast;
 
 namespace {
-void require_matches_reference(const std::vector<Image>& scene, const Method& m,
-                               const VisibilityOrder& order) {
+struct Ratios {
+  double tree = 0;   // binary swap (every method given) against the tree bound
+  double linear = 0; // the serial float reference against the linear bound
+};
+
+// Runs `methods` on the scene and checks the final image and the serial float reference against
+// the exact result within their bounds; returns the largest error / bound ratios seen.
+Ratios check_against_exact(const std::vector<Image>& scene,
+                           const std::vector<const Method*>& methods,
+                           const VisibilityOrder& order) {
   const int n = static_cast<int>(scene.size());
   const auto ftb = order.front_to_back(n);
-  const InProcessResult r = run_in_process(m, scene, order);
-  const double bound = over_error_bound(n);
-  const double err_double =
-      max_abs_difference(r.final_image, composite_reference_double(scene, ftb));
-  const double err_linear = max_abs_difference(r.final_image, composite_reference(scene, ftb));
-  INFO(fmt::format("{} n={} {}x{}: error vs double {:.3e}, vs linear float {:.3e}, bound {:.3e}",
-                   m.name, n, scene[0].width(), scene[0].height(), err_double, err_linear, bound));
-  REQUIRE(err_double <= bound);
-  REQUIRE(err_linear <= 2 * bound); // reassociation: tree order against linear order
-  for (const Pixel& p : r.final_image.pixels())
-    REQUIRE(pixel_problem(p) == nullptr);
+  const ImageLD exact = composite_reference_long_double(scene, ftb);
+  Ratios r;
+  r.linear =
+      error_to_bound_ratio(composite_reference(scene, ftb), exact, linear_composite_bound(n));
+  INFO(fmt::format("n={} {}x{}: linear error / bound {:.3e}", n, scene[0].width(),
+                   scene[0].height(), r.linear));
+  REQUIRE(r.linear <= 1.0);
+  for (const Method* m : methods) {
+    const InProcessResult res = run_in_process(*m, scene, order);
+    const double ratio = error_to_bound_ratio(res.final_image, exact, tree_composite_bound(n));
+    INFO(fmt::format("{}: tree error / bound {:.3e}", m->name, ratio));
+    REQUIRE(ratio <= 1.0);
+    for (const Pixel& p : res.final_image.pixels())
+      REQUIRE(pixel_problem(p) == nullptr);
+    r.tree = std::max(r.tree, ratio);
+  }
+  return r;
 }
 
-std::vector<Image> layered(int w, int h, int n, std::uint64_t seed) {
+std::vector<const Method*> every_method() {
+  std::vector<const Method*> v;
+  for (const Method& m : all_methods())
+    v.push_back(&m);
+  return v;
+}
+
+// n layers of w x h pixels; alpha(layer, pixel) chooses each opacity, colour random in [0, a].
+std::vector<Image> layers(int w, int h, int n, std::uint64_t seed,
+                          const std::function<float(int, SplitMix64&)>& alpha) {
   std::vector<Image> scene;
-  for (int i = 0; i < n; ++i)
-    scene.push_back(random_sparse(w, h, 1.0, seed + static_cast<std::uint64_t>(i), 0.01f, 0.99f));
+  SplitMix64 rng(seed);
+  for (int i = 0; i < n; ++i) {
+    Image im(w, h);
+    for (Pixel& p : im.pixels())
+      p = random_pixel(rng, alpha(i, rng));
+    scene.push_back(std::move(im));
+  }
   return scene;
+}
+
+// Front-to-back order 0, 1, ..., n-1 for the linear path and the layers' own order for the tree:
+// with every level's low side in front, rank order is depth order.
+VisibilityOrder in_rank_order(int n) {
+  return VisibilityOrder::uniform(binary_swap_stages(n), true);
+}
+
+struct StiffCase {
+  std::string name;
+  std::vector<Image> scene;
+};
+
+// The cases where the bounds should be tight, and two where they are loose (and why).
+std::vector<StiffCase> stiff_cases() {
+  std::vector<StiffCase> cases;
+  for (int n : {64, 1024, 4096}) {
+    const float a = 1.0f / static_cast<float>(n);
+    cases.push_back({fmt::format("alpha = 1/n, n = {}", n),
+                     layers(8, 8, n, 1, [a](int, SplitMix64&) { return a; })});
+    const float c = 6.0f / static_cast<float>(n);
+    cases.push_back({fmt::format("alpha = 6/n (A -> 1 - e^-6), n = {}", n),
+                     layers(8, 8, n, 2, [c](int, SplitMix64&) { return c; })});
+  }
+  // A front layer at the ray caster's early-termination opacity 1 - 2^-20, then faint layers:
+  // t = 1 - A cancels, so t carries A's absolute error at 2^4 relative
+  cases.push_back({"front alpha 1 - 2^-20, then 4095 layers of 1/4096",
+                   layers(8, 8, 4096, 3, [](int i, SplitMix64&) {
+                     return i == 0 ? 1.0f - std::ldexp(1.0f, -20) : 1.0f / 4096;
+                   })});
+  // Opacity reaching 1 - 2^-20 over many layers (each segment of a ray stops there)
+  cases.push_back(
+      {"random alpha in [0.9, 0.99], 1024 layers",
+       layers(8, 8, 1024, 4, [](int, SplitMix64& rng) { return rng.uniform(0.9f, 0.99f); })});
+  // The linear path's worst case: behind a front of alpha 3/4 (t = 1/4), each layer adds a
+  // little over half an ulp of A, so every rounding of A + t a goes up by the same amount
+  const float half_ulp_plus = 1.004f * std::ldexp(1.0f, -25) / 0.25f;
+  cases.push_back({"alpha 3/4, then 4095 layers each adding just over half an ulp of A",
+                   layers(8, 8, 4096, 5, [half_ulp_plus](int i, SplitMix64&) {
+                     return i == 0 ? 0.75f : half_ulp_plus;
+                   })});
+  // Tiny opacities: every bound is relative to A, so these are judged at A's own scale
+  cases.push_back(
+      {"alpha in [1e-30, 2e-30], 1024 layers",
+       layers(8, 8, 1024, 6, [](int, SplitMix64& rng) { return rng.uniform(1e-30f, 2e-30f); })});
+  // Denormal opacities (1e-42 is below float's smallest normal 1.2e-38): the absolute term
+  cases.push_back(
+      {"alpha 1e-42 (denormal) and 1e-30 alternating, 1024 layers",
+       layers(8, 8, 1024, 7, [](int i, SplitMix64&) { return (i % 2) ? 1e-30f : 1e-42f; })});
+  // Loose on purpose: layers beyond ~20 contribute nothing once A is near 1
+  cases.push_back(
+      {"random alpha in [0.01, 0.99], 1024 layers (loose: A saturates)",
+       layers(8, 8, 1024, 8, [](int, SplitMix64& rng) { return rng.uniform(0.01f, 0.99f); })});
+  return cases;
 }
 } // namespace
 
-TEST_CASE("64 layers of alpha in [0.01, 0.99] stay within gamma_3n of the exact result",
+TEST_CASE("stiff cases stay within the derived bounds, and each bound is reached to 1 %",
           "[numerics]") {
-  const auto scene = layered(24, 20, 64, 10);
-  for (const Method& m : all_methods())
-    require_matches_reference(scene, m, VisibilityOrder::uniform(6, true));
-}
-
-TEST_CASE("1024 layers of alpha in [0.01, 0.99] stay within gamma_3n of the exact result",
-          "[numerics]") {
-  const auto scene = layered(8, 8, 1024, 20);
-  // the screen has fewer rows and columns than processors: most final regions are empty
-  for (const Method& m : all_methods())
-    require_matches_reference(scene, m, VisibilityOrder::uniform(10, false));
-}
-
-TEST_CASE("1024 layers of alpha 1e-30 and denormals give finite, valid pixels", "[numerics]") {
-  std::vector<Image> scene;
-  for (int i = 0; i < 1024; ++i) {
-    Image im(4, 4);
-    const float a = (i % 2) ? 1e-30f : 1e-42f; // 1e-42 is denormal in float
-    for (Pixel& p : im.pixels())
-      p = {a * 0.5f, a * 0.25f, 0.0f, a};
-    scene.push_back(std::move(im));
+  const std::vector<const Method*> methods = {&method_by_name("BS"), &method_by_name("BSLMBRC"),
+                                              &method_by_name("BSLC")};
+  std::string table =
+      "| case | linear error / bound | binary swap error / bound |\n|---|---|---|\n";
+  Ratios tightest;
+  for (const StiffCase& c : stiff_cases()) {
+    INFO(c.name);
+    const Ratios r =
+        check_against_exact(c.scene, methods, in_rank_order(static_cast<int>(c.scene.size())));
+    table += fmt::format("| {} | {:.2e} | {:.2e} |\n", c.name, r.linear, r.tree);
+    tightest.linear = std::max(tightest.linear, r.linear);
+    tightest.tree = std::max(tightest.tree, r.tree);
   }
-  require_matches_reference(scene, method_by_name("BSLMBRC"), VisibilityOrder::uniform(10, true));
-  require_matches_reference(scene, method_by_name("BS"), VisibilityOrder::uniform(10, true));
+  std::ofstream(SORTLAST_TEST_OUT "/numerics_ratios.md") << table;
+  INFO(table);
+  // each bound is reached to 1 % by some case: a bound much looser than the code's error fails
+  REQUIRE(tightest.linear >= 0.01);
+  REQUIRE(tightest.tree >= 0.01);
+}
+
+TEST_CASE("the half-ulp sequence makes the linear path's error grow with n", "[numerics]") {
+  // Guards the bound's shape: the error of that sequence is a fixed fraction of (n + 2) u A
+  const float a = 1.004f * std::ldexp(1.0f, -25) / 0.25f;
+  double previous = 0;
+  for (int n : {256, 1024, 4096}) {
+    const auto scene = layers(4, 4, n, 5, [a](int i, SplitMix64&) { return i == 0 ? 0.75f : a; });
+    const auto ftb = in_rank_order(n).front_to_back(n);
+    const Image got = composite_reference(scene, ftb);
+    const ImageD want = composite_reference_double(scene, ftb);
+    const double err = max_abs_difference(got, want);
+    INFO("n " << n << ": error " << err);
+    REQUIRE(err > 0.3 * (n - 1) * std::ldexp(1.0, -25)); // ~half an ulp of 0.75 per layer
+    REQUIRE(err > 3 * previous);
+    previous = err;
+  }
+}
+
+TEST_CASE("tiny and denormal opacities: the exact result to a relative tolerance", "[numerics]") {
+  // Expected values in long double; an all-zero output must fail, so check relative error
+  const auto scene = layers(4, 4, 1024, 11, [](int i, SplitMix64& rng) {
+    return (i % 2) ? rng.uniform(1e-30f, 2e-30f) : 1e-42f;
+  });
+  const auto ftb = in_rank_order(1024).front_to_back(1024);
+  const ImageLD exact = composite_reference_long_double(scene, ftb);
+  for (const char* name : {"BS", "BSLMBRC"}) {
+    const InProcessResult r = run_in_process(method_by_name(name), scene, in_rank_order(1024));
+    for (std::size_t p = 0; p < r.final_image.area(); ++p) {
+      const Pixel& got = r.final_image.pixels()[p];
+      const auto& want = exact.pixels[p];
+      REQUIRE(want[3] > 5e-28L); // 512 layers of >= 1e-30 each
+      REQUIRE(std::fabs(got.a - want[3]) <= 1e-5L * want[3]);
+      REQUIRE(std::fabs(got.r - want[0]) <= 1e-5L * want[3]);
+    }
+  }
 }
 
 TEST_CASE("screens 1x1, 1xN, Nx1 and 509x503 work for every method", "[numerics]") {
   const std::pair<int, int> sizes[] = {{1, 1}, {1, 77}, {77, 1}, {509, 503}};
-  for (const auto& [w, h] : sizes)
-    for (const Method& m : all_methods()) {
-      const auto scene = random_blob_scene(w, h, 8, static_cast<std::uint64_t>(w * 1000 + h));
-      require_matches_reference(scene, m, VisibilityOrder::uniform(3, true));
-    }
+  for (const auto& [w, h] : sizes) {
+    const auto scene = random_blob_scene(w, h, 8, static_cast<std::uint64_t>(w * 1000 + h));
+    check_against_exact(scene, every_method(), VisibilityOrder::uniform(3, true));
+  }
 }
 
-TEST_CASE("a 4096x4096 screen composites correctly", "[numerics][large]") {
+TEST_CASE("a 4096x4096 screen composites correctly at n = 2", "[numerics][large]") {
   const auto scene = random_blob_scene(4096, 4096, 2, 4096);
-  for (const char* name : {"BS", "BSLMBRC"})
-    require_matches_reference(scene, method_by_name(name), VisibilityOrder::uniform(1, false));
+  check_against_exact(scene, {&method_by_name("BS"), &method_by_name("BSLMBRC")},
+                      VisibilityOrder::uniform(1, false));
+}
+
+TEST_CASE("a 4096x4096 screen at n = 64, every method", "[numerics][heavy]") {
+  // 64 screens of 256 MiB: images cost memory only where pixels are written (pixel_buffer.hpp),
+  // and the scene is generated again for each method instead of copied.
+  const int n = 64;
+  const VisibilityOrder order = VisibilityOrder::uniform(6, true);
+  const auto ftb = order.front_to_back(n);
+  const ImageD exact = composite_reference_double(random_blob_scene(4096, 4096, n, 64), ftb);
+  const double bound = tree_composite_bound(n).max_abs();
+  for (const Method& m : all_methods()) {
+    const InProcessResult r = run_in_process(m, random_blob_scene(4096, 4096, n, 64), order);
+    const double err = max_abs_difference(r.final_image, exact);
+    INFO(m.name << ": error " << err << ", bound " << bound);
+    REQUIRE(err <= bound);
+    REQUIRE(r.final_image.count_nonblank() > 4096u * 4096u / 4);
+  }
 }
 
 TEST_CASE("all-blank, all-dense, single-pixel and alternating images", "[numerics]") {
@@ -98,6 +231,24 @@ TEST_CASE("all-blank, all-dense, single-pixel and alternating images", "[numeric
       make([](int x, int y) { return (x + y) % 2 == 0; }),  // checkerboard, shifted per layer
   };
   for (const auto& scene : scenes)
-    for (const Method& m : all_methods())
-      require_matches_reference(scene, m, VisibilityOrder::uniform(3, true));
+    check_against_exact(scene, every_method(), VisibilityOrder::uniform(3, true));
+}
+
+TEST_CASE("n = 1 and n = 2 in process: the subimage itself, and exactly one over", "[numerics]") {
+  const auto one = random_blob_scene(40, 30, 1, 3);
+  const auto two = random_blob_scene(40, 30, 2, 4);
+  for (const Method& m : all_methods()) {
+    INFO(m.name);
+    REQUIRE(run_in_process(m, one, VisibilityOrder::uniform(0, true)).final_image.pixels() ==
+            one[0].pixels());
+    for (bool low_in_front : {true, false}) {
+      const VisibilityOrder order = VisibilityOrder::uniform(1, low_in_front);
+      Image want(40, 30);
+      const int f = low_in_front ? 0 : 1;
+      over_span(two[static_cast<std::size_t>(f)].pixels().data(),
+                two[static_cast<std::size_t>(1 - f)].pixels().data(), want.pixels().data(),
+                want.area());
+      REQUIRE(run_in_process(m, two, order).final_image.pixels() == want.pixels()); // bitwise
+    }
+  }
 }

@@ -52,7 +52,7 @@ TEST_CASE("reduced Table 2: invariants of the breakdown, image and traffic", "[s
     REQUIRE(sum == Approx(b["all"].get<double>()).epsilon(1e-12));
     REQUIRE(c["t_all_spread_ms"].get<double>() <=
             1e-9 * b["all"].get<double>()); // same T_all everywhere
-    REQUIRE(c["image_max_abs_error"].get<double>() <= sortlast::over_error_bound(8));
+    REQUIRE(c["image_max_abs_error"].get<double>() <= sortlast::tree_composite_bound(8).max_abs());
     REQUIRE(c["bytes_match_counters"].get<bool>());
     REQUIRE(c["stages"].size() == 3);
     for (const auto& s : c["stages"])

@@ -29,7 +29,7 @@ TEST_CASE("every stage splits the pair's common region into kept and sent halves
     }
 }
 
-TEST_CASE("final regions tile the screen; interleaved rows are congruent to the rank mod n",
+TEST_CASE("final regions tile the screen and interleaved rows are congruent to the rank mod n",
           "[schedule]") {
   for (Splitting sp : kSplittings)
     for (int n : {1, 2, 8, 64, 1024}) {

@@ -4,6 +4,7 @@
 #include "dag_model.hpp"
 #include "fork_child.hpp"
 #include "network_bound.hpp"
+#include "sim_helpers.hpp"
 #include "simulation.hpp"
 #include "synthetic.hpp"
 
@@ -13,69 +14,7 @@
 using namespace sortlast;
 using namespace sortlast::sim;
 using Catch::Matchers::Contains;
-using sortlast::testing::in_child;
-
-namespace {
-PlatformSpec test_platform() {
-  PlatformSpec p;
-  p.name = "test";
-  p.max_nodes = 1024;
-  p.cores_per_node = 2;
-  p.host_speed_flops = 1e9;
-  p.bandwidth_Bps = 1e8;
-  p.latency_s = 1e-5;
-  p.backbone = "FATPIPE";
-  p.backbone_bandwidth_Bps = 1e8;
-  p.loopback_bandwidth_Bps = 4e8;
-  p.loopback_latency_s = 2e-6;
-  return p;
-}
-
-CostModel test_costs() {
-  CostModel c;
-  c.scan_per_pixel = 10e-9;
-  c.copy_per_pixel = 40e-9;
-  c.run_encode = 20e-9;
-  c.over_per_pixel = 80e-9;
-  c.run_decode = 20e-9;
-  c.row_update = 10e-9;
-  return c;
-}
-
-// A trace of n processors where each stage sends the given sizes and does no work.
-std::vector<ProcessorTrace> fixed_trace(int n, std::uint64_t header, std::uint64_t payload) {
-  std::vector<ProcessorTrace> t(static_cast<std::size_t>(n));
-  const int s = binary_swap_stages(n);
-  for (int r = 0; r < n; ++r)
-    for (int k = 1; k <= s; ++k) {
-      StageRecord rec;
-      rec.partner = r ^ (1 << (k - 1));
-      rec.header_bytes_sent = header;
-      rec.payload_bytes_sent = payload;
-      t[static_cast<std::size_t>(r)].stages.push_back(rec);
-    }
-  return t;
-}
-
-nlohmann::json timelines_json(const std::vector<ActorTimeline>& tl) {
-  nlohmann::json j = nlohmann::json::array();
-  for (const Breakdown& b : breakdowns(tl))
-    j.push_back({b.cpy, b.syn, b.com, b.cal, b.fin, b.all()});
-  return j;
-}
-
-nlohmann::json replay(const SimulationConfig& cfg, const std::vector<ProcessorTrace>& trace,
-                      Splitting sp = Splitting::Block) {
-  const int n = static_cast<int>(trace.size());
-  const BinarySwapSchedule schedule(sp, 64, 64, n,
-                                    VisibilityOrder::uniform(binary_swap_stages(n), true));
-  Simulation sim(cfg, n);
-  std::vector<std::unique_ptr<WorkSource>> sources;
-  for (const ProcessorTrace& p : trace)
-    sources.push_back(std::make_unique<ReplayWork>(p));
-  return timelines_json(sim.run(schedule, sources));
-}
-} // namespace
+using namespace sortlast::testing;
 
 TEST_CASE("one exchange on CM02 takes latency + size / bandwidth, header then data", "[sim]") {
   SimulationConfig cfg;
@@ -109,7 +48,7 @@ TEST_CASE("two processors of one node exchange over its loopback", "[sim]") {
   REQUIRE(j[0][2].get<double>() == Approx((L + 16 / B) + (L + 4000 / B)).epsilon(1e-9));
 }
 
-TEST_CASE("a slow processor delays its partners (T_syn) and spreads; at the end it is T_fin",
+TEST_CASE("a slow processor delays its partners (T_syn) and spreads, at the end it is T_fin",
           "[sim]") {
   SimulationConfig cfg;
   cfg.platform = test_platform();
@@ -245,22 +184,6 @@ TEST_CASE("bad simulation settings are refused before anything runs", "[sim][bad
 }
 
 namespace {
-nlohmann::json dag_json(const SimulationConfig& cfg, const std::vector<ProcessorTrace>& trace) {
-  const DagResult d = dag_model(trace, cfg.platform, cfg.processors_per_node, cfg.costs);
-  nlohmann::json j = nlohmann::json::array();
-  for (const Breakdown& b : d.per_processor)
-    j.push_back({b.cpy, b.syn, b.com, b.cal, b.fin, b.all()});
-  return j;
-}
-
-std::vector<ProcessorTrace> kernel_trace(const char* method, int n, int w, int h,
-                                         std::uint64_t seed) {
-  const auto scene = random_blob_scene(w, h, n, seed);
-  return run_in_process(method_by_name(method), scene,
-                        VisibilityOrder::uniform(binary_swap_stages(n), true))
-      .processors;
-}
-
 void require_close(const nlohmann::json& a, const nlohmann::json& b, double rel) {
   REQUIRE(a.size() == b.size());
   for (std::size_t r = 0; r < a.size(); ++r)
@@ -395,4 +318,62 @@ TEST_CASE("analytic N_all: the recurrence, and Ma's halving every three stages",
   INFO("blobs: measured " << nonblank_sent << " non-blank pixels sent per processor, model "
                           << model);
   REQUIRE(std::fabs(model / nonblank_sent - 1) > 0.01);
+}
+
+TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exactly",
+          "[sim][dag][analytic][numerics]") {
+  SimulationConfig cfg;
+  cfg.platform = test_platform();
+  cfg.costs = test_costs();
+  cfg.crosstraffic = false;
+  // n = 1: nothing to exchange, every part is zero on every path
+  const auto one = kernel_trace("BSLMBRC", 1, 48, 40, 2);
+  REQUIRE(one[0].stages.empty());
+  const auto sim1 = in_child([&] { return replay(cfg, one); });
+  REQUIRE_FALSE(sim1.contains("error"));
+  REQUIRE(sim1 == nlohmann::json::array({{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}}));
+  REQUIRE(dag_json(cfg, one) == sim1);
+  REQUIRE(takeuchi_nall(1000, 1000, 1) == 0.0);
+  REQUIRE(ma_nall(1000, 1) == 0.0);
+  // n = 2: one stage; the closed form is pack, header + data at L + S/B each, absorb
+  for (const char* m : {"BS", "BSLMBRC", "BSLC"}) {
+    const auto two = kernel_trace(m, 2, 48, 40, 3);
+    const auto sim2 = in_child([&] { return replay(cfg, two, method_by_name(m).splitting); });
+    REQUIRE_FALSE(sim2.contains("error"));
+    const auto dag2 = dag_json(cfg, two);
+    const Route route{cfg.platform.latency_s, cfg.platform.bandwidth_Bps};
+    std::vector<double> end(2);
+    for (int r = 0; r < 2; ++r) {
+      const StageRecord &mine = two[static_cast<std::size_t>(r)].stages[0],
+                        &theirs = two[static_cast<std::size_t>(1 - r)].stages[0];
+      const double pack = std::max(cfg.costs.pack_seconds(mine.pack),
+                                   cfg.costs.pack_seconds(theirs.pack)); // both must be ready
+      const std::uint64_t payload = std::max(mine.payload_bytes_sent, theirs.payload_bytes_sent);
+      end[static_cast<std::size_t>(r)] =
+          pack +
+          transfer_seconds(route,
+                           double(std::max(mine.header_bytes_sent, theirs.header_bytes_sent))) +
+          (payload > 0 ? transfer_seconds(route, double(payload)) : 0.0) +
+          cfg.costs.absorb_seconds(mine.absorb);
+    }
+    const double t_all = std::max(end[0], end[1]);
+    for (std::size_t r = 0; r < 2; ++r) {
+      INFO(m << " processor " << r);
+      const double cpy = cfg.costs.pack_seconds(two[r].stages[0].pack);
+      const double cal = cfg.costs.absorb_seconds(two[r].stages[0].absorb);
+      for (const auto* j : {&sim2, &dag2}) {
+        REQUIRE((*j)[r][0].get<double>() == Approx(cpy).epsilon(1e-15));
+        REQUIRE((*j)[r][3].get<double>() == Approx(cal).epsilon(1e-15));
+        REQUIRE((*j)[r][4].get<double>() == Approx(t_all - end[r]).margin(1e-15 * t_all));
+        REQUIRE((*j)[r][5].get<double>() == Approx(t_all).epsilon(1e-15));
+      }
+    }
+  }
+  // the analytic model at n = 2 sends half of P0, exactly what BS sends of a dense image
+  const auto dense =
+      std::vector<Image>{random_sparse(32, 16, 1.0, 1), random_sparse(32, 16, 1.0, 2)};
+  const InProcessResult r =
+      run_in_process(method_by_name("BS"), dense, VisibilityOrder::uniform(1, true));
+  REQUIRE(double(r.processors[0].stages[0].pixels_sent) == takeuchi_nall(512, 512, 2));
+  REQUIRE(double(r.processors[1].stages[0].pixels_sent) == ma_nall(512, 2));
 }

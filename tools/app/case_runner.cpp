@@ -87,6 +87,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   config.platform = machine.platform;
   config.model = machine.model;
   config.crosstraffic = sc.run.crosstraffic;
+  config.precision = sc.run.precision;
   config.processors_per_node = sc.run.processors_per_node;
   config.costs = machine.calibration.costs;
   sim::Simulation simulation(config, spec.n); // validates before any pixel work

@@ -311,6 +311,16 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     if (!ct->is_boolean()) r.fail(ct, "crosstraffic", "expected true or false");
     run.crosstraffic = *ct->value<bool>();
   }
+  if (auto p = r.get<double>("surf_precision_s", "a number of seconds")) {
+    require(r, "surf_precision_s", *p > 0 && *p <= 1e-6,
+            "expected SimGrid's clock precision in (0, 1e-6] seconds (default 1e-15)");
+    run.precision.clock_s = *p;
+  }
+  if (auto p = r.get<double>("maxmin_precision", "a number")) {
+    require(r, "maxmin_precision", *p > 0 && *p <= 1,
+            "expected SimGrid's sharing precision in (0, 1] (default 1e-5)");
+    run.precision.sharing = *p;
+  }
   r.reject_unknown();
   // the platform must exist and be large enough, before anything is simulated
   try {

@@ -2,6 +2,7 @@
 // A scenario file (TOML), validated and with defaults filled in. Every problem is a
 // ScenarioError whose message names the file, the line, the key and what was expected.
 #include "camera.hpp"
+#include "precision.hpp"
 #include "transfer_function.hpp"
 #include "volume_io.hpp"
 
@@ -45,6 +46,7 @@ struct RunSpec {
   std::string costs;                    // calibration file (default: the platform's)
   int processors_per_node = 1;
   bool crosstraffic = true;
+  sim::EnginePrecision precision; // SimGrid's surf/precision and maxmin/precision (expert)
   std::string output;    // results file (default: none; --out overrides)
   std::string reference; // published values to compare with (e.g. the study's Table 2)
 };

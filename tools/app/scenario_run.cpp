@@ -168,6 +168,8 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
                   {"backbone", machine.platform.backbone},
                   {"model", machine.model},
                   {"crosstraffic", sc.run.crosstraffic},
+                  {"surf_precision_s", sc.run.precision.clock_s},
+                  {"maxmin_precision", sc.run.precision.sharing},
                   {"processors_per_node", sc.run.processors_per_node},
                   {"calibration_file", machine.calibration.file},
                   {"calibration_rows", machine.calibration.rows},

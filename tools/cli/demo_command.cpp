@@ -67,7 +67,8 @@ void run_demo(const DemoOptions& o) {
                s.mean_bytes_sent / 1024.0, s.max_bytes_sent / 1024.0, s.mean_copied,
                s.mean_composited, s.error);
   }
-  fmt::print("\nerror bound for {} layers (gamma_3n): {:.2e}\n", o.n, over_error_bound(o.n));
+  fmt::print("\nerror bound for {} layers (binary swap, 1.5 d (d + 1) u): {:.2e}\n", o.n,
+             tree_composite_bound(o.n).max_abs());
 }
 } // namespace
 
