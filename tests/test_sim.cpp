@@ -190,7 +190,7 @@ void require_close(const nlohmann::json& a, const nlohmann::json& b, double rel)
     for (std::size_t i = 0; i < 6; ++i) {
       const double x = a[r][i].get<double>(), y = b[r][i].get<double>();
       INFO("processor " << r << " part " << i << ": " << x << " vs " << y);
-      REQUIRE(std::fabs(x - y) <= rel * std::max(std::fabs(y), 1e-6) + 1e-12);
+      REQUIRE(std::fabs(x - y) <= rel * b[r][5].get<double>()); // relative to its T_all
     }
 }
 } // namespace
@@ -214,7 +214,7 @@ TEST_CASE("CM02 matches the closed form L + S/B over stiff and extreme ranges", 
         const double got = j[0][2].get<double>();
         REQUIRE(std::isfinite(got));
         REQUIRE(got > 0);
-        REQUIRE(got == Approx(expect).epsilon(1e-6)); // SimGrid's timing precision is ~1e-9 s
+        REQUIRE(got == Approx(expect).epsilon(1e-12)); // surf/precision 1e-15 s (1e-9: ~1e-6)
       }
 }
 
@@ -228,7 +228,7 @@ TEST_CASE("1024 processors: every stage costs one exchange, T_all = s times it",
   const Route route{cfg.platform.latency_s, cfg.platform.bandwidth_Bps};
   const double stage = transfer_seconds(route, 16) + transfer_seconds(route, 100000);
   for (const auto& p : j)
-    REQUIRE(p[5].get<double>() == Approx(10 * stage).epsilon(1e-6));
+    REQUIRE(p[5].get<double>() == Approx(10 * stage).epsilon(1e-12));
 }
 
 TEST_CASE("the dag model equals CM02 without link sharing and bounds it from below otherwise",
@@ -244,7 +244,7 @@ TEST_CASE("the dag model equals CM02 without link sharing and bounds it from bel
       const auto sim = in_child([&] { return replay(cfg, trace, method_by_name(m).splitting); });
       REQUIRE_FALSE(sim.contains("error"));
       INFO(m << " n " << n);
-      require_close(dag_json(cfg, trace), sim, 1e-6);
+      require_close(dag_json(cfg, trace), sim, 1e-12); // (SimGrid's 1e-9 s clock: 1e-6)
     }
   }
   cfg.crosstraffic = true; // acknowledgement flows now share the reverse direction

@@ -59,14 +59,14 @@ std::map<std::pair<int, double>, Cell> dag_vs_cm02(const std::vector<int>& ns,
       const auto trace = kernel_trace(m, n, 128, 128, 17 + static_cast<std::uint64_t>(n));
       for (double rate : rates) {
         Cell& cell = table[{n, rate}];
-        for (double clock : {kSimGridDefaultClock, EnginePrecision{}.clock_s}) {
-          const SimulationConfig cfg = shipped(rate, clock);
+        for (const bool ours : {false, true}) {
+          const SimulationConfig cfg =
+              shipped(rate, ours ? EnginePrecision{}.clock_s : kSimGridDefaultClock);
           const auto sim =
               in_child([&] { return replay(cfg, trace, method_by_name(m).splitting); });
           REQUIRE_FALSE(sim.contains("error"));
-          const double w = worst_relative(dag_json(cfg, trace), sim);
-          double& slot = clock == kSimGridDefaultClock ? cell.before : cell.after;
-          slot = std::max(slot, w);
+          double& slot = ours ? cell.after : cell.before;
+          slot = std::max(slot, worst_relative(dag_json(cfg, trace), sim));
         }
       }
     }
