@@ -19,9 +19,16 @@ Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width,
   c.height = height;
   for (std::size_t a = 0; a < 3; ++a)
     c.center[a] = 0.5f * float(volume.lo[a] + volume.hi[a]) * spacing[a];
-  const double pi = 3.14159265358979323846;
-  const double theta = 2.0 * pi * view / sweep.views + sweep.azimuth_offset_deg * pi / 180.0;
-  const double phi = sweep.elevation_deg * pi / 180.0;
+  const double pi = 3.14159265358979323846, deg = pi / 180.0;
+  const bool orbit = sweep.path == ViewPath::Orbit;
+  const double theta =
+      (orbit ? 2.0 * pi * view / sweep.views : 0.0) + sweep.azimuth_offset_deg * deg;
+  const double elevation =
+      orbit || sweep.views == 1
+          ? sweep.elevation_deg
+          : sweep.elevation_deg + (sweep.elevation_to_deg - sweep.elevation_deg) * double(view) /
+                                      double(sweep.views - 1);
+  const double phi = elevation * deg;
   c.direction = {float(std::cos(phi) * std::cos(theta)), float(std::cos(phi) * std::sin(theta)),
                  float(-std::sin(phi))};
   c.right = {float(-std::sin(theta)), float(std::cos(theta)), 0.0f};
@@ -29,6 +36,15 @@ Camera oriented(const Box3& volume, const ViewSweep& sweep, int view, int width,
   const Vec3& d = c.direction;
   const Vec3& r = c.right;
   c.up = {d[1] * r[2] - d[2] * r[1], d[2] * r[0] - d[0] * r[2], d[0] * r[1] - d[1] * r[0]};
+  if (sweep.tilt_deg != 0.0f) { // roll right and up about the viewing direction
+    const float ct = float(std::cos(sweep.tilt_deg * deg)),
+                st = float(std::sin(sweep.tilt_deg * deg));
+    const Vec3 r0 = c.right, u0 = c.up;
+    for (std::size_t a = 0; a < 3; ++a) {
+      c.right[a] = ct * r0[a] + st * u0[a];
+      c.up[a] = -st * r0[a] + ct * u0[a];
+    }
+  }
   return c;
 }
 } // namespace

@@ -28,10 +28,19 @@ struct Camera {
   void project(const Vec3& p, float& px, float& py) const;
 };
 
+// Orbit (the default): view v looks from azimuth 360 v / V + azimuth_offset_deg at a fixed
+// elevation. Elevation: the azimuth stays at azimuth_offset_deg and the elevation runs from
+// elevation_deg (view 0) to elevation_to_deg (view V - 1). Either way the camera may be rolled
+// by tilt_deg about its viewing direction, which turns the picture on screen (axis-aligned
+// bounding rectangles then fit it differently) without changing the depth order.
+enum class ViewPath { Orbit, Elevation };
 struct ViewSweep {
   int views = 1;
   float elevation_deg = 0.0f;
   float azimuth_offset_deg = 0.0f;
+  ViewPath path = ViewPath::Orbit;
+  float elevation_to_deg = 0.0f; // elevation path only
+  float tilt_deg = 0.0f;
 };
 
 // pixel_size <= 0 means "fit the volume". `volume` is in voxel units, `spacing` the voxel size.

@@ -250,3 +250,45 @@ TEST_CASE("anisotropic spacing: segments still composite to the whole-volume ren
     }
   }
 }
+
+TEST_CASE("an elevation sweep and a tilt move the camera as asked", "[render][camera]") {
+  const Box3 volume{{0, 0, 0}, {64, 64, 64}};
+  ViewSweep sweep{3, 0.0f, 30.0f};
+  sweep.path = ViewPath::Elevation;
+  sweep.elevation_to_deg = 60.0f;
+  const double pi = 3.14159265358979323846;
+  for (int v = 0; v < 3; ++v) {
+    const Camera c = orbit_camera(volume, sweep, v, 64, 64, 0.0f);
+    INFO("view " << v);
+    REQUIRE(c.direction[2] == Approx(-std::sin(30.0 * v * pi / 180.0)).margin(1e-6)); // 0, 30, 60
+    REQUIRE(std::atan2(c.direction[1], c.direction[0]) == Approx(30.0 * pi / 180.0)); // azimuth
+  }
+  // a roll of 90 degrees turns screen right into the old up and up into the old left
+  const Camera plain = orbit_camera(volume, ViewSweep{4, 20.0f, 0.0f}, 1, 64, 64, 1.0f);
+  ViewSweep rolled{4, 20.0f, 0.0f};
+  rolled.tilt_deg = 90.0f;
+  const Camera tilted = orbit_camera(volume, rolled, 1, 64, 64, 1.0f);
+  for (std::size_t a = 0; a < 3; ++a) {
+    REQUIRE(tilted.direction[a] == plain.direction[a]);
+    REQUIRE(tilted.right[a] == Approx(plain.up[a]).margin(1e-6));
+    REQUIRE(tilted.up[a] == Approx(-plain.right[a]).margin(1e-6));
+  }
+}
+
+TEST_CASE("a tilted view composites exactly and turns a square into a diamond", "[render]") {
+  const Volume vol = make_phantom("cube", {64, 64, 64});
+  const SegmentedRayCaster caster(vol, default_transfer_function("cube"), RenderSettings{});
+  auto br_over_nonblank = [&](float tilt) {
+    ViewSweep sweep{4, 0.0f, 0.0f};
+    sweep.tilt_deg = tilt;
+    const Camera cam = orbit_camera(vol.bounds(), sweep, 0, 96, 96, 1.0f);
+    const SparseSubimage whole = caster.render_whole(cam);
+    const KdDecomposition kd(vol.bounds(), 8);
+    const double err =
+        max_abs_difference(composite_segments(caster.render(cam, kd), kd, cam), whole.to_dense());
+    REQUIRE(err <= 1e-4); // the depth order does not depend on the roll
+    return double(whole.br_area()) / double(whole.nonblank());
+  };
+  REQUIRE(br_over_nonblank(0.0f) < 1.1);  // a square on screen fills its bounding rectangle
+  REQUIRE(br_over_nonblank(45.0f) > 1.7); // a diamond fills half of it
+}

@@ -126,6 +126,20 @@ TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") 
        "must all be in [0, 1]"},
       {"[scene]\nvolume = \"belly\"\nelevation_deg = 90\n",
        "scene.elevation_deg: expected a number in (-90, 90)"},
+      {"[scene]\nvolume = \"belly\"\nview_path = \"spiral\"\n",
+       "a.toml:3: scene.view_path: 'spiral': expected \"orbit\""},
+      {"[scene]\nvolume = \"belly\"\nview_path = \"elevation\"\n",
+       "scene.elevation_to_deg: missing"},
+      {"[scene]\nvolume = \"belly\"\nelevation_to_deg = 30\n",
+       "a.toml:3: scene.elevation_to_deg: only with view_path = \"elevation\""},
+      {"[scene]\nvolume = \"belly\"\nview_path = \"elevation\"\nelevation_to_deg = -95\n",
+       "a.toml:4: scene.elevation_to_deg: expected a number in (-90, 90)"},
+      {"[scene]\nvolume = \"belly\"\ntilt_deg = 200\n",
+       "a.toml:3: scene.tilt_deg: expected a camera roll in [-180, 180] degrees"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nsurf_precision_s = 1e-3\n",
+       "a.toml:4: run.surf_precision_s: expected SimGrid's clock precision in (0, 1e-6]"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nmaxmin_precision = -1\n",
+       "a.toml:4: run.maxmin_precision: expected SimGrid's sharing precision in (0, 1]"},
   };
   for (const Case& c : cases) {
     INFO(c.text);

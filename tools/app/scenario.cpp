@@ -175,6 +175,24 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     s.sweep.elevation_deg = *e;
   }
   if (auto a = r.get<float>("azimuth_offset_deg", "a number")) s.sweep.azimuth_offset_deg = *a;
+  if (auto path = r.get<std::string>("view_path", "\"orbit\" or \"elevation\"")) {
+    require(r, "view_path", *path == "orbit" || *path == "elevation",
+            fmt::format("'{}': expected \"orbit\" (azimuth sweep) or \"elevation\"", *path));
+    s.sweep.path = *path == "orbit" ? ViewPath::Orbit : ViewPath::Elevation;
+  }
+  if (auto e = r.get<float>("elevation_to_deg", "a number")) {
+    require(r, "elevation_to_deg", s.sweep.path == ViewPath::Elevation,
+            "only with view_path = \"elevation\" (the last view's elevation)");
+    require(r, "elevation_to_deg", *e > -90.0f && *e < 90.0f, "expected a number in (-90, 90)");
+    s.sweep.elevation_to_deg = *e;
+  } else if (s.sweep.path == ViewPath::Elevation) {
+    r.fail(nullptr, "elevation_to_deg", "missing (the last view's elevation, in (-90, 90))");
+  }
+  if (auto t = r.get<float>("tilt_deg", "a number")) {
+    require(r, "tilt_deg", std::isfinite(*t) && std::fabs(*t) <= 180.0f,
+            "expected a camera roll in [-180, 180] degrees");
+    s.sweep.tilt_deg = *t;
+  }
   s.pixel_size = s.volume == "cube" ? 1.0f : 0.0f; // the study's cube is small on screen
   if (auto ps = r.get<float>("pixel_size", "a number (0 fits the volume)")) {
     require(r, "pixel_size", *ps >= 0.0f, "expected a number >= 0 (0 fits the volume)");

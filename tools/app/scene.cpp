@@ -129,6 +129,11 @@ std::string SceneRenderer::cache_key(int n, int view) {
   k["view"] = view;
   k["elevation_deg"] = scene_.sweep.elevation_deg;
   k["azimuth_offset_deg"] = scene_.sweep.azimuth_offset_deg;
+  if (scene_.sweep.path == ViewPath::Elevation) { // (absent for orbits: old keys stay valid)
+    k["view_path"] = "elevation";
+    k["elevation_to_deg"] = scene_.sweep.elevation_to_deg;
+  }
+  if (scene_.sweep.tilt_deg != 0.0f) k["tilt_deg"] = scene_.sweep.tilt_deg;
   k["pixel_size"] = scene_.pixel_size;
   k["step"] = scene_.step;
   k["brick"] = kSettings.brick;
