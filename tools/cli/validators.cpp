@@ -1,7 +1,9 @@
 #include "commands.hpp"
 
+#include "method.hpp"
 #include "schedule.hpp"
 
+#include <stdexcept>
 #include <string>
 
 namespace sortlast::cli {
@@ -16,6 +18,19 @@ CLI::Validator power_of_two() {
         return "binary swap needs a power of two, got " + value;
       },
       "POWER_OF_TWO");
+}
+
+CLI::Validator method_name() {
+  return CLI::Validator(
+      [](std::string& value) -> std::string {
+        try {
+          method_by_name(value);
+          return {};
+        } catch (const std::invalid_argument& e) {
+          return e.what();
+        }
+      },
+      "METHOD");
 }
 
 } // namespace sortlast::cli

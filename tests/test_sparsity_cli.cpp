@@ -1,0 +1,58 @@
+// `sortlast sparsity` end to end: the signature of a doughnut (a hole inside its bounding
+// rectangle, which MBR skips) against a box seen face on (a filled rectangle: nothing to skip).
+#include "temp_dir.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+using sortlast::testing::TempDir;
+
+namespace {
+nlohmann::json signature(const TempDir& dir, const std::string& name, const std::string& scene) {
+  const std::string toml = dir.write(name + ".toml", scene);
+  const std::string out = dir.file(name + ".json");
+  const std::string cmd = fmt::format("{} sparsity {} --n 8 --json {} --cache-dir {} > {}.log 2>&1",
+                                      SORTLAST_PROGRAM, toml, out, dir.file("cache"), out);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream in(out);
+  const nlohmann::json j = nlohmann::json::parse(in);
+  REQUIRE(j["by_n"].size() == 1);
+  return j["by_n"][0];
+}
+} // namespace
+
+TEST_CASE("sparsity signature: blank pixels inside BR and MBR, and the bytes they cost",
+          "[sparsity]") {
+  const TempDir dir("sparsity-cli");
+  const auto torus =
+      signature(dir, "torus",
+                "[scene]\nvolume = \"torus\"\nsize = [48, 48, 48]\nscreen = [64, 64]\n"
+                "views = 2\nelevation_deg = 60.0\n[run]\nn = [8]\n");
+  const auto box = signature(dir, "box",
+                             "[scene]\nvolume = \"dense\"\nsize = [32, 32, 32]\nscreen = [64, 64]\n"
+                             "views = 1\n[run]\nn = [8]\n");
+  const double p0 = torus["nonblank_p0_mean"], br = torus["br_area_mean"],
+               mbr = torus["mbr_area_mean"];
+  INFO(torus.dump(1));
+  REQUIRE(p0 > 0);
+  REQUIRE(br >= mbr);
+  REQUIRE(mbr >= p0);
+  REQUIRE(torus["blank_fraction_in_br"].get<double>() == Approx(1 - p0 / br));
+  REQUIRE(torus["blank_fraction_in_br"].get<double>() > 0.2); // the hole seen from above
+  REQUIRE(torus["blank_fraction_in_mbr"].get<double>() <
+          torus["blank_fraction_in_br"].get<double>());
+  REQUIRE(torus["bytes_ratios"]["BSLMBR/BSLBR"].get<double>() < 0.95); // MBR skips the hole
+  double stages = 0;
+  for (double b : torus["bytes_per_proc_per_stage"]["BSLBR"])
+    stages += b;
+  REQUIRE(stages == Approx(torus["bytes_per_proc"]["BSLBR"].get<double>()));
+  REQUIRE(torus["bytes_per_proc_per_stage"]["BSLBR"].size() == 3); // log2 8 stages
+  // a box seen face on fills its rectangles: nothing blank inside, MBR sends what BR sends
+  INFO(box.dump(1));
+  REQUIRE(box["blank_fraction_in_br"].get<double>() == 0.0);
+  REQUIRE(box["blank_fraction_in_mbr"].get<double>() == 0.0);
+  REQUIRE(box["bytes_ratios"]["BSLMBR/BSLBR"].get<double>() == Approx(1.0).epsilon(0.02));
+}
