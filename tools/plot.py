@@ -5,6 +5,7 @@
   tools/plot.py fig9 RESULTS.json --png fig9.png                 per stage: max bytes sent, std across processors
   tools/plot.py fig11 ACCURACY.json --png fig11.png              bytes per processor: measured vs models
   tools/plot.py breakdown RESULTS.json --png breakdown.png       stacked T_cpy..T_fin per method
+  tools/plot.py sparsity A.json[=label] B.json ... --png s.png   sparsity signatures (sortlast sparsity --json)
 """
 import argparse
 import json
@@ -108,6 +109,40 @@ def breakdown(args):
     save(fig, args.png)
 
 
+def sparsity(args):
+    """Signature per scene at one n: blank fractions inside BR / MBR spans, and the byte ratios."""
+    scenes = []
+    for spec in args.inputs:
+        path, _, label = spec.partition("=")
+        doc = load(path, "by_n")
+        rows = [r for r in doc["by_n"] if r["n"] == args.n]
+        if not rows:
+            fail(f"{path}: no signature for n = {args.n}")
+        real = doc["volume"] in ("nrrd", "metaimage", "raw")
+        scenes.append((label or os.path.splitext(os.path.basename(doc["scenario"]))[0], real, rows[0]))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    x = range(len(scenes))
+    names = [f"{lab}\n({'real CT' if real else 'phantom'})" for lab, real, _ in scenes]
+    w = 0.38
+    a1.bar([i - w / 2 for i in x], [100 * r["blank_fraction_in_br"] for _, _, r in scenes], w, label="inside the BR")
+    a1.bar([i + w / 2 for i in x], [100 * r["blank_fraction_in_mbr"] for _, _, r in scenes], w, label="inside the MBR spans")
+    a1.set_ylabel("blank pixels, % of the rectangle(s)")
+    a1.set_title(f"blank pixels inside the bounding rectangles, n = {args.n}")
+    ratios = ["BSLMBR/BSLBR", "BSLBRC/BSLBR", "BSLMBRC/BSLMBR"]
+    w3 = 0.26
+    for k, name in enumerate(ratios):
+        a2.bar([i + (k - 1) * w3 for i in x], [r.get("bytes_ratios", {}).get(name, float("nan")) for _, _, r in scenes], w3, label=name)
+    a2.axhline(1.0, color="grey", lw=0.8)
+    a2.set_ylabel("bytes sent, ratio")
+    a2.set_title("what MBR and RLE save (bytes per processor)")
+    for a in (a1, a2):
+        a.set_xticks(list(x))
+        a.set_xticklabels(names, fontsize=7)
+        a.grid(True, axis="y", alpha=0.3)
+        a.legend(fontsize=7)
+    save(fig, args.png)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="figure", required=True)
@@ -116,6 +151,11 @@ def main():
         p.add_argument("input")
         p.add_argument("--png", required=True)
         p.set_defaults(fn=fn)
+    p = sub.add_parser("sparsity")
+    p.add_argument("inputs", nargs="+", help="sortlast sparsity --json files, each optionally =label")
+    p.add_argument("--n", type=int, default=64)
+    p.add_argument("--png", required=True)
+    p.set_defaults(fn=sparsity)
     args = ap.parse_args()
     args.fn(args)
 
