@@ -232,8 +232,9 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
           if (bc["method"] == method && bc["n"] == n) ref = bc["breakdown_ms"]["all"];
         against = (*best)["model"];
       }
-      const double err =
-          ref > 0 ? c["breakdown_ms"]["all"].get<double>() / ref - 1.0 : std::nan("");
+      // n = 1 composites nothing: a model that also gives 0 is exact, not undefined
+      const double got = c["breakdown_ms"]["all"].get<double>();
+      const double err = ref > 0 ? got / ref - 1.0 : ref == 0 && got == 0 ? 0.0 : std::nan("");
       c["error_vs_reference"] = err;
       c["reference"] = against;
       if (std::isfinite(err)) sum += std::fabs(err), ++count;

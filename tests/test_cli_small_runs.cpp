@@ -1,5 +1,6 @@
-// `sortlast sparsity` end to end: the signature of a doughnut (a hole inside its bounding
-// rectangle, which MBR skips) against a box seen face on (a filled rectangle: nothing to skip).
+// Small end-to-end runs of the program: `sortlast sparsity` on a doughnut (a hole inside its
+// bounding rectangle, which MBR skips) and a box seen face on (a filled rectangle: nothing to
+// skip); `sortlast run` and `sortlast accuracy` at n = 1 and n = 2.
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
@@ -55,4 +56,38 @@ TEST_CASE("sparsity signature: blank pixels inside BR and MBR, and the bytes the
   REQUIRE(box["blank_fraction_in_br"].get<double>() == 0.0);
   REQUIRE(box["blank_fraction_in_mbr"].get<double>() == 0.0);
   REQUIRE(box["bytes_ratios"]["BSLMBR/BSLBR"].get<double>() == Approx(1.0).epsilon(0.02));
+}
+
+TEST_CASE("n = 1 and n = 2 through sortlast run and sortlast accuracy", "[sim]") {
+  const TempDir dir("n12-cli");
+  const std::string toml =
+      dir.write("n12.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
+                            "views = 2\n[run]\nn = [1, 2]\nmethods = [\"BS\", \"BSLMBRC\"]\n");
+  const std::string run =
+      fmt::format("{} run {} --out {} --cache-dir {} > {} 2>&1", SORTLAST_PROGRAM, toml,
+                  dir.file("run.json"), dir.file("cache"), dir.file("run.log"));
+  REQUIRE(std::system(run.c_str()) == 0);
+  const std::string acc = fmt::format(
+      "{} accuracy {} --models analytic,dag,simgrid-CM02 --fig11-n 2 --out {} "
+      "--cache-dir {} > {} 2>&1",
+      SORTLAST_PROGRAM, toml, dir.file("acc.json"), dir.file("cache"), dir.file("acc.log"));
+  REQUIRE(std::system(acc.c_str()) == 0);
+  std::ifstream rin(dir.file("run.json")), ain(dir.file("acc.json"));
+  const auto r = nlohmann::json::parse(rin), a = nlohmann::json::parse(ain);
+  for (const auto& c : r["cases"]) {
+    INFO(c.dump());
+    if (c["n"] == 1) {
+      REQUIRE(c["breakdown_ms"]["all"].get<double>() == 0.0); // nothing to composite
+      REQUIRE(c["image_max_abs_error"].get<double>() == 0.0); // the subimage is the image
+    } else {
+      REQUIRE(c["breakdown_ms"]["all"].get<double>() > 0.0);
+    }
+  }
+  for (const auto& m : a["models"])
+    for (const auto& c : m["cases"])
+      if (c["n"] == 1) {
+        INFO(m["model"] << " " << c.dump());
+        REQUIRE(c["breakdown_ms"]["all"].get<double>() == 0.0);
+        REQUIRE(c["error_vs_reference"].get<double>() == 0.0); // exact, not undefined
+      }
 }
