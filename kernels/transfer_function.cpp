@@ -42,7 +42,9 @@ TfPoint TransferFunction::at(float value) const {
 TransferFunction default_transfer_function(const std::string& phantom) {
   // Normalised CT values (value / 4095): air < 0.19, fat ~0.226, soft tissue 0.254-0.266,
   // contrast ~0.29-0.3, bone > 0.4.
-  if (phantom == "belly" || phantom == "skull")
+  if (phantom == "belly-v3" || phantom == "skull-v3")
+    return transfer_function_preset("ct-vessels-bone");
+  if (phantom == "belly" || phantom == "skull" || phantom == "belly-v2" || phantom == "skull-v2")
     return TransferFunction({{0.0f, 0, 0, 0, 0},
                              {0.19f, 0, 0, 0, 0},
                              {0.2256f, 0.9f, 0.75f, 0.45f, 0.004f},
@@ -58,6 +60,71 @@ TransferFunction default_transfer_function(const std::string& phantom) {
                            {0.2f, 0.2f, 0.5f, 0.9f, 0.02f},
                            {0.5f, 0.9f, 0.8f, 0.3f, 0.04f},
                            {1.0f, 1.0f, 0.3f, 0.2f, 0.06f}});
+}
+
+// Clinical presets in HU. Their shapes come from 3D Slicer's volume-rendering presets
+// (Modules/Loadable/VolumeRendering/Resources/presets.xml in Slicer/Slicer: "scalarOpacity" and
+// "colorTransfer", opacity per scalar-opacity unit distance), adapted to this renderer, which
+// does emission-absorption without shading or gradient opacity: a ramp that Slicer starts in
+// the soft-tissue range would fill the whole body here, so the bone-only ramp starts above the
+// contrast-blood range and the soft-tissue opacities are scaled down to stay translucent.
+//
+// ct-bone, after Slicer "CT-Bone" (opacity -3024: 0, -16.4: 0, 641.4: 0.716, 3071: 0.706;
+// colours -16.4: (0.73, 0.25, 0.30), 641.4: (0.91, 0.82, 0.55), 3071: white). Here the same
+// linear ramp to a ~0.7 plateau and the same colours, moved to start at 350 HU, above contrast
+// blood (~150-350 HU) and trabecular marrow:
+//   HU     -1024  350   700   1500  3071
+//   alpha   0     0     0.6   0.7   0.7
+// ct-vessels-bone, after Slicer "CT-AAA" (the abdominal aortic aneurysm angio preset: opacity
+// -3024: 0, 143.6: 0, 166.2: 0.686, 214.4: 0.696, 419.7: 0.833, 3071: 0.804); the same HU
+// breakpoints and opacities, recoloured so vessels read red and bone ivory (Slicer's CT-AAA
+// relies on shading and goes from brown to white):
+//   HU     -1024  143.6  166.2  214.4  419.7  3071
+//   alpha   0     0      0.686  0.696  0.833  0.804
+// ct-soft-tissue: translucent skin and soft tissue over denser vessels and bone, the style of
+// Slicer's "CT-Muscle" (opacity -3024: 0, -155.4: 0, 217.6: 0.676, 419.7: 0.833, 3071: 0.804;
+// colours -155.4: (0.55, 0.25, 0.15), 217.6: (0.88, 0.60, 0.29), 419.7: (1, 0.94, 0.95)) and
+// of OsiriX/Horos "soft tissue" CLUTs, with the opacities below 150 HU divided by ~100 so that a
+// 30 cm path through skin, muscle and organs stays translucent (0.004 per mm: 70 %), fat nearly
+// clear, contrast vessels and bone as in CT-Muscle:
+//   HU     -1024  -160  -60     40     150   220   420   3071
+//   alpha   0     0     0.0005  0.004  0.01  0.2   0.5   0.6
+const std::vector<std::string>& transfer_function_preset_names() {
+  static const std::vector<std::string> names{"ct-bone", "ct-vessels-bone", "ct-soft-tissue"};
+  return names;
+}
+
+TransferFunction transfer_function_preset(const std::string& name) {
+  if (name == "ct-bone")
+    return TransferFunction({{-1024.0f, 0, 0, 0, 0},
+                             {350.0f, 0.73f, 0.25f, 0.30f, 0},
+                             {700.0f, 0.91f, 0.82f, 0.55f, 0.6f},
+                             {1500.0f, 1.0f, 0.97f, 0.9f, 0.7f},
+                             {3071.0f, 1.0f, 1.0f, 1.0f, 0.7f}},
+                            TfUnits::Value);
+  if (name == "ct-vessels-bone")
+    return TransferFunction({{-1024.0f, 0, 0, 0, 0},
+                             {143.6f, 0.62f, 0.12f, 0.08f, 0},
+                             {166.2f, 0.8f, 0.16f, 0.12f, 0.686f},
+                             {214.4f, 0.9f, 0.25f, 0.2f, 0.696f},
+                             {419.7f, 1.0f, 0.94f, 0.85f, 0.833f},
+                             {3071.0f, 1.0f, 1.0f, 0.95f, 0.804f}},
+                            TfUnits::Value);
+  if (name == "ct-soft-tissue")
+    return TransferFunction({{-1024.0f, 0, 0, 0, 0},
+                             {-160.0f, 0.55f, 0.25f, 0.15f, 0},
+                             {-60.0f, 0.75f, 0.45f, 0.25f, 0.0005f},
+                             {40.0f, 0.88f, 0.60f, 0.45f, 0.004f},
+                             {150.0f, 0.88f, 0.45f, 0.35f, 0.01f},
+                             {220.0f, 0.9f, 0.2f, 0.15f, 0.2f},
+                             {420.0f, 1.0f, 0.94f, 0.95f, 0.5f},
+                             {3071.0f, 1.0f, 1.0f, 1.0f, 0.6f}},
+                            TfUnits::Value);
+  std::string valid;
+  for (const std::string& n : transfer_function_preset_names())
+    valid += (valid.empty() ? "" : ", ") + n;
+  throw std::invalid_argument(
+      fmt::format("unknown transfer function preset '{}': expected one of {}", name, valid));
 }
 
 namespace {

@@ -36,8 +36,19 @@ private:
   TfUnits units_ = TfUnits::Normalised;
 };
 
-// The default transfer function of a phantom (soft tissue faint, bone bright and dense).
+// The default transfer function of a phantom (soft tissue faint, bone bright and dense; the
+// textured phantoms belly-v3 and skull-v3 default to the "ct-vessels-bone" preset).
 TransferFunction default_transfer_function(const std::string& phantom);
+
+// Named clinical volume-rendering presets, in Hounsfield units (alpha per unit length: per voxel
+// for phantoms, per mm for CT with spacing in mm), so they apply to any volume with an HU value
+// map. transfer_function.cpp gives each one's control points and where its shape comes from:
+// - "ct-bone": bone only (cortical bone opaque; contrast blood, soft tissue and air clear);
+// - "ct-vessels-bone": contrast-enhanced vessels (~150-500 HU) and bone, soft tissue clear;
+// - "ct-soft-tissue": translucent skin and soft tissue, contrast vessels and bone denser.
+const std::vector<std::string>& transfer_function_preset_names();
+// Throws std::invalid_argument for an unknown name (listing the valid ones).
+TransferFunction transfer_function_preset(const std::string& name);
 
 // Classification table for one sampling step: entry i holds the premultiplied sample colour of
 // normalised value i / (size - 1), with opacity corrected for the step length,

@@ -280,8 +280,23 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     }
   }
   s.raw.value_max = s.value_max;
-  if (const toml::table* tf = r.subtable("transfer_function"))
+  // transfer_function = "PRESET" (a named HU preset) or a [scene.transfer_function] table
+  if (const toml::node* tfn = r.node("transfer_function"); tfn && tfn->is_string()) {
+    s.tf_preset = *tfn->value<std::string>();
+    try {
+      const TransferFunction preset = transfer_function_preset(s.tf_preset);
+      s.transfer_function = preset.points();
+      s.tf_units = preset.units();
+    } catch (const std::invalid_argument& e) {
+      r.fail(tfn, "transfer_function", e.what());
+    }
+  } else if (tfn && !tfn->is_table()) {
+    r.fail(tfn, "transfer_function",
+           "expected a preset name (\"ct-bone\", \"ct-vessels-bone\", \"ct-soft-tissue\") or a "
+           "table with points");
+  } else if (const toml::table* tf = r.subtable("transfer_function")) {
     s.transfer_function = read_transfer_function(r, *tf, s.tf_units);
+  }
   r.reject_unknown();
   return s;
 }

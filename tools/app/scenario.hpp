@@ -29,6 +29,7 @@ struct SceneSpec {
   std::optional<ValueMap> rescale;        // file values -> HU (slope, intercept), files only
   std::vector<TfPoint> transfer_function; // empty: the phantom's default
   TfUnits tf_units = TfUnits::Normalised; // the points' value axis: [0, 1] or HU
+  std::string tf_preset; // transfer_function = "NAME": its points fill the two fields above
   int width = 512, height = 512;
   ViewSweep sweep;
   float pixel_size = 0.0f; // physical units (voxels, or mm with spacing) per pixel; 0 fits

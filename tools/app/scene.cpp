@@ -124,6 +124,7 @@ std::string SceneRenderer::cache_key(int n, int view) {
     tf.push_back({p.value, p.r, p.g, p.b, p.alpha});
   k["transfer_function"] = tf;
   if (tfn.units() != TfUnits::Normalised) k["transfer_function_units"] = "hu";
+  if (!scene_.tf_preset.empty()) k["transfer_function_preset"] = scene_.tf_preset;
   k["screen"] = {scene_.width, scene_.height};
   k["views"] = scene_.sweep.views;
   k["view"] = view;
