@@ -4,6 +4,7 @@ add_library(sortlast_kernels STATIC
   camera.cpp
   decomposition.cpp
   phantoms.cpp
+  phantoms_textured.cpp
   raycast.cpp
   sparse_image.cpp
   transfer_function.cpp

@@ -1,6 +1,7 @@
 #include "phantoms.hpp"
 
 #include "parallel.hpp"
+#include "phantoms_textured.hpp"
 #include "synthetic.hpp"
 
 #include <cmath>
@@ -122,8 +123,8 @@ std::vector<Blob> make_blobs(std::uint64_t seed) {
 using Shape = std::function<std::uint16_t(const P3&)>;
 
 Shape shape_of(const std::string& name, std::uint64_t seed) {
-  if (name == "belly") return belly;
-  if (name == "skull") return skull;
+  if (name == "belly" || name == "belly-v2") return belly;
+  if (name == "skull" || name == "skull-v2") return skull;
   if (name == "cube") return cube;
   if (name == "torus") return torus;
   if (name == "slab") return slab;
@@ -144,20 +145,26 @@ Shape shape_of(const std::string& name, std::uint64_t seed) {
 } // namespace
 
 const std::vector<std::string>& phantom_names() {
-  static const std::vector<std::string> names{"belly", "skull", "cube", "blobs",
-                                              "torus", "slab",  "dense"};
+  static const std::vector<std::string> names{"belly",    "skull",    "belly-v2", "skull-v2",
+                                              "belly-v3", "skull-v3", "cube",     "blobs",
+                                              "torus",    "slab",     "dense"};
   return names;
 }
 
 std::array<int, 3> phantom_default_dims(const std::string& name) {
-  if (name == "belly") return {512, 512, 730};
-  if (name == "skull") return {512, 512, 448};
+  if (name == "belly" || name == "belly-v2" || name == "belly-v3") return {512, 512, 730};
+  if (name == "skull" || name == "skull-v2" || name == "skull-v3") return {512, 512, 448};
   shape_of(name, 1); // validates the name
   return {256, 256, 256};
 }
 
 Volume make_phantom(const std::string& name, std::array<int, 3> dims, std::uint64_t seed,
                     int threads) {
+  if (textured::is_textured(name)) {
+    Volume v(dims[0], dims[1], dims[2], kCtValueMax, kCtStorageToHu);
+    textured::fill(name, v, seed, threads);
+    return v;
+  }
   const Shape shape = shape_of(name, seed);
   Volume v(dims[0], dims[1], dims[2], kCtValueMax, kCtStorageToHu);
   parallel_for(dims[2], threads > 0 ? threads : default_threads(), [&](int k) {

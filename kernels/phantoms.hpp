@@ -14,6 +14,22 @@
 // - skull (512 x 512 x 448): a head: skin, a bone shell, brain with two ventricles, eye
 //   sockets with globes, a nasal sinus cavity open to the outside, a neck with spine below.
 //   A shell with cavities, like the study's VD2; no fine bone structure.
+//   belly and skull are these piecewise-constant phantoms, unchanged since phantom version 2
+//   (so old results stay reproducible); "belly-v2" and "skull-v2" name the same voxels.
+// - belly-v3 (512 x 512 x 730) and skull-v3 (512 x 512 x 448): textured versions that look like
+//   real CT to a compositor (phantoms_textured.cpp): seeded band-limited texture and scanner
+//   noise in every tissue, partial-volume edges over about one voxel, gas in bowel loops, colon
+//   and stomach, lung bases and the heart in the top slices, contrast vessels (aorta, inferior
+//   vena cava, renal, celiac, mesenteric and iliac arteries, portal system, hepatic veins), bone
+//   as a cortical shell over textured trabecular bone (vertebrae with arches and processes,
+//   lower ribs, iliac wings, sacrum, femoral heads); skull-v3: scalp, skull with outer and inner
+//   tables and diploe, skull base with petrous ridges and mastoid air cells, orbits, nasal
+//   cavity with septum and turbinates, maxillary, frontal and ethmoid sinuses, mandible and
+//   teeth, brain with sulci and ventricles, cervical spine, carotid, vertebral and cerebral
+//   arteries, jugular veins and the sagittal sinus. Seen through a clinical preset
+//   (transfer_function.hpp) their subimages have blank pixels inside their bounding
+//   rectangles and row spans, as real CT does. Still no real anatomy: shapes are ellipsoids,
+//   tubes and noise iso-surfaces, placed by hand.
 // - cube (256 x 256 x 256): a hand-made solid cube of half the volume's side in the centre,
 //   meant to be rendered at one voxel per pixel, so that it is small on a 512 x 512 screen
 //   and leaves it sparse (the study's VD3).
@@ -32,7 +48,7 @@ namespace sortlast {
 constexpr float kCtValueMax = 4095.0f;
 // Bump whenever a phantom's voxels change for the same name, size and seed: it is part of the
 // subimage cache key, so stale renders are never reused.
-constexpr int kPhantomVersion = 2;
+constexpr int kPhantomVersion = 3; // 3: belly-v3 and skull-v3 added
 
 // Names accepted by make_phantom.
 const std::vector<std::string>& phantom_names();

@@ -19,6 +19,7 @@ add_executable(sortlast-tests
   test_realdata.cpp
   test_platform_files.cpp
   test_presets.cpp
+  test_phantoms_textured.cpp
 )
 target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB) # zlib: test inputs
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
