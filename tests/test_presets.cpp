@@ -113,3 +113,18 @@ TEST_CASE("the preset is part of the subimage cache key", "[presets]") {
   // without a preset the key has no preset entry, so every existing cache entry stays valid
   REQUIRE(deflt.find("transfer_function_preset") == std::string::npos);
 }
+
+TEST_CASE("the textured phantom scenarios use the vessels preset", "[presets]") {
+  for (const char* name : {"belly-v3", "skull-v3"}) {
+    const Scenario s =
+        load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+    REQUIRE(s.scene.volume == name);
+    REQUIRE(s.scene.tf_preset == "ct-vessels-bone");
+    REQUIRE(s.scene.sweep.views == 12);
+  }
+  // the chest's 8-bit window is mapped back to approximate HU for the presets
+  const Scenario chest =
+      load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/chest-ct.toml");
+  REQUIRE(chest.scene.rescale);
+  REQUIRE(chest.scene.rescale->slope == 2.0);
+}
