@@ -48,7 +48,7 @@ namespace sortlast {
 constexpr float kCtValueMax = 4095.0f;
 // Bump whenever a phantom's voxels change for the same name, size and seed: it is part of the
 // subimage cache key, so stale renders are never reused.
-constexpr int kPhantomVersion = 3; // 3: belly-v3 and skull-v3 added
+constexpr int kPhantomVersion = 4; // 3: belly-v3, skull-v3 added; 4: belly-v3 ribs curved
 
 // Names accepted by make_phantom.
 const std::vector<std::string>& phantom_names();

@@ -496,13 +496,16 @@ private:
     const float e = std::sqrt((x / rx) * (x / rx) + (y / ry) * (y / ry));
     const float radial = (e - 0.86f) * std::min(rx, ry);
     if (std::fabs(radial) > 12.0f + 2.0f * h_) return;
-    const float theta = std::atan2(y / ry, std::fabs(x) / rx); // +pi/2 at the back
-    if (theta < -0.6f || theta > 1.3f) return;            // none anteriorly, none behind the spine
-    const float slope = 95.0f * (1.0f - std::sin(theta)); // lower anteriorly
+    // angle around the body: sin 1 at the back, 0 at the side, < 0 in front
+    const float sin_t = (y / ry) / e, cos_t = (std::fabs(x) / rx) / e;
+    if (sin_t < -0.56f || sin_t > 0.96f) return; // none anteriorly, none behind the spine
+    // each rib descends from the spine, most steeply at the side (a curved arc seen from the
+    // side), and is a flat band about 15 x 11 reference voxels in section
+    const float drop = 55.0f * (1.0f - sin_t) + 40.0f * cos_t;
     for (float z0 : rib_z_) {
-      const float dz = q.z - (z0 - slope);
-      if (std::fabs(dz) > 14.0f + 2.0f * h_) continue;
-      const float d = std::sqrt(radial * radial + 0.3f * dz * dz) - 6.5f;
+      const float dz = q.z - (z0 - drop);
+      if (std::fabs(dz) > 10.0f + 2.0f * h_) continue;
+      const float d = std::sqrt(radial * radial + 0.5f * dz * dz) - 5.5f;
       m.bone_lazy(d, 2.0f, trab);
     }
   }
