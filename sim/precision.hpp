@@ -9,6 +9,7 @@ namespace sortlast::sim {
 // removes it (docs/numerics.md has the table). README "Numerical precision" explains both.
 struct EnginePrecision {
   double clock_s = 1e-15; // surf/precision: an action ending within this many seconds is done
+                          // (the ns-3 model gets at least 1e-9 s: its clock counts nanoseconds)
   double sharing = 1e-5;  // maxmin/precision: sharing tolerance (bytes/s or flops/s); SimGrid's
 };
 

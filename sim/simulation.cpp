@@ -2,6 +2,7 @@
 
 #include "compositing_actor.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
@@ -40,7 +41,10 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
         prec.clock_s, prec.sharing));
   engine_ = std::make_unique<EngineHolder>();
   // before the platform exists: SimGrid reads them when it builds its models
-  sg4::Engine::set_config("surf/precision", prec.clock_s);
+  // ns-3 keeps its own clock in whole nanoseconds: below 1e-9 s SimGrid waits for ends that
+  // ns-3 cannot date, detects a deadlock and crashes (seen on the reduced Table 2)
+  sg4::Engine::set_config("surf/precision",
+                          config_.model == "ns-3" ? std::max(prec.clock_s, 1e-9) : prec.clock_s);
   sg4::Engine::set_config("maxmin/precision", prec.sharing);
   sg4::Engine::set_config("network/model:" + config_.model);
   sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
