@@ -27,7 +27,7 @@ TEST_CASE("a minimal scenario gets the study's defaults", "[scenario]") {
 
 TEST_CASE("the flagship scenario parses", "[scenario]") {
   const Scenario s = load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/table2.toml");
-  REQUIRE(s.scene.volume == "belly");
+  REQUIRE(s.scene.volume == "belly-v3");
   REQUIRE(s.run.n == std::vector<int>{64});
   REQUIRE(s.run.reference.find("reference/table2.toml") != std::string::npos);
   REQUIRE(s.scene.sweep.views >= 8);

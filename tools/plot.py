@@ -120,9 +120,9 @@ def sparsity(args):
             fail(f"{path}: no signature for n = {args.n}")
         real = doc["volume"] in ("nrrd", "metaimage", "raw")
         scenes.append((label or os.path.splitext(os.path.basename(doc["scenario"]))[0], real, rows[0]))
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(13, 5.5))
     x = range(len(scenes))
-    names = [f"{lab}\n({'real CT' if real else 'phantom'})" for lab, real, _ in scenes]
+    names = [f"{lab.replace(', ', chr(10))}\n({'real CT' if real else 'phantom'})" for lab, real, _ in scenes]
     w = 0.38
     a1.bar([i - w / 2 for i in x], [100 * r["blank_fraction_in_br"] for _, _, r in scenes], w, label="inside the BR")
     a1.bar([i + w / 2 for i in x], [100 * r["blank_fraction_in_mbr"] for _, _, r in scenes], w, label="inside the MBR spans")
@@ -137,7 +137,7 @@ def sparsity(args):
     a2.set_title("what MBR and RLE save (bytes per processor)")
     for a in (a1, a2):
         a.set_xticks(list(x))
-        a.set_xticklabels(names, fontsize=7)
+        a.set_xticklabels(names, fontsize=7, rotation=35, ha="right")
         a.grid(True, axis="y", alpha=0.3)
         a.legend(fontsize=7)
     save(fig, args.png)

@@ -24,6 +24,7 @@ struct SparsityOptions {
   std::string scenario;
   std::vector<int> n{2, 4, 8, 16, 32, 64};
   std::vector<std::string> methods; // empty: the scenario's
+  std::string preset;               // a transfer-function preset instead of the scenario's
   std::string json;
   bool no_cache = false;
   std::string cache_dir = ".cache/sortlast";
@@ -64,7 +65,13 @@ double ratio(const Signature& s, const char* a, const char* b) {
 
 void run_sparsity(const SparsityOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const app::Scenario sc = app::load_scenario(o.scenario);
+  app::Scenario sc = app::load_scenario(o.scenario);
+  if (!o.preset.empty()) { // the same scene through another preset (one signature per preset)
+    const TransferFunction tf = transfer_function_preset(o.preset);
+    sc.scene.tf_preset = o.preset;
+    sc.scene.transfer_function = tf.points();
+    sc.scene.tf_units = tf.units();
+  }
   const std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : o.methods;
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const int views = sc.scene.sweep.views;
@@ -72,6 +79,7 @@ void run_sparsity(const SparsityOptions& o) {
   j["scenario"] = sc.path;
   j["code_version"] = SORTLAST_GIT;
   j["volume"] = sc.scene.volume;
+  j["transfer_function_preset"] = sc.scene.tf_preset;
   j["screen"] = {sc.scene.width, sc.scene.height};
   j["views"] = views;
   j["methods"] = methods;
@@ -168,6 +176,9 @@ void register_sparsity(CLI::App& app) {
                   "scenario's)")
       ->delimiter(',')
       ->check(method_name());
+  cmd->add_option("--transfer-function", opts->preset,
+                  "a transfer-function preset instead of the scenario's")
+      ->check(CLI::IsMember(transfer_function_preset_names()));
   cmd->add_option("--json", opts->json, "write the signature as JSON");
   cmd->add_flag("--no-cache", opts->no_cache,
                 "render even if cached subimages exist, and do not store them");
