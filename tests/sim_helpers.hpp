@@ -38,6 +38,15 @@ inline sim::CostModel test_costs() {
   return c;
 }
 
+// The test platform and costs on CM02 (crosstraffic as given).
+inline sim::SimulationConfig test_config(bool crosstraffic = true) {
+  sim::SimulationConfig cfg;
+  cfg.platform = test_platform();
+  cfg.costs = test_costs();
+  cfg.crosstraffic = crosstraffic;
+  return cfg;
+}
+
 // A trace of n processors where each stage sends the given sizes and does no work.
 inline std::vector<ProcessorTrace> fixed_trace(int n, std::uint64_t header, std::uint64_t payload) {
   std::vector<ProcessorTrace> t(static_cast<std::size_t>(n));

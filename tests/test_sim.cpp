@@ -322,10 +322,7 @@ TEST_CASE("analytic N_all: the recurrence, and Ma's halving every three stages",
 
 TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exactly",
           "[sim][dag][analytic][numerics]") {
-  SimulationConfig cfg;
-  cfg.platform = test_platform();
-  cfg.costs = test_costs();
-  cfg.crosstraffic = false;
+  const SimulationConfig cfg = test_config(false);
   // n = 1: nothing to exchange, every part is zero on every path
   const auto one = kernel_trace("BSLMBRC", 1, 48, 40, 2);
   REQUIRE(one[0].stages.empty());

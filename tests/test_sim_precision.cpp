@@ -211,9 +211,7 @@ std::vector<ProcessorTrace> busy_trace() {
 
 TEST_CASE("a case after 10^5 earlier cases in one engine gives its t = 0 times to 1e-12 s",
           "[sim][numerics]") {
-  SimulationConfig cfg;
-  cfg.platform = test_platform();
-  cfg.costs = test_costs();
+  const SimulationConfig cfg = test_config();
   const auto trace = busy_trace();
   const auto fresh = in_child([&] { return late_case(cfg, trace, 0, trace); });
   const auto late =
@@ -230,9 +228,7 @@ TEST_CASE("a case after 10^5 earlier cases in one engine gives its t = 0 times t
 
 TEST_CASE("on a clock at 1e6 s a case loses at most one ulp of the clock per clock advance",
           "[sim][numerics]") {
-  SimulationConfig cfg;
-  cfg.platform = test_platform();
-  cfg.costs = test_costs();
+  const SimulationConfig cfg = test_config();
   const auto trace = busy_trace();
   // one earlier case of a million seconds: processor 0 packs 2.5e13 pixels at 40 ns
   auto long_case = fixed_trace(4, 16, 100);
