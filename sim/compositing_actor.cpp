@@ -1,6 +1,7 @@
 #include "compositing_actor.hpp"
 
 #include <fmt/format.h>
+#include <memory>
 #include <simgrid/s4u.hpp>
 
 namespace sortlast::sim {
@@ -12,6 +13,9 @@ namespace {
 sg4::Mailbox* mailbox(const char* kind, int receiver, int stage) {
   return sg4::Mailbox::by_name(fmt::format("{}-{}-{}", kind, receiver, stage));
 }
+
+// What a size-only transfer carries: the address of this marker (nothing reads or writes it).
+char size_only_marker = 0;
 
 // Waits for the comms and returns (latest start, latest finish) of the transfers.
 std::pair<double, double> wait_all(std::vector<sg4::CommPtr>& comms) {
@@ -33,38 +37,39 @@ double CompositingActor::compute(double seconds) const {
 }
 
 void CompositingActor::operator()() {
-  sent_.reserve(static_cast<std::size_t>(schedule_.stages()));
   for (int k = 1; k <= schedule_.stages(); ++k) {
     const StageStep step = schedule_.step(rank_, k);
     StageTiming t;
     t.partner = step.partner;
     t.start = sg4::Engine::get_clock() - origin_;
 
-    sent_.push_back(work_.pack(k));
-    const PackedStage& mine = sent_.back();
-    t.cpy = compute(costs_.pack_seconds(mine.counters));
-    t.bytes_sent = mine.header_bytes + mine.payload_bytes;
+    // The packed stage travels with the header and belongs to the receiver from then on (the
+    // S4U way: a payload handed over by owned pointer); the sender keeps only its sizes.
+    auto mine = std::make_unique<PackedStage>(work_.pack(k));
+    const std::uint64_t header_bytes = mine->header_bytes, payload_bytes = mine->payload_bytes;
+    t.cpy = compute(costs_.pack_seconds(mine->counters));
+    t.bytes_sent = header_bytes + payload_bytes;
 
     // header exchange: sizes and geometry, both directions at once
-    PackedStage* theirs = nullptr;
+    PackedStage* received = nullptr;
     double posted = sg4::Engine::get_clock();
     std::vector<sg4::CommPtr> header{
-        mailbox("head", step.partner, k)
-            ->put_async(const_cast<PackedStage*>(&mine), mine.header_bytes),
-        mailbox("head", rank_, k)->get_async<PackedStage>(&theirs)};
+        mailbox("head", step.partner, k)->put_async(mine.release(), header_bytes),
+        mailbox("head", rank_, k)->get_async<PackedStage>(&received)};
     auto [start, finish] = wait_all(header);
+    const std::unique_ptr<PackedStage> theirs(received);
     t.syn += start - posted;
     t.com += finish - start;
 
-    // data exchange: only the directions that carry something
+    // data exchange: only the directions that carry something; the content came with the
+    // header, so these transfers carry only their size (SimGrid refuses a null payload: they
+    // carry a pointer to a marker nobody reads)
     std::vector<sg4::CommPtr> data;
     posted = sg4::Engine::get_clock();
-    if (mine.payload_bytes > 0)
-      data.push_back(mailbox("data", step.partner, k)
-                         ->put_async(const_cast<PackedStage*>(&mine), mine.payload_bytes));
-    PackedStage* payload_owner = nullptr;
-    if (theirs->payload_bytes > 0)
-      data.push_back(mailbox("data", rank_, k)->get_async<PackedStage>(&payload_owner));
+    if (payload_bytes > 0)
+      data.push_back(mailbox("data", step.partner, k)->put_async(&size_only_marker, payload_bytes));
+    void* none = nullptr;
+    if (theirs->payload_bytes > 0) data.push_back(mailbox("data", rank_, k)->get_async(&none));
     if (!data.empty()) {
       std::tie(start, finish) = wait_all(data);
       t.syn += start - posted;

@@ -32,7 +32,6 @@ private:
   double speed_;
   double origin_; // the case's time zero on the engine's clock: timelines are relative to it
   ActorTimeline& timeline_;
-  std::vector<PackedStage> sent_; // kept until the end: the partner may still read them
 };
 
 } // namespace sortlast::sim
