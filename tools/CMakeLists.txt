@@ -1,10 +1,11 @@
-# Code version recorded in results (results must be traceable to the code that made them).
-execute_process(COMMAND git describe --always --dirty --abbrev=12
-                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE SORTLAST_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT SORTLAST_GIT)
-  set(SORTLAST_GIT "unknown")
-endif()
+# Code version recorded in results (results must be traceable to the code that made them):
+# regenerated at every build, not only at configure time.
+set(code_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/code_version.cpp)
+add_custom_target(sortlast_code_version
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${code_version_cpp}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/code_version.cmake
+  BYPRODUCTS ${code_version_cpp}
+  COMMENT "Code version from git describe" VERBATIM)
 
 # Scenario files, scene rendering with its cache, and result writers: shared by the commands.
 add_library(sortlast_app STATIC
@@ -21,10 +22,11 @@ add_library(sortlast_app STATIC
   app/scenario_run.cpp
   app/table_comparison.cpp
   app/trace_io.cpp
+  ${code_version_cpp}
 )
+add_dependencies(sortlast_app sortlast_code_version)
 target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SORTLAST_GIT="${SORTLAST_GIT}")
+target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplusplus::tomlplusplus
                       nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
 
@@ -40,8 +42,7 @@ add_executable(sortlast
   cli/table2_command.cpp
   cli/validators.cpp
 )
-target_compile_definitions(sortlast PRIVATE
-  SORTLAST_VERSION="${PROJECT_VERSION}" SORTLAST_GIT="${SORTLAST_GIT}")
+target_compile_definitions(sortlast PRIVATE SORTLAST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sortlast PRIVATE sortlast_app CLI11::CLI11 fmt::fmt)
 # The contract: the program is build/sortlast.
 set_target_properties(sortlast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

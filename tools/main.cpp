@@ -1,4 +1,5 @@
 // sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
+#include "app/code_version.hpp"
 #include "cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -10,8 +11,8 @@ namespace {
 int run(int argc, char** argv) {
   CLI::App app{"sortlast: simulate sort-last image compositing (binary swap and its variants) "
                "on cluster networks"};
-  app.set_version_flag("--version",
-                       std::string("sortlast ") + SORTLAST_VERSION + " (" + SORTLAST_GIT + ")");
+  app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
+                                        sortlast::app::code_version() + ")");
   app.require_subcommand(1);
   sortlast::cli::register_demo(app);
   sortlast::cli::register_render(app);

@@ -1,4 +1,5 @@
 #include "accuracy.hpp"
+#include "app/code_version.hpp"
 
 #include "analytic_model.hpp"
 #include "dag_model.hpp"
@@ -134,7 +135,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   SceneRenderer renderer(sc.scene, o.run.cache);
   nlohmann::json out;
   out["scenario"] = sc.path;
-  out["code_version"] = SORTLAST_GIT;
+  out["code_version"] = code_version();
   out["platform"] = machine.platform.name;
   out["calibration_file"] = machine.calibration.file;
   if (o.reference) out["reference"] = o.reference->file;

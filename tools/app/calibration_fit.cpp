@@ -1,4 +1,5 @@
 #include "calibration_fit.hpp"
+#include "app/code_version.hpp"
 
 #include "atomic_file.hpp"
 #include "inprocess.hpp"
@@ -132,7 +133,7 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
     rows.push_back(r);
   meta.insert("rows", rows);
   meta.insert("priors", o.priors);
-  meta.insert("code_version", std::string(SORTLAST_GIT));
+  meta.insert("code_version", std::string(code_version()));
   toml::table costs;
   for (const std::string& name : sim::cost_parameter_names()) {
     sim::CostModel copy = fit.costs;

@@ -1,4 +1,5 @@
 #include "scenario_run.hpp"
+#include "app/code_version.hpp"
 
 #include "atomic_file.hpp"
 #include "process_pool.hpp"
@@ -160,7 +161,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
 
   nlohmann::json r;
   r["scenario"] = sc.path;
-  r["code_version"] = SORTLAST_GIT;
+  r["code_version"] = code_version();
   r["machine"] = {{"platform", machine.platform.name},
                   {"platform_file", machine.platform.file},
                   {"bandwidth_Bps", machine.platform.bandwidth_Bps},

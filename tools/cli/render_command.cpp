@@ -1,5 +1,6 @@
 // `sortlast render SCENARIO.toml`: render one view of a scenario's scene for n processors,
 // composite the subimages with the serial reference, and report the scene's sparsity.
+#include "app/code_version.hpp"
 #include "commands.hpp"
 
 #include "app/atomic_file.hpp"
@@ -47,7 +48,7 @@ void run_render(const RenderOptions& o) {
 
   nlohmann::json j;
   j["scenario"] = sc.path;
-  j["code_version"] = SORTLAST_GIT;
+  j["code_version"] = app::code_version();
   j["volume"] = sc.scene.volume;
   j["n"] = n;
   j["view"] = o.view;

@@ -4,6 +4,7 @@
 // areas, the fraction of blank pixels inside the BR and inside the MBR spans, and the bytes each
 // method sends per processor (from the kernels' work counters, per stage and in all), with the
 // ratios that carry the study's signal: BSLMBR/BSLBR (MBR), BSLBRC/BSLBR and BSLMBRC/BSLMBR (RLE).
+#include "app/code_version.hpp"
 #include "commands.hpp"
 
 #include "app/atomic_file.hpp"
@@ -77,7 +78,7 @@ void run_sparsity(const SparsityOptions& o) {
   const int views = sc.scene.sweep.views;
   nlohmann::json j;
   j["scenario"] = sc.path;
-  j["code_version"] = SORTLAST_GIT;
+  j["code_version"] = app::code_version();
   j["volume"] = sc.scene.volume;
   j["transfer_function_preset"] = sc.scene.tf_preset;
   j["screen"] = {sc.scene.width, sc.scene.height};
