@@ -9,6 +9,8 @@ namespace sortlast::sim {
 toml::table parse_toml_file(const std::string& file, const std::string& what) {
   if (!std::filesystem::exists(file))
     throw std::runtime_error(fmt::format("{}: no such {}", file, what));
+  if (std::filesystem::is_directory(file))
+    throw std::runtime_error(fmt::format("{}: is a directory, expected a {} (TOML)", file, what));
   try {
     return toml::parse_file(file);
   } catch (const toml::parse_error& e) {

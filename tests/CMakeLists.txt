@@ -60,6 +60,20 @@ foreach(bad "--no-such-flag" "no-such-subcommand" "demo;--n;6" "demo;--bogus")
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
   set_tests_properties(cli.misuse${name} PROPERTIES LABELS unit)
 endforeach()
+# A missing file or a directory is a bad file: exit code 1 and one line naming it (README).
+function(expect_bad_file name text) # the program's arguments follow
+  add_test(NAME cli.bad_file.${name}
+           COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> "-DARGS=${ARGN}" -DEXPECT=1
+                   "-DEXPECT_TEXT=${text}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+  set_tests_properties(cli.bad_file.${name} PROPERTIES LABELS unit)
+endfunction()
+expect_bad_file(run "/no/such.toml: no such scenario file" run /no/such.toml)
+expect_bad_file(render "/no/such.toml: no such scenario file" render /no/such.toml)
+expect_bad_file(sparsity "/no/such.toml: no such scenario file" sparsity /no/such.toml)
+expect_bad_file(table2 "/no/such.toml: no such reference file" table2 --reference /no/such.toml)
+expect_bad_file(calibrate "/no/such.toml: no such reference file" calibrate /no/such.toml --rows BS)
+expect_bad_file(directory "data: is a directory, expected a scenario file"
+                run ${CMAKE_CURRENT_SOURCE_DIR}/data)
 add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
 set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
 

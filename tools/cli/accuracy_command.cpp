@@ -21,16 +21,13 @@ void register_accuracy(CLI::App& app) {
   auto o = std::make_shared<AccuracyCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "accuracy", "Run a scenario under each model of the ladder: error against run time");
-  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--models", o->accuracy.models,
                   "comma-separated subset of the ladder (default: all)")
       ->delimiter(',')
       ->check(CLI::IsMember(app::ladder_models()));
   cmd->add_option("--reference", o->reference,
-                  "reference table (errors against the paper where it has the case)")
-      ->check(CLI::ExistingFile);
+                  "reference table (errors against the paper where it has the case)");
   cmd->add_option("--out", o->out, "write the accuracy report as JSON");
   cmd->add_option("--fig11-n", o->accuracy.fig11_n, "processor counts for Fig. 11")
       ->delimiter(',')

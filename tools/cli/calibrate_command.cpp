@@ -50,16 +50,14 @@ void register_calibrate(CLI::App& app) {
       app.add_subcommand("calibrate", "Fit per-operation costs to named rows of a reference table");
   cmd->add_option("reference", o->reference,
                   "reference table (TOML), e.g. scenarios/reference/table2.toml")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
   cmd->add_option("--rows", o->fit.rows, "reference rows to fit (the others stay held out)")
       ->required()
       ->delimiter(',');
   cmd->add_flag("--network", o->fit.network,
                 "also fit network latency and bandwidth to the rows' T_com");
   cmd->add_option("--priors", o->fit.priors,
-                  "prior costs (default: the platform's <calibration>-priors.toml)")
-      ->check(CLI::ExistingFile);
+                  "prior costs (default: the platform's <calibration>-priors.toml)");
   cmd->add_option("--out", o->out,
                   "calibration file to write (default: the platform's calibration file)");
   cmd->add_option("--cache-dir", o->fit.cache.directory, "subimage cache")->capture_default_str();

@@ -20,7 +20,7 @@ void register_case(CLI::App& app) {
   auto o = std::make_shared<CaseOptions>();
   CLI::App* cmd = app.add_subcommand("case", "simulate one case (used by run)");
   cmd->group(""); // internal: not listed in --help
-  cmd->add_option("scenario", o->scenario)->required()->check(CLI::ExistingFile);
+  cmd->add_option("scenario", o->scenario)->required();
   cmd->add_option("--method", o->spec.method)->required();
   cmd->add_option("--n", o->spec.n)->required()->check(power_of_two());
   cmd->add_option("--view", o->spec.view)->required()->check(CLI::NonNegativeNumber);

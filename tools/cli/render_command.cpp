@@ -93,9 +93,7 @@ void register_render(CLI::App& app) {
   auto opts = std::make_shared<RenderOptions>();
   CLI::App* cmd =
       app.add_subcommand("render", "Render one view of a scenario's scene and report its sparsity");
-  cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--n", opts->n, "processors (overrides the scenario)")
       ->check(CLI::Range(1, 4096))
       ->check(power_of_two());

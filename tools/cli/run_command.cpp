@@ -31,9 +31,7 @@ void register_run(CLI::App& app) {
   auto o = std::make_shared<RunCommandOptions>();
   CLI::App* cmd =
       app.add_subcommand("run", "Simulate every case of a scenario and write the results as JSON");
-  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--out", o->out,
                   "results file (default: the scenario's [output] json, else none)");
   add_run_options(cmd, o->run);

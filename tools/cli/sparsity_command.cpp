@@ -164,9 +164,7 @@ void register_sparsity(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "sparsity", "Sparsity signature per n: p, P0, BR/MBR areas, blank fractions inside them, "
                   "bytes each method sends");
-  cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--n", opts->n, "processor counts")
       ->delimiter(',')
       ->check(CLI::Range(1, 4096))

@@ -22,11 +22,8 @@ void register_table2(CLI::App& app) {
   auto o = std::make_shared<Table2Options>();
   CLI::App* cmd =
       app.add_subcommand("table2", "Reproduce the study's Table 2 and print it beside the paper's");
-  cmd->add_option("--reference", o->reference, "reference table")
-      ->check(CLI::ExistingFile)
-      ->capture_default_str();
-  cmd->add_option("--scenario", o->scenario, "scenario (default: the one the reference names)")
-      ->check(CLI::ExistingFile);
+  cmd->add_option("--reference", o->reference, "reference table")->capture_default_str();
+  cmd->add_option("--scenario", o->scenario, "scenario (default: the one the reference names)");
   cmd->add_option("--out", o->out, "results file (default: the scenario's [output] json)");
   add_run_options(cmd, o->run);
   cmd->callback([o] {
