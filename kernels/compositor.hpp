@@ -12,6 +12,10 @@
 
 namespace sortlast {
 
+// Bump whenever a kernel's work counters or message sizes change for the same input: it is part
+// of the work-trace cache key, so a kernel change never replays a stale trace.
+constexpr int kKernelVersion = 1;
+
 class ProcessorCompositor {
 public:
   // `subimage` must match the schedule's screen; it is validated (throws std::invalid_argument).

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <string>
 
 namespace sortlast::app {
 
@@ -62,7 +63,8 @@ CaseTrace finish_live(LiveCase& live, const std::vector<Image>& subimages,
 } // namespace
 
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
-  return renderer.cache_key(spec.n, spec.view) + " method=" + spec.method;
+  return renderer.cache_key(spec.n, spec.view) + " method=" + spec.method +
+         " kernels=" + std::to_string(kKernelVersion);
 }
 
 std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec) {
