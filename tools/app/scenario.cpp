@@ -386,6 +386,10 @@ std::string read_output(const std::string& file, const toml::table& t) {
 
 } // namespace
 
+std::string source_tree_path(const std::string& relative) {
+  return (std::filesystem::path(SORTLAST_SOURCE_DIR) / relative).lexically_normal().string();
+}
+
 Scenario load_scenario(const std::string& path) {
   toml::table root;
   try {

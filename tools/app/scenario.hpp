@@ -48,8 +48,8 @@ struct RunSpec {
   int processors_per_node = 1;
   bool crosstraffic = true;
   sim::EnginePrecision precision; // SimGrid's surf/precision and maxmin/precision (expert)
-  std::string output;    // results file (default: none; --out overrides)
-  std::string reference; // published values to compare with (e.g. the study's Table 2)
+  std::string output;             // results file (default: none; --out overrides)
+  std::string reference;          // published values to compare with (e.g. the study's Table 2)
 };
 
 struct Scenario {
@@ -59,5 +59,9 @@ struct Scenario {
 };
 
 Scenario load_scenario(const std::string& path);
+
+// `relative` inside the source tree this program was built from (for defaults such as the
+// study's reference table, so that commands work from any directory).
+std::string source_tree_path(const std::string& relative);
 
 } // namespace sortlast::app

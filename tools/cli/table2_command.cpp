@@ -5,6 +5,7 @@
 #include "app/atomic_file.hpp"
 #include "app/table_comparison.hpp"
 
+#include <filesystem>
 #include <fmt/format.h>
 
 namespace sortlast::cli {
@@ -22,11 +23,17 @@ void register_table2(CLI::App& app) {
   auto o = std::make_shared<Table2Options>();
   CLI::App* cmd =
       app.add_subcommand("table2", "Reproduce the study's Table 2 and print it beside the paper's");
-  cmd->add_option("--reference", o->reference, "reference table")->capture_default_str();
+  CLI::Option* reference = cmd->add_option("--reference", o->reference,
+                                           "reference table (default: the study's, from "
+                                           "this directory or the source tree)")
+                               ->capture_default_str();
   cmd->add_option("--scenario", o->scenario, "scenario (default: the one the reference names)");
   cmd->add_option("--out", o->out, "results file (default: the scenario's [output] json)");
   add_run_options(cmd, o->run);
-  cmd->callback([o] {
+  cmd->callback([o, reference] {
+    // run from another directory: the study's table from the source tree the program came from
+    if (reference->count() == 0 && !std::filesystem::exists(o->reference))
+      o->reference = app::source_tree_path(o->reference);
     const app::ReferenceTable ref = app::load_reference(o->reference);
     const app::Scenario sc = app::load_scenario(o->scenario.empty() ? ref.scenario : o->scenario);
     if (std::find(sc.run.n.begin(), sc.run.n.end(), ref.n) == sc.run.n.end())
