@@ -282,11 +282,8 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   s.raw.value_max = s.value_max;
   // transfer_function = "PRESET" (a named HU preset) or a [scene.transfer_function] table
   if (const toml::node* tfn = r.node("transfer_function"); tfn && tfn->is_string()) {
-    s.tf_preset = *tfn->value<std::string>();
     try {
-      const TransferFunction preset = transfer_function_preset(s.tf_preset);
-      s.transfer_function = preset.points();
-      s.tf_units = preset.units();
+      apply_transfer_function_preset(s, *tfn->value<std::string>());
     } catch (const std::invalid_argument& e) {
       r.fail(tfn, "transfer_function", e.what());
     }
@@ -385,6 +382,13 @@ std::string read_output(const std::string& file, const toml::table& t) {
 }
 
 } // namespace
+
+void apply_transfer_function_preset(SceneSpec& scene, const std::string& name) {
+  const TransferFunction preset = transfer_function_preset(name);
+  scene.tf_preset = name;
+  scene.transfer_function = preset.points();
+  scene.tf_units = preset.units();
+}
 
 std::string source_tree_path(const std::string& relative) {
   return (std::filesystem::path(SORTLAST_SOURCE_DIR) / relative).lexically_normal().string();

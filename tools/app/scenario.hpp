@@ -58,6 +58,10 @@ struct Scenario {
   RunSpec run;
 };
 
+// Sets the scene's transfer function to a named HU preset (its name, points and units);
+// throws std::invalid_argument for an unknown name.
+void apply_transfer_function_preset(SceneSpec& scene, const std::string& name);
+
 Scenario load_scenario(const std::string& path);
 
 // `relative` inside the source tree this program was built from (for defaults such as the

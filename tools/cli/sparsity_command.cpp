@@ -67,12 +67,8 @@ double ratio(const Signature& s, const char* a, const char* b) {
 void run_sparsity(const SparsityOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   app::Scenario sc = app::load_scenario(o.scenario);
-  if (!o.preset.empty()) { // the same scene through another preset (one signature per preset)
-    const TransferFunction tf = transfer_function_preset(o.preset);
-    sc.scene.tf_preset = o.preset;
-    sc.scene.transfer_function = tf.points();
-    sc.scene.tf_units = tf.units();
-  }
+  if (!o.preset.empty()) // the same scene through another preset (one signature per preset)
+    app::apply_transfer_function_preset(sc.scene, o.preset);
   const std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : o.methods;
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const int views = sc.scene.sweep.views;
