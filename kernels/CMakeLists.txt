@@ -23,6 +23,13 @@ add_library(sortlast_kernels STATIC
   region.cpp
   rle.cpp
   schedule.cpp
+  compositing_tree.cpp
+  schedules/registry.cpp
+  schedules/binary_swap.cpp
+  schedules/radix_k.cpp
+  schedules/two_three_swap.cpp
+  schedules/direct_send.cpp
+  schedules/binary_tree.cpp
   synthetic.cpp
 )
 target_include_directories(sortlast_kernels PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

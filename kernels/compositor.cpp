@@ -1,12 +1,13 @@
 #include "compositor.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
 
 namespace sortlast {
 
-ProcessorCompositor::ProcessorCompositor(const Method& method, const BinarySwapSchedule& schedule,
-                                         int rank, Image subimage)
+ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
+                                         Image subimage)
     : method_(method), schedule_(schedule), rank_(rank), image_(std::move(subimage)),
       owned_(Region::whole(schedule.width(), schedule.height())), br_(owned_.bounds()), mbr_(0) {
   if (image_.width() != schedule.width() || image_.height() != schedule.height())
@@ -17,6 +18,14 @@ ProcessorCompositor::ProcessorCompositor(const Method& method, const BinarySwapS
     throw std::invalid_argument(
         fmt::format("rank {} outside [0, {})", rank, schedule.processors()));
   validate_image(image_, fmt::format("subimage {}", rank));
+}
+
+const Round& ProcessorCompositor::round(int k) {
+  if (round_k_ != k) {
+    round_ = schedule_.round(rank_, k);
+    round_k_ = k;
+  }
+  return round_;
 }
 
 WorkCounters ProcessorCompositor::prepare() {
@@ -30,10 +39,9 @@ WorkCounters ProcessorCompositor::prepare() {
   return c;
 }
 
-Message ProcessorCompositor::pack(int stage, WorkCounters& counters) const {
-  const StageStep st = schedule_.step(rank_, stage);
+Message ProcessorCompositor::pack_one(const Region& region, WorkCounters& counters) const {
   Message m;
-  m.footprint = make_footprint(st.sent, method_.rect, br_, mbr_);
+  m.footprint = make_footprint(region, method_.rect, br_, mbr_);
   if (method_.codec == Codec::Rle) {
     m.rle = rle_encode(image_, m.footprint, counters);
     m.payload_bytes = m.rle.bytes();
@@ -52,49 +60,86 @@ Message ProcessorCompositor::pack(int stage, WorkCounters& counters) const {
   return m;
 }
 
-void ProcessorCompositor::absorb(int stage, const Message& message, WorkCounters& counters) {
-  const StageStep st = schedule_.step(rank_, stage);
-  for (const RowSegment& s : message.footprint.segments) {
-    if (!st.kept.contains_row(s.y) || s.x0 < st.kept.x0 || s.x1 > st.kept.x1)
-      throw std::invalid_argument(fmt::format(
-          "processor {} stage {}: received segment row {} [{}, {}) lies outside the kept region",
-          rank_, stage, s.y, s.x0, s.x1));
-  }
-  if (method_.codec == Codec::Rle) {
-    rle_decode_composite(message.rle, message.footprint, image_, st.partner_depth, counters);
-  } else {
-    if (message.raw.size() != message.footprint.pixels)
-      throw std::invalid_argument(
-          fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}", rank_,
-                      stage, message.raw.size(), message.footprint.pixels));
-    const Pixel* next = message.raw.data();
-    for (const RowSegment& s : message.footprint.segments) {
-      const auto w = static_cast<std::size_t>(s.width());
-      composite_span(image_.row(s.y) + s.x0, next, w, st.partner_depth);
-      next += w;
-    }
-    counters.composited += message.footprint.pixels;
-  }
-  update_rectangles(st.kept, message.footprint, counters);
-  owned_ = st.kept;
+std::vector<Message> ProcessorCompositor::pack(int k, WorkCounters& counters) {
+  std::vector<Message> out;
+  for (const Send& s : round(k).sends)
+    out.push_back(pack_one(s.region, counters));
+  return out;
 }
 
-void ProcessorCompositor::update_rectangles(const Region& kept, const Footprint& received,
+void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& received,
+                                 WorkCounters& counters) {
+  const Round& rd = round(k);
+  if (received.size() != rd.receives.size())
+    throw std::invalid_argument(fmt::format("processor {} round {}: {} messages for {} receives",
+                                            rank_, k, received.size(), rd.receives.size()));
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    const Receive& rc = rd.receives[i];
+    const Message& message = *received[i];
+    for (const RowSegment& s : message.footprint.segments) {
+      if (!rc.region.contains_row(s.y) || s.x0 < rc.region.x0 || s.x1 > rc.region.x1)
+        throw std::invalid_argument(fmt::format(
+            "processor {} stage {}: received segment row {} [{}, {}) lies outside the kept region",
+            rank_, k, s.y, s.x0, s.x1));
+    }
+    if (rc.replaces) // pixels this processor never owned: its own there are stale
+      for (int j = 0; j < rc.region.rows; ++j)
+        std::fill(image_.row(rc.region.row_y(j)) + rc.region.x0,
+                  image_.row(rc.region.row_y(j)) + rc.region.x1, Pixel{});
+    if (method_.codec == Codec::Rle) {
+      rle_decode_composite(message.rle, message.footprint, image_, rc.depth, counters);
+    } else {
+      if (message.raw.size() != message.footprint.pixels)
+        throw std::invalid_argument(
+            fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}",
+                        rank_, k, message.raw.size(), message.footprint.pixels));
+      const Pixel* next = message.raw.data();
+      for (const RowSegment& s : message.footprint.segments) {
+        const auto w = static_cast<std::size_t>(s.width());
+        composite_span(image_.row(s.y) + s.x0, next, w, rc.depth);
+        next += w;
+      }
+      counters.composited += message.footprint.pixels;
+    }
+  }
+  // a processor that receives nothing this round only gives its pixels away (tree reduction):
+  // it has no rectangle left to maintain
+  if (!received.empty()) update_rectangles(rd.kept, received, counters);
+  else {
+    br_ = Rect::empty_rect();
+    if (method_.rect == RectMode::Multiple)
+      for (int j = 0; j < owned_.rows; ++j)
+        if (!rd.kept.contains_row(owned_.row_y(j))) mbr_[owned_.row_y(j)] = Span{};
+  }
+  owned_ = rd.kept;
+}
+
+void ProcessorCompositor::update_rectangles(const Region& kept,
+                                            const std::vector<const Message*>& received,
                                             WorkCounters& counters) {
+  const Region still_mine = intersect(kept, owned_);
   if (method_.rect == RectMode::Single) {
-    // O(1): what I keep of my rectangle, joined with the partner's (clipped when sent).
-    br_ = unite(intersect(br_, kept.bounds()), received.bounds);
+    // O(1) per message: what I keep of my rectangle, joined with the received ones (clipped
+    // when sent).
+    br_ = intersect(br_, still_mine.bounds());
+    for (const Message* m : received)
+      br_ = unite(br_, m->footprint.bounds);
     counters.rows_updated += 1;
   } else if (method_.rect == RectMode::Multiple) {
-    // O(rows): clip my spans to the kept region, clear rows I gave away, join the partner's.
+    // O(rows): clip my spans to what I keep, clear rows I gave away, join the received ones.
+    std::uint64_t segments = 0;
     for (int j = 0; j < owned_.rows; ++j) {
       const int y = owned_.row_y(j);
-      mbr_[y] = kept.contains_row(y) ? intersect(mbr_[y], kept.x0, kept.x1) : Span{};
+      mbr_[y] = still_mine.contains_row(y) ? intersect(mbr_[y], still_mine.x0, still_mine.x1)
+                                           : Span{};
     }
-    for (const RowSegment& s : received.segments)
-      mbr_[s.y] = unite(mbr_[s.y], Span{s.x0, s.x1});
+    for (const Message* m : received) {
+      for (const RowSegment& s : m->footprint.segments)
+        mbr_[s.y] = unite(mbr_[s.y], Span{s.x0, s.x1});
+      segments += m->footprint.segments.size();
+    }
     br_ = hull(mbr_, kept);
-    counters.rows_updated += static_cast<std::uint64_t>(owned_.rows) + received.segments.size();
+    counters.rows_updated += static_cast<std::uint64_t>(owned_.rows) + segments;
   }
 }
 

@@ -1,16 +1,60 @@
 #include "inprocess.hpp"
 
+#include "schedules/registry.hpp"
+
+#include <algorithm>
 #include <fmt/format.h>
+#include <numeric>
 #include <stdexcept>
 
 namespace sortlast {
 
+namespace {
+template <class F> std::uint64_t sum(const std::vector<SendRecord>& v, F f) {
+  std::uint64_t s = 0;
+  for (const SendRecord& r : v)
+    s += f(r);
+  return s;
+}
+} // namespace
+
+std::uint64_t StageRecord::header_bytes_sent() const {
+  return sum(sends, [](const SendRecord& r) { return r.header_bytes; });
+}
+std::uint64_t StageRecord::payload_bytes_sent() const {
+  return sum(sends, [](const SendRecord& r) { return r.payload_bytes; });
+}
+std::uint64_t StageRecord::pixels_sent() const {
+  return sum(sends, [](const SendRecord& r) { return r.pixels; });
+}
+std::uint64_t StageRecord::bytes_received() const {
+  std::uint64_t s = 0;
+  for (const ReceiveRecord& r : receives)
+    s += r.bytes;
+  return s;
+}
+
+InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
+                               const OrderForTree& order) {
+  if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
+  const auto schedule =
+      make_schedule(method.schedule, {subimages[0].width(), subimages[0].height(),
+                                      static_cast<int>(subimages.size()), order});
+  return run_schedule(method, *schedule, std::move(subimages));
+}
+
 InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
                                const VisibilityOrder& order) {
-  if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
+  return run_in_process(method, std::move(subimages),
+                        [order](const CompositingTree&) { return order; });
+}
+
+InProcessResult run_schedule(const Method& method, const Schedule& schedule,
+                             std::vector<Image> subimages) {
   const int n = static_cast<int>(subimages.size());
-  const BinarySwapSchedule schedule(method.splitting, subimages[0].width(), subimages[0].height(),
-                                    n, order);
+  if (n != schedule.processors())
+    throw std::invalid_argument(fmt::format("run_in_process: {} subimages for {} processors", n,
+                                            schedule.processors()));
   std::vector<ProcessorCompositor> procs;
   procs.reserve(subimages.size());
   for (int r = 0; r < n; ++r)
@@ -22,26 +66,38 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
     result.processors[static_cast<std::size_t>(r)].prepare =
         procs[static_cast<std::size_t>(r)].prepare();
 
-  for (int k = 1; k <= schedule.stages(); ++k) {
-    std::vector<Message> outbox(subimages.size());
+  for (int k = 1; k <= schedule.rounds(); ++k) {
+    std::vector<std::vector<Message>> outbox(subimages.size());
     std::vector<StageRecord> records(subimages.size());
+    // inbox[r]: (sender, index in the sender's outbox), senders ascending
+    std::vector<std::vector<std::pair<int, std::size_t>>> inbox(subimages.size());
     for (int r = 0; r < n; ++r) {
       const auto i = static_cast<std::size_t>(r);
-      StageRecord& rec = records[i];
-      const StageStep st = schedule.step(r, k);
-      rec.partner = st.partner;
-      rec.partner_depth = st.partner_depth;
-      outbox[i] = procs[i].pack(k, rec.pack);
-      rec.header_bytes_sent = outbox[i].header_bytes;
-      rec.payload_bytes_sent = outbox[i].payload_bytes;
-      rec.pixels_sent = outbox[i].footprint.pixels;
+      outbox[i] = procs[i].pack(k, records[i].pack);
+      const Round& rd = procs[i].round(k);
+      for (std::size_t m = 0; m < outbox[i].size(); ++m) {
+        const Message& msg = outbox[i][m];
+        records[i].sends.push_back(
+            {rd.sends[m].to, msg.header_bytes, msg.payload_bytes, msg.footprint.pixels});
+        inbox[static_cast<std::size_t>(rd.sends[m].to)].emplace_back(r, m);
+      }
     }
     for (int r = 0; r < n; ++r) {
       const auto i = static_cast<std::size_t>(r);
-      const Message& in = outbox[static_cast<std::size_t>(records[i].partner)];
-      records[i].bytes_received = in.bytes();
+      const Round& rd = procs[i].round(k);
+      std::vector<const Message*> in;
+      for (const Receive& rc : rd.receives) {
+        const auto it = std::lower_bound(inbox[i].begin(), inbox[i].end(),
+                                         std::pair<int, std::size_t>{rc.from, 0});
+        if (it == inbox[i].end() || it->first != rc.from)
+          throw std::logic_error(fmt::format("schedule {}: round {}: {} expects a message from {}",
+                                             schedule.name(), k, r, rc.from));
+        const Message& msg = outbox[static_cast<std::size_t>(rc.from)][it->second];
+        in.push_back(&msg);
+        records[i].receives.push_back({rc.from, rc.depth, rc.replaces, msg.bytes()});
+      }
       procs[i].absorb(k, in, records[i].absorb);
-      result.processors[i].stages.push_back(records[i]);
+      result.processors[i].stages.push_back(std::move(records[i]));
     }
   }
   for (int r = 0; r < n; ++r)

@@ -1,23 +1,39 @@
 #pragma once
-// Runs a method's binary-swap schedule for n processors inside one process: every exchange is a
-// direct hand-over of the Message. It returns the gathered final image and, per processor and
-// stage, the work counters and message sizes: the work trace a simulator charges time for.
+// Runs a method's schedule for n processors inside one process: every exchange is a direct
+// hand-over of the Message. It returns the gathered final image and, per processor and round,
+// the work counters and message sizes: the work trace a simulator charges time for.
 #include "compositor.hpp"
 
 #include <vector>
 
 namespace sortlast {
 
+struct SendRecord {
+  int to = 0;
+  std::uint64_t header_bytes = 0;
+  std::uint64_t payload_bytes = 0;
+  std::uint64_t pixels = 0; // footprint pixels (before RLE)
+  std::uint64_t bytes() const { return header_bytes + payload_bytes; }
+};
+struct ReceiveRecord {
+  int from = 0;
+  Depth depth = Depth::ReceivedBehind;
+  bool replaces = false;
+  std::uint64_t bytes = 0;
+};
+
+// One processor's round (binary swap: a stage, one send and one receive).
 struct StageRecord {
-  int partner = 0;
-  Depth partner_depth = Depth::ReceivedBehind;
-  std::uint64_t header_bytes_sent = 0;
-  std::uint64_t payload_bytes_sent = 0;
-  std::uint64_t bytes_received = 0;
-  std::uint64_t pixels_sent = 0; // footprint pixels (before RLE)
-  WorkCounters pack;             // send side: copy, RLE encode      (the study's T_cpy)
-  WorkCounters absorb;           // receive side: decode, over, BR/MBR update (T_cal)
-  std::uint64_t bytes_sent() const { return header_bytes_sent + payload_bytes_sent; }
+  std::vector<SendRecord> sends;       // the schedule's send order
+  std::vector<ReceiveRecord> receives; // the schedule's compositing order
+  WorkCounters pack;   // send side: copy, RLE encode      (the study's T_cpy)
+  WorkCounters absorb; // receive side: decode, over, BR/MBR update (T_cal)
+
+  std::uint64_t header_bytes_sent() const;
+  std::uint64_t payload_bytes_sent() const;
+  std::uint64_t bytes_sent() const { return header_bytes_sent() + payload_bytes_sent(); }
+  std::uint64_t pixels_sent() const;
+  std::uint64_t bytes_received() const;
 };
 
 struct ProcessorTrace {
@@ -31,9 +47,16 @@ struct InProcessResult {
   Image final_image;
 };
 
-// Throws std::invalid_argument for n not a power of two, mismatched sizes or invalid pixels.
+// Runs the method's schedule (made from the registry for n = subimages.size(), the screen of
+// the subimages and the view's order). Throws std::invalid_argument for an n the schedule does
+// not allow, mismatched sizes or invalid pixels.
+InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
+                               const OrderForTree& order);
+// The same with one order for the schedule's tree (it must have enough levels).
 InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
                                const VisibilityOrder& order);
+InProcessResult run_schedule(const Method& method, const Schedule& schedule,
+                             std::vector<Image> subimages);
 
 // Assembles the final image from each processor's owned region; throws if the regions do not
 // tile the screen exactly once.

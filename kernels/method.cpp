@@ -7,24 +7,50 @@ namespace sortlast {
 
 const std::array<Method, 7>& all_methods() {
   static const std::array<Method, 7> methods{{
-      {"BS", Splitting::Block, RectMode::Single, Codec::None},
-      {"BSBRC", Splitting::Block, RectMode::Single, Codec::Rle},
-      {"BSLC", Splitting::Interleaved, RectMode::None, Codec::Rle},
-      {"BSLBR", Splitting::Interleaved, RectMode::Single, Codec::None},
-      {"BSLBRC", Splitting::Interleaved, RectMode::Single, Codec::Rle},
-      {"BSLMBR", Splitting::Interleaved, RectMode::Multiple, Codec::None},
-      {"BSLMBRC", Splitting::Interleaved, RectMode::Multiple, Codec::Rle},
+      {"BS", "bswap-block", RectMode::Single, Codec::None},
+      {"BSBRC", "bswap-block", RectMode::Single, Codec::Rle},
+      {"BSLC", "bswap-interleaved", RectMode::None, Codec::Rle},
+      {"BSLBR", "bswap-interleaved", RectMode::Single, Codec::None},
+      {"BSLBRC", "bswap-interleaved", RectMode::Single, Codec::Rle},
+      {"BSLMBR", "bswap-interleaved", RectMode::Multiple, Codec::None},
+      {"BSLMBRC", "bswap-interleaved", RectMode::Multiple, Codec::Rle},
   }};
   return methods;
 }
 
-const Method& method_by_name(std::string_view name) {
-  std::string valid;
-  for (const Method& m : all_methods()) {
+std::string Method::canonical() const {
+  return fmt::format("{}-{}-{}", schedule, to_string(rect), to_string(codec));
+}
+
+Method method_by_name(std::string_view name) {
+  for (const Method& m : all_methods())
     if (m.name == name) return m;
-    valid += (valid.empty() ? "" : ", ") + std::string(m.name);
-  }
-  throw std::invalid_argument(fmt::format("unknown method '{}': expected one of {}", name, valid));
+  // <schedule>-<rect>-<codec>: the schedule part may itself hold '-' (bswap-block)
+  const auto expected = [&] {
+    std::string aliases;
+    for (const Method& m : all_methods())
+      aliases += (aliases.empty() ? "" : ", ") + m.name;
+    return std::invalid_argument(fmt::format(
+        "unknown method '{}': expected one of {} or <schedule>-<rect>-<codec> with rect none, BR "
+        "or MBR and codec raw or RLE (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
+        name, aliases));
+  };
+  const std::size_t c = name.rfind('-');
+  if (c == std::string_view::npos || c == 0) throw expected();
+  const std::size_t r = name.rfind('-', c - 1);
+  if (r == std::string_view::npos || r == 0) throw expected();
+  Method m;
+  m.name = std::string(name);
+  m.schedule = std::string(name.substr(0, r));
+  const std::string_view rect = name.substr(r + 1, c - r - 1), codec = name.substr(c + 1);
+  if (rect == "none") m.rect = RectMode::None;
+  else if (rect == "BR") m.rect = RectMode::Single;
+  else if (rect == "MBR") m.rect = RectMode::Multiple;
+  else throw expected();
+  if (codec == "raw") m.codec = Codec::None;
+  else if (codec == "RLE") m.codec = Codec::Rle;
+  else throw expected();
+  return m;
 }
 
 std::string_view to_string(Splitting s) {
@@ -42,7 +68,7 @@ std::string_view to_string(RectMode m) {
   return "?";
 }
 std::string_view to_string(Codec c) {
-  return c == Codec::None ? "none" : "RLE";
+  return c == Codec::None ? "raw" : "RLE";
 }
 
 } // namespace sortlast

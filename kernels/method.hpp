@@ -1,29 +1,35 @@
 #pragma once
-// The seven compositing methods of the study as combinations of three independent choices.
-// Code paths branch on the choices, never on the method name.
+// A compositing method is three independent choices: a schedule (who sends which region to
+// whom, round by round: schedules/registry.hpp), a rectangle mode and a codec. Its canonical
+// name is "<schedule>-<rect>-<codec>" (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw); the
+// study's seven methods keep their names as aliases. Code paths branch on the choices, never
+// on the name.
 #include <array>
 #include <string>
 #include <string_view>
 
 namespace sortlast {
 
-enum class Splitting { Block, Interleaved };
+enum class Splitting { Block, Interleaved }; // binary swap's two ways to halve a region
 enum class RectMode { None, Single, Multiple }; // no rectangle, one BR, one span per scanline
 enum class Codec { None, Rle };
 
 struct Method {
-  std::string_view name;
-  Splitting splitting;
-  RectMode rect;
-  Codec codec;
+  std::string name;     // as the user wrote it (results report this name)
+  std::string schedule; // a schedule name: bswap-block, radixk8x8, 23swap, ...
+  RectMode rect = RectMode::Single;
+  Codec codec = Codec::None;
+  std::string canonical() const; // <schedule>-<rect>-<codec>
 };
 
+// The study's seven methods (BS, BSBRC, BSLC, BSLBR, BSLBRC, BSLMBR, BSLMBRC), in its order.
 const std::array<Method, 7>& all_methods();
-// Throws std::invalid_argument listing the valid names.
-const Method& method_by_name(std::string_view name);
+// An alias of the study or a canonical name. Throws std::invalid_argument saying what is
+// expected. The schedule part is checked when a schedule is made (it needs n).
+Method method_by_name(std::string_view name);
 
 std::string_view to_string(Splitting s);
-std::string_view to_string(RectMode m);
-std::string_view to_string(Codec c);
+std::string_view to_string(RectMode m); // none | BR | MBR
+std::string_view to_string(Codec c);    // raw | RLE
 
 } // namespace sortlast

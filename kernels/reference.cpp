@@ -67,6 +67,44 @@ double gamma(double k) {
 }
 } // namespace
 
+ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
+                                  const std::vector<int>& order) {
+  if (subimages.empty()) throw std::invalid_argument("reference compositor: no subimages");
+  std::vector<bool> seen(subimages.size(), false);
+  if (order.size() != subimages.size())
+    throw std::invalid_argument(fmt::format("reference compositor: order lists {} of {} subimages",
+                                            order.size(), subimages.size()));
+  for (int i : order) {
+    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() || seen[static_cast<std::size_t>(i)])
+      throw std::invalid_argument(
+          fmt::format("reference compositor: order is not a permutation (entry {})", i));
+    seen[static_cast<std::size_t>(i)] = true;
+  }
+  const int w = subimages[0].width(), h = subimages[0].height();
+  for (const SparseSubimage& s : subimages)
+    if (s.width() != w || s.height() != h)
+      throw std::invalid_argument("reference compositor: subimages differ in size");
+  ImageD out{w, h, std::vector<PixelD>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
+                                       PixelD{0, 0, 0, 0})};
+  for (int i : order) {
+    const SparseSubimage& layer = subimages[static_cast<std::size_t>(i)];
+    for (int y = layer.br().y0; y < layer.br().y1; ++y) {
+      const Span sp = layer.span(y);
+      const Pixel* px = layer.span_pixels(y);
+      for (int x = sp.x0; x < sp.x1; ++x, ++px) {
+        PixelD& o = out.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
+                               static_cast<std::size_t>(x)];
+        const double t = 1.0 - o[3];
+        o[0] += t * double(px->r);
+        o[1] += t * double(px->g);
+        o[2] += t * double(px->b);
+        o[3] += t * double(px->a);
+      }
+    }
+  }
+  return out;
+}
+
 ImageD composite_reference_double(const std::vector<Image>& subimages,
                                   const std::vector<int>& order) {
   return composite_wide<double>(subimages, order);

@@ -16,6 +16,7 @@
 // underflow into float's subnormal range relative error is no longer bounded by u: each rounding
 // then adds at most 2^-150 absolute, so both bounds add 6 n 2^-150.
 #include "image.hpp"
+#include "sparse_image.hpp"
 
 #include <array>
 #include <vector>
@@ -37,6 +38,10 @@ using ImageLD = WideImage<long double>; // x87 extended: the "exact" result of t
 // `front_to_back` lists subimage indices, nearest first; all images share one size.
 Image composite_reference(const std::vector<Image>& subimages,
                           const std::vector<int>& front_to_back);
+// The same from sparse subimages, streaming: memory is one double screen, not n dense images
+// (pixels outside the spans are blank, which adds exactly +0 to every channel).
+ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
+                                  const std::vector<int>& front_to_back);
 ImageD composite_reference_double(const std::vector<Image>& subimages,
                                   const std::vector<int>& front_to_back);
 ImageLD composite_reference_long_double(const std::vector<Image>& subimages,

@@ -78,5 +78,10 @@ inline void Region::row_range(int y0, int y1, int& j0, int& j1) const {
 void split_block(const Region& r, int axis, Region& low, Region& high);
 // Interleaved splitting: rows of even index go to `even`, rows of odd index to `odd`.
 void split_interleaved(const Region& r, Region& even, Region& odd);
+// Piece i of k of a block split along `axis`: pieces differ by at most one column/row, the
+// lower ones get the extra (k = 2 is split_block).
+Region split_block_piece(const Region& r, int axis, int k, int i);
+// The pixels two regions share, as a region (rows in both progressions, columns in both ranges).
+Region intersect(const Region& a, const Region& b);
 
 } // namespace sortlast

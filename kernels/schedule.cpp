@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <fmt/format.h>
-#include <numeric>
 #include <stdexcept>
 
 namespace sortlast {
@@ -28,65 +27,110 @@ Depth VisibilityOrder::partner_depth(int rank, int level) const {
 }
 
 std::vector<int> VisibilityOrder::front_to_back(int n) const {
-  const int s = binary_swap_stages(n);
-  if (s > levels())
-    throw std::invalid_argument(
-        fmt::format("visibility order has {} levels, {} processors need {}", levels(), n, s));
-  // Sort key: for each level from the root down, 0 if the rank is on the near side.
-  auto key = [&](int r) {
-    int k = 0;
-    for (int b = s - 1; b >= 0; --b) {
-      const int bit = (r >> b) & 1;
-      k = (k << 1) | (low_in_front(b) ? bit : 1 - bit);
-    }
-    return k;
-  };
-  std::vector<int> ranks(static_cast<std::size_t>(n));
-  std::iota(ranks.begin(), ranks.end(), 0);
-  std::sort(ranks.begin(), ranks.end(), [&](int a, int b) { return key(a) < key(b); });
-  return ranks;
+  return front_to_back(CompositingTree::binary(n));
 }
 
-BinarySwapSchedule::BinarySwapSchedule(Splitting splitting, int width, int height, int n,
-                                       VisibilityOrder order)
-    : splitting_(splitting), width_(width), height_(height), n_(n), stages_(binary_swap_stages(n)),
-      order_(std::move(order)) {
+std::vector<int> VisibilityOrder::front_to_back(const CompositingTree& tree) const {
+  if (tree.depth() > levels())
+    throw std::invalid_argument(fmt::format("visibility order has {} levels, {} processors need {}",
+                                            levels(), tree.leaves(), tree.depth()));
+  // Visit the root's children nearest first, recursively: within a node the children are slabs
+  // along one axis, so their order is their rank order or its reverse.
+  std::vector<int> out;
+  out.reserve(static_cast<std::size_t>(tree.leaves()));
+  std::function<void(int, int)> visit = [&](int level, int node) {
+    if (level == 0) {
+      out.push_back(tree.starts(0)[static_cast<std::size_t>(node)]);
+      return;
+    }
+    const int first = tree.starts(level)[static_cast<std::size_t>(node)];
+    const int last = tree.starts(level)[static_cast<std::size_t>(node) + 1];
+    std::vector<int> children;
+    for (int c = tree.node_index(first, level - 1);
+         c < static_cast<int>(tree.starts(level - 1).size()) - 1 &&
+         tree.starts(level - 1)[static_cast<std::size_t>(c)] < last;
+         ++c)
+      children.push_back(c);
+    if (!low_in_front(level - 1)) std::reverse(children.begin(), children.end());
+    for (int c : children)
+      visit(level - 1, c);
+  };
+  visit(tree.depth(), 0);
+  return out;
+}
+
+Schedule::Schedule(std::string name, int width, int height, CompositingTree tree,
+                   VisibilityOrder order, std::vector<int> group_levels)
+    : name_(std::move(name)), width_(width), height_(height), tree_(std::move(tree)),
+      order_(std::move(order)), group_level_(std::move(group_levels)) {
   if (width < 1 || height < 1)
     throw std::invalid_argument(fmt::format("schedule: screen {} x {} is empty", width, height));
-  if (order_.levels() < stages_)
-    throw std::invalid_argument(fmt::format(
-        "schedule: visibility order has {} levels, n = {} needs {}", order_.levels(), n, stages_));
-  owned_.assign(static_cast<std::size_t>(n), {});
-  for (int r = 0; r < n; ++r) {
-    auto& chain = owned_[static_cast<std::size_t>(r)];
-    chain.push_back(Region::whole(width, height));
-    for (int k = 1; k <= stages_; ++k) {
-      Region low, high;
-      if (splitting == Splitting::Block)
-        split_block(chain.back(), (k - 1) % 2, low, high);
-      else
-        split_interleaved(chain.back(), low, high);
-      chain.push_back(((r >> (k - 1)) & 1) ? high : low);
-    }
+  if (order_.levels() < tree_.depth())
+    throw std::invalid_argument(fmt::format("schedule: visibility order has {} levels, n = {} needs {}",
+                                            order_.levels(), tree_.leaves(), tree_.depth()));
+  for (std::size_t k = 0; k < group_level_.size(); ++k)
+    if (group_level_[k] <= (k ? group_level_[k - 1] : 0) || group_level_[k] > tree_.depth())
+      throw std::logic_error(fmt::format("schedule {}: round {} groups at tree level {}", name_,
+                                         k + 1, group_level_[k]));
+  if (!group_level_.empty() && group_level_.back() != tree_.depth())
+    throw std::logic_error(fmt::format("schedule {}: the last round does not span the root", name_));
+  front_to_back_ = order_.front_to_back(tree_);
+  position_.assign(front_to_back_.size(), 0);
+  for (std::size_t i = 0; i < front_to_back_.size(); ++i)
+    position_[static_cast<std::size_t>(front_to_back_[i])] = static_cast<int>(i);
+}
+
+void Schedule::set_owned(std::vector<std::vector<Region>> owned) {
+  if (owned.size() != static_cast<std::size_t>(processors()))
+    throw std::logic_error(fmt::format("schedule {}: regions for {} of {} processors", name_,
+                                       owned.size(), processors()));
+  for (const auto& chain : owned)
+    if (chain.size() != static_cast<std::size_t>(rounds()) + 1)
+      throw std::logic_error(fmt::format("schedule {}: a region chain of {} entries, {} rounds",
+                                         name_, chain.size(), rounds()));
+  owned_ = std::move(owned);
+}
+
+const Region& Schedule::owned_after(int rank, int k) const {
+  if (rank < 0 || rank >= processors() || k < 0 || k > rounds())
+    throw std::out_of_range(fmt::format("schedule: rank {} round {} out of range (n = {}, {} rounds)",
+                                        rank, k, processors(), rounds()));
+  return owned_[static_cast<std::size_t>(rank)][static_cast<std::size_t>(k)];
+}
+
+Round Schedule::round(int rank, int k) const {
+  if (k < 1 || k > rounds())
+    throw std::out_of_range(fmt::format("schedule: round {} outside [1, {}]", k, rounds()));
+  Round out;
+  out.kept = owned_after(rank, k);
+  const Region& before = owned_after(rank, k - 1);
+  const int group = group_level(k), child = group_level(k - 1);
+  const int my_child = tree_.node_index(rank, child);
+  for (int q = tree_.node_first(rank, group); q < tree_.node_last(rank, group); ++q) {
+    if (q == rank) continue;
+    // every pixel is owned by one member of each child group before the round, and by one
+    // member of the whole group after it: each new owner gets it from each child's old owner
+    const Region give = intersect(before, owned_after(q, k));
+    if (!give.empty()) out.sends.push_back({q, give});
+    const Region take = intersect(owned_after(q, k - 1), out.kept);
+    if (take.empty()) continue;
+    const bool same_child = tree_.node_index(q, child) == my_child;
+    out.receives.push_back({q, take, same_child ? Depth::ReceivedBehind : depth_of(q, rank), same_child});
   }
-}
-
-const Region& BinarySwapSchedule::owned_after(int rank, int stage) const {
-  if (rank < 0 || rank >= n_ || stage < 0 || stage > stages_)
-    throw std::out_of_range(fmt::format("schedule: rank {} stage {} out of range (n = {}, s = {})",
-                                        rank, stage, n_, stages_));
-  return owned_[static_cast<std::size_t>(rank)][static_cast<std::size_t>(stage)];
-}
-
-StageStep BinarySwapSchedule::step(int rank, int stage) const {
-  if (stage < 1 || stage > stages_)
-    throw std::out_of_range(fmt::format("schedule: stage {} outside [1, {}]", stage, stages_));
-  StageStep st;
-  st.partner = rank ^ (1 << (stage - 1));
-  st.kept = owned_after(rank, stage);
-  st.sent = owned_after(st.partner, stage);
-  st.partner_depth = order_.partner_depth(rank, stage - 1);
-  return st;
+  // own group's pixels first (onto blank); then the groups in front, nearest first; then the
+  // groups behind, nearest first. Pieces of one group are disjoint: their order is immaterial.
+  const auto pos = [&](const Receive& r) { return position_[static_cast<std::size_t>(r.from)]; };
+  const int me = position_[static_cast<std::size_t>(rank)];
+  std::stable_sort(out.receives.begin(), out.receives.end(), [&](const Receive& a, const Receive& b) {
+    const auto key = [&](const Receive& r) {
+      const int p = pos(r);
+      if (r.replaces) return std::pair<int, int>{0, p};
+      if (p < me) return std::pair<int, int>{1, me - p};
+      return std::pair<int, int>{2, p - me};
+    };
+    return key(a) < key(b);
+  });
+  return out;
 }
 
 } // namespace sortlast

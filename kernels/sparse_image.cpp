@@ -49,6 +49,11 @@ Span SparseSubimage::span(int y) const {
   return spans_[static_cast<std::size_t>(y - br_.y0)];
 }
 
+const Pixel* SparseSubimage::span_pixels(int y) const {
+  if (span(y).empty()) return nullptr;
+  return pixels_.data() + offsets_[static_cast<std::size_t>(y - br_.y0)];
+}
+
 std::uint64_t SparseSubimage::nonblank() const {
   std::uint64_t n = 0;
   for (const Pixel& p : pixels_)

@@ -27,6 +27,8 @@ public:
   const Rect& br() const { return br_; }
   // Span of row y (empty outside the BR).
   Span span(int y) const;
+  // The pixels of span(y), span(y).width() of them (null for an empty span).
+  const Pixel* span_pixels(int y) const;
   std::int64_t br_area() const { return br_.area(); }
   std::int64_t mbr_area() const { return static_cast<std::int64_t>(pixels_.size()); }
   std::uint64_t nonblank() const;

@@ -1,8 +1,9 @@
 #pragma once
-// One processor of binary-swap compositing as a SimGrid actor. Per stage, as an MPI code with
-// MPI_Sendrecv would: pack (charged compute), exchange a small header with the partner (both
-// directions posted together), exchange the data (each side posts only the non-empty
-// directions, known from the headers), composite (charged compute).
+// One processor of a compositing schedule as a SimGrid actor. Per round, as an MPI code with
+// nonblocking sends and receives would: pack (charged compute), exchange the small headers
+// with every peer of the round (all posted together), exchange the data (each side posts only
+// the non-empty messages, known from the headers), composite in the schedule's order (charged
+// compute). Binary swap has one peer per round (MPI_Sendrecv).
 #include "cost_model.hpp"
 #include "schedule.hpp"
 #include "timeline.hpp"
@@ -14,9 +15,8 @@ namespace sortlast::sim {
 
 class CompositingActor {
 public:
-  CompositingActor(int rank, const BinarySwapSchedule& schedule, WorkSource& work,
-                   const CostModel& costs, double host_speed, double origin,
-                   ActorTimeline& timeline)
+  CompositingActor(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
+                   double host_speed, double origin, ActorTimeline& timeline)
       : rank_(rank), schedule_(schedule), work_(work), costs_(costs), speed_(host_speed),
         origin_(origin), timeline_(timeline) {}
   void operator()();
@@ -26,7 +26,7 @@ private:
   double compute(double seconds) const;
 
   int rank_;
-  const BinarySwapSchedule& schedule_;
+  const Schedule& schedule_;
   WorkSource& work_;
   const CostModel& costs_;
   double speed_;

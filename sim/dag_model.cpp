@@ -23,29 +23,24 @@ DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec
   };
   Graph g(static_cast<std::size_t>(n * s * 3));
   std::vector<double> weight(static_cast<std::size_t>(n * s * 3), 0.0);
-  for (int r = 0; r < n; ++r) {
-    if (static_cast<int>(trace[static_cast<std::size_t>(r)].stages.size()) != s)
-      throw std::invalid_argument("dag model: processors disagree on the number of stages");
-    for (int k = 1; k <= s; ++k) {
-      const StageRecord& mine =
-          trace[static_cast<std::size_t>(r)].stages[static_cast<std::size_t>(k - 1)];
-      const StageRecord& theirs =
-          trace.at(static_cast<std::size_t>(mine.partner)).stages[static_cast<std::size_t>(k - 1)];
-      const Route route = route_between(platform, r, mine.partner, ppn);
-      // header both ways at once, then data both ways at once (if any)
-      const double header = transfer_seconds(
-          route, double(std::max(mine.header_bytes_sent, theirs.header_bytes_sent)));
-      const std::uint64_t payload = std::max(mine.payload_bytes_sent, theirs.payload_bytes_sent);
+  const auto traffic = round_traffic(trace);
+  for (int k = 1; k <= s; ++k)
+    for (int r = 0; r < n; ++r) {
+      const auto i = static_cast<std::size_t>(r);
+      const StageRecord& mine = trace[i].stages[static_cast<std::size_t>(k - 1)];
+      const RoundTraffic& t = traffic[i][static_cast<std::size_t>(k - 1)];
       weight[id(r, k, kPack)] = costs.pack_seconds(mine.pack);
       weight[id(r, k, kExchange)] =
-          header + (payload > 0 ? transfer_seconds(route, double(payload)) : 0.0);
+          t.peers.empty() ? 0.0
+                          : exchange_seconds(slowest_route(platform, r, t.peers, ppn), t.header_out,
+                                             t.header_in, t.payload_out, t.payload_in);
       weight[id(r, k, kAbsorb)] = costs.absorb_seconds(mine.absorb);
       if (k > 1) boost::add_edge(id(r, k - 1, kAbsorb), id(r, k, kPack), g);
       boost::add_edge(id(r, k, kPack), id(r, k, kExchange), g);
-      boost::add_edge(id(mine.partner, k, kPack), id(r, k, kExchange), g); // the partner is ready
+      for (int q : t.peers) // every peer has posted its side
+        boost::add_edge(id(q, k, kPack), id(r, k, kExchange), g);
       boost::add_edge(id(r, k, kExchange), id(r, k, kAbsorb), g);
     }
-  }
   std::vector<std::size_t> order;
   boost::topological_sort(g, std::back_inserter(order)); // reverse topological order
   std::vector<double> start(weight.size(), 0.0), end(weight.size(), 0.0);

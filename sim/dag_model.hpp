@@ -1,8 +1,8 @@
 #pragma once
-// The compositing run as a task graph (Boost.Graph): per processor and stage a pack, an exchange
-// and an absorb vertex; edges for the processor's own order and for the partner dependency of
-// each exchange. Weights come from the work trace and a contention-free network (see
-// network_bound.hpp). The longest path gives T_all; per-processor slack gives T_syn and T_fin.
+// The compositing run as a task graph (Boost.Graph): per processor and round a pack, an exchange
+// and an absorb vertex; edges for the processor's own order and, for each exchange, from the
+// pack of every peer of the round. Weights come from the work trace and the contention-free
+// exchange_seconds() (network_bound.hpp). The longest path gives T_all; per-processor slack gives T_syn and T_fin.
 // It equals SimGrid's CM02 when no two transfers share a link at once, and is a lower bound
 // otherwise (e.g. with network/crosstraffic, whose acknowledgements share the reverse links).
 #include "cost_model.hpp"

@@ -70,7 +70,7 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
 
 Simulation::~Simulation() = default;
 
-std::vector<ActorTimeline> Simulation::run(const BinarySwapSchedule& schedule,
+std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
                                            std::vector<std::unique_ptr<WorkSource>>& sources) {
   if (static_cast<int>(sources.size()) != processors_ || schedule.processors() != processors_)
     throw std::invalid_argument("simulation: sources, schedule and processor count disagree");

@@ -37,7 +37,7 @@ public:
   // measured from the clock at the call (its own origin). It may be called again on the same
   // engine (cases one after another); a later case's times then lose at most one ulp of the
   // engine's clock per clock reading (docs/numerics.md).
-  std::vector<ActorTimeline> run(const BinarySwapSchedule& schedule,
+  std::vector<ActorTimeline> run(const Schedule& schedule,
                                  std::vector<std::unique_ptr<WorkSource>>& sources);
 
 private:

@@ -5,46 +5,71 @@
 
 namespace sortlast::sim {
 
-PackedStage LiveWork::pack(int stage) {
-  PackedStage p;
-  auto m = std::make_shared<Message>(c_.pack(stage, p.counters));
-  p.header_bytes = m->header_bytes;
-  p.payload_bytes = m->payload_bytes;
-  p.message = std::move(m);
-  if (trace_.stages.size() < static_cast<std::size_t>(stage))
-    trace_.stages.resize(static_cast<std::size_t>(stage));
-  StageRecord& rec = trace_.stages[static_cast<std::size_t>(stage - 1)];
-  rec.header_bytes_sent = p.header_bytes;
-  rec.payload_bytes_sent = p.payload_bytes;
-  rec.pixels_sent = p.message->footprint.pixels;
+namespace {
+StageRecord& record(ProcessorTrace& trace, int round) {
+  if (trace.stages.size() < static_cast<std::size_t>(round))
+    trace.stages.resize(static_cast<std::size_t>(round));
+  return trace.stages[static_cast<std::size_t>(round - 1)];
+}
+} // namespace
+
+PackedRound LiveWork::pack(int round) {
+  PackedRound p;
+  std::vector<Message> messages = c_.pack(round, p.counters);
+  const Round& rd = c_.round(round);
+  StageRecord& rec = record(trace_, round);
+  rec.sends.clear();
+  for (std::size_t m = 0; m < messages.size(); ++m) {
+    PackedStage s;
+    s.from = c_.rank();
+    s.to = rd.sends[m].to;
+    s.header_bytes = messages[m].header_bytes;
+    s.payload_bytes = messages[m].payload_bytes;
+    rec.sends.push_back({s.to, s.header_bytes, s.payload_bytes, messages[m].footprint.pixels});
+    s.message = std::make_unique<const Message>(std::move(messages[m]));
+    p.messages.push_back(std::move(s));
+  }
   rec.pack = p.counters;
   return p;
 }
 
-WorkCounters LiveWork::absorb(int stage, const PackedStage& received) {
+WorkCounters LiveWork::absorb(int round, const std::vector<const PackedStage*>& received) {
+  std::vector<const Message*> in;
+  StageRecord& rec = record(trace_, round);
+  rec.receives.clear();
+  const Round& rd = c_.round(round);
+  for (std::size_t i = 0; i < received.size(); ++i) {
+    in.push_back(received[i]->message.get());
+    rec.receives.push_back({received[i]->from, rd.receives.at(i).depth, rd.receives.at(i).replaces,
+                            received[i]->header_bytes + received[i]->payload_bytes});
+  }
   WorkCounters c;
-  c_.absorb(stage, *received.message, c);
-  StageRecord& rec = trace_.stages.at(static_cast<std::size_t>(stage - 1));
-  rec.bytes_received = received.header_bytes + received.payload_bytes;
+  c_.absorb(round, in, c);
   rec.absorb = c;
   trace_.final_region = c_.owned();
   return c;
 }
 
-PackedStage ReplayWork::pack(int stage) {
-  if (stage < 1 || static_cast<std::size_t>(stage) > trace_.stages.size())
+PackedRound ReplayWork::pack(int round) {
+  if (round < 1 || static_cast<std::size_t>(round) > trace_.stages.size())
     throw std::out_of_range(
-        fmt::format("work trace has {} stages, stage {} asked", trace_.stages.size(), stage));
-  const StageRecord& rec = trace_.stages[static_cast<std::size_t>(stage - 1)];
-  PackedStage p;
-  p.header_bytes = rec.header_bytes_sent;
-  p.payload_bytes = rec.payload_bytes_sent;
+        fmt::format("work trace has {} rounds, round {} asked", trace_.stages.size(), round));
+  const StageRecord& rec = trace_.stages[static_cast<std::size_t>(round - 1)];
+  PackedRound p;
   p.counters = rec.pack;
+  for (const SendRecord& s : rec.sends) {
+    PackedStage m;
+    m.from = rank_;
+    m.to = s.to;
+    m.header_bytes = s.header_bytes;
+    m.payload_bytes = s.payload_bytes;
+    p.messages.push_back(std::move(m));
+  }
   return p;
 }
 
-WorkCounters ReplayWork::absorb(int stage, const PackedStage&) {
-  return trace_.stages.at(static_cast<std::size_t>(stage - 1)).absorb;
+WorkCounters ReplayWork::absorb(int round, const std::vector<const PackedStage*>&) {
+  return trace_.stages.at(static_cast<std::size_t>(round - 1)).absorb;
 }
 
 } // namespace sortlast::sim

@@ -5,23 +5,32 @@
 #include "inprocess.hpp"
 
 #include <memory>
+#include <vector>
 
 namespace sortlast::sim {
 
-// What one processor sends at one stage. The message content (live mode) travels by pointer;
-// the network only sees the byte counts.
+// One message of a round. It travels with its header and belongs to the receiver from then on;
+// the network only sees the byte counts. The content is null when replaying.
 struct PackedStage {
+  int from = 0, to = 0;
   std::uint64_t header_bytes = 0;
   std::uint64_t payload_bytes = 0;
+  std::unique_ptr<const Message> message;
+};
+
+// What a processor sends in one round: its messages in the schedule's send order and the
+// send-side work it took to pack them.
+struct PackedRound {
   WorkCounters counters;
-  std::shared_ptr<const Message> message; // null when replaying
+  std::vector<PackedStage> messages;
 };
 
 class WorkSource {
 public:
   virtual ~WorkSource() = default;
-  virtual PackedStage pack(int stage) = 0;
-  virtual WorkCounters absorb(int stage, const PackedStage& received) = 0;
+  virtual PackedRound pack(int round) = 0;
+  // `received`: the round's messages in the schedule's receive order.
+  virtual WorkCounters absorb(int round, const std::vector<const PackedStage*>& received) = 0;
 };
 
 // Runs the kernels of one ProcessorCompositor and records what they did.
@@ -29,8 +38,8 @@ class LiveWork final : public WorkSource {
 public:
   LiveWork(ProcessorCompositor& compositor, ProcessorTrace& trace)
       : c_(compositor), trace_(trace) {}
-  PackedStage pack(int stage) override;
-  WorkCounters absorb(int stage, const PackedStage& received) override;
+  PackedRound pack(int round) override;
+  WorkCounters absorb(int round, const std::vector<const PackedStage*>& received) override;
 
 private:
   ProcessorCompositor& c_;
@@ -40,12 +49,13 @@ private:
 // Replays one processor's recorded trace.
 class ReplayWork final : public WorkSource {
 public:
-  explicit ReplayWork(const ProcessorTrace& trace) : trace_(trace) {}
-  PackedStage pack(int stage) override;
-  WorkCounters absorb(int stage, const PackedStage& received) override;
+  ReplayWork(const ProcessorTrace& trace, int rank) : trace_(trace), rank_(rank) {}
+  PackedRound pack(int round) override;
+  WorkCounters absorb(int round, const std::vector<const PackedStage*>& received) override;
 
 private:
   const ProcessorTrace& trace_;
+  int rank_;
 };
 
 } // namespace sortlast::sim

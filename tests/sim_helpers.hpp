@@ -3,6 +3,7 @@
 // traces, and replaying a trace in SimGrid (call it inside testing::in_child) or in the dag.
 #include "dag_model.hpp"
 #include "inprocess.hpp"
+#include "schedules/registry.hpp"
 #include "simulation.hpp"
 #include "synthetic.hpp"
 
@@ -47,17 +48,21 @@ inline sim::SimulationConfig test_config(bool crosstraffic = true) {
   return cfg;
 }
 
+// A binary-swap round: one message to the partner and one back, of the same sizes.
+inline StageRecord partner_round(int partner, std::uint64_t header, std::uint64_t payload) {
+  StageRecord rec;
+  rec.sends.push_back({partner, header, payload, 0});
+  rec.receives.push_back({partner, Depth::ReceivedBehind, false, header + payload});
+  return rec;
+}
+
 // A trace of n processors where each stage sends the given sizes and does no work.
 inline std::vector<ProcessorTrace> fixed_trace(int n, std::uint64_t header, std::uint64_t payload) {
   std::vector<ProcessorTrace> t(static_cast<std::size_t>(n));
   const int s = binary_swap_stages(n);
   for (int r = 0; r < n; ++r)
     for (int k = 1; k <= s; ++k) {
-      StageRecord rec;
-      rec.partner = r ^ (1 << (k - 1));
-      rec.header_bytes_sent = header;
-      rec.payload_bytes_sent = payload;
-      t[static_cast<std::size_t>(r)].stages.push_back(rec);
+      t[static_cast<std::size_t>(r)].stages.push_back(partner_round(r ^ (1 << (k - 1)), header, payload));
     }
   return t;
 }
@@ -85,24 +90,24 @@ inline nlohmann::json timelines_json(const std::vector<sim::ActorTimeline>& tl) 
 inline std::vector<std::unique_ptr<sim::WorkSource>>
 replay_sources(const std::vector<ProcessorTrace>& trace) {
   std::vector<std::unique_ptr<sim::WorkSource>> sources;
-  for (const ProcessorTrace& p : trace)
-    sources.push_back(std::make_unique<sim::ReplayWork>(p));
+  for (std::size_t r = 0; r < trace.size(); ++r)
+    sources.push_back(std::make_unique<sim::ReplayWork>(trace[r], static_cast<int>(r)));
   return sources;
 }
 
-// A schedule for replaying: only its partners and stage count matter, not the screen.
-inline BinarySwapSchedule replay_schedule(int n, Splitting sp = Splitting::Block) {
-  return BinarySwapSchedule(sp, 64, 64, n, VisibilityOrder::uniform(binary_swap_stages(n), true));
+// A schedule for replaying: only its peers and round count matter, not the screen.
+inline std::unique_ptr<Schedule> replay_schedule(int n, const std::string& schedule = "bswap-block") {
+  return make_schedule(schedule, {64, 64, n, rank_order()});
 }
 
 // Replays a trace in a new engine: per processor [cpy, syn, com, cal, fin, all] in seconds.
 inline nlohmann::json replay(const sim::SimulationConfig& cfg,
                              const std::vector<ProcessorTrace>& trace,
-                             Splitting sp = Splitting::Block) {
+                             const std::string& schedule = "bswap-block") {
   const int n = static_cast<int>(trace.size());
   sim::Simulation sim(cfg, n);
   auto sources = replay_sources(trace);
-  return timelines_json(sim.run(replay_schedule(n, sp), sources));
+  return timelines_json(sim.run(*replay_schedule(n, schedule), sources));
 }
 
 inline nlohmann::json dag_json(const sim::SimulationConfig& cfg,

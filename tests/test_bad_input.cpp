@@ -1,5 +1,6 @@
 // Bad input must give a clear error naming what is wrong: never a crash or out-of-bounds read.
 #include "inprocess.hpp"
+#include "schedules/binary_swap.hpp"
 #include "naive.hpp"
 
 #include <catch2/catch.hpp>
@@ -44,6 +45,18 @@ TEST_CASE("binary swap needs a power of two", "[bad-input]") {
   REQUIRE_THROWS_WITH(
       run_in_process(method_by_name("BSLC"), six, VisibilityOrder::uniform(3, true)),
       Contains("got n = 6"));
+}
+
+TEST_CASE("a schedule that does not allow n says so", "[bad-input]") {
+  const std::vector<Image> six(6, Image(8, 8));
+  REQUIRE_THROWS_WITH(run_in_process(method_by_name("radixk4x4-BR-raw"), six, rank_order()),
+                      Contains("product is 16, n = 6"));
+  REQUIRE_THROWS_WITH(run_in_process(method_by_name("radixk4x1-BR-raw"), six, rank_order()),
+                      Contains("every k >= 2"));
+  REQUIRE_THROWS_WITH(run_in_process(method_by_name("swap7-BR-raw"), six, rank_order()),
+                      Contains("unknown schedule 'swap7'") && Contains("23swap"));
+  REQUIRE_THROWS_WITH(method_by_name("23swap-BR-lz4"), Contains("codec raw or RLE"));
+  REQUIRE_THROWS_WITH(method_by_name("23swap-XBR-raw"), Contains("rect none, BR"));
 }
 
 TEST_CASE("mismatched sizes and unknown names are rejected", "[bad-input]") {
@@ -139,11 +152,11 @@ TEST_CASE("a message that does not fit the stage is rejected", "[bad-input]") {
   p0.prepare();
   p1.prepare();
   WorkCounters c;
-  const Message wrong = p0.pack(1, c); // p0's outgoing half is p1's to keep, not p0's
-  REQUIRE_THROWS_WITH(p0.absorb(1, wrong, c), Contains("outside the kept region"));
-  Message short_msg = p1.pack(1, c);
-  if (!short_msg.raw.empty()) {
-    short_msg.raw.pop_back();
-    REQUIRE_THROWS_WITH(p0.absorb(1, short_msg, c), Contains("carries"));
-  }
+  const Message wrong = p0.pack(1, c).at(0); // p0's outgoing half is p1's to keep, not p0's
+  REQUIRE_THROWS_WITH(p0.absorb(1, {&wrong}, c), Contains("outside the kept region"));
+  Message short_msg = p1.pack(1, c).at(0);
+  REQUIRE_FALSE(short_msg.raw.empty());
+  short_msg.raw.pop_back();
+  REQUIRE_THROWS_WITH(p0.absorb(1, {&short_msg}, c), Contains("carries"));
+  REQUIRE_THROWS_WITH(p0.absorb(1, {}, c), Contains("0 messages for 1 receives"));
 }

@@ -19,7 +19,7 @@ std::uint64_t total_received(const InProcessResult& r) {
   std::uint64_t b = 0;
   for (const auto& p : r.processors)
     for (const auto& s : p.stages)
-      b += s.bytes_received;
+      b += s.bytes_received();
   return b;
 }
 VisibilityOrder mixed_order(int stages) {
@@ -49,9 +49,9 @@ TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64",
         REQUIRE(p.stages.size() == static_cast<std::size_t>(binary_swap_stages(n)));
         for (const auto& s : p.stages) {
           REQUIRE(s.pack.bytes_produced == s.bytes_sent());
-          if (m.codec == Codec::None) REQUIRE(s.payload_bytes_sent == 16 * s.pixels_sent);
+          if (m.codec == Codec::None) REQUIRE(s.payload_bytes_sent() == 16 * s.pixels_sent());
           if (m.codec == Codec::Rle)
-            REQUIRE(s.payload_bytes_sent <= rle_worst_case_bytes(s.pixels_sent));
+            REQUIRE(s.payload_bytes_sent() <= rle_worst_case_bytes(s.pixels_sent()));
         }
       }
     }
@@ -84,11 +84,11 @@ TEST_CASE("dense images: every method sends half its current region per stage", 
       std::uint64_t pixels = 0;
       for (std::size_t k = 0; k < p.stages.size(); ++k) {
         const auto& s = p.stages[k];
-        REQUIRE(s.pixels_sent == A >> (k + 1)); // A/2, A/4, ...
-        if (m.codec == Codec::Rle) REQUIRE(s.payload_bytes_sent == 16 * s.pixels_sent + 8);
+        REQUIRE(s.pixels_sent() == A >> (k + 1)); // A/2, A/4, ...
+        if (m.codec == Codec::Rle) REQUIRE(s.payload_bytes_sent() == 16 * s.pixels_sent() + 8);
         // every received pixel goes through over once
         REQUIRE(s.absorb.composited == A >> (k + 1));
-        pixels += s.pixels_sent;
+        pixels += s.pixels_sent();
       }
       REQUIRE(pixels == A - A / n); // A (1 - 1/n)
     }
@@ -105,11 +105,11 @@ TEST_CASE("blank subimages send only headers", "[methods]") {
     for (const auto& p : r.processors)
       for (const auto& s : p.stages) {
         REQUIRE(s.absorb.composited == 0);
-        if (m.rect != RectMode::None) REQUIRE(s.payload_bytes_sent == 0);
+        if (m.rect != RectMode::None) REQUIRE(s.payload_bytes_sent() == 0);
         // without a rectangle, RLE still says "all blank" in one run header
         else
-          REQUIRE(s.payload_bytes_sent == kRunHeaderBytes);
-        REQUIRE(s.header_bytes_sent <= 32);
+          REQUIRE(s.payload_bytes_sent() == kRunHeaderBytes);
+        REQUIRE(s.header_bytes_sent() <= 32);
       }
   }
 }

@@ -45,6 +45,13 @@ Ratios check_against_exact(const std::vector<Image>& scene,
   return r;
 }
 
+// One of the study's methods, by name (a pointer into all_methods()).
+const Method* study(std::string_view name) {
+  for (const Method& m : all_methods())
+    if (m.name == name) return &m;
+  throw std::invalid_argument(std::string(name));
+}
+
 std::vector<const Method*> every_method() {
   std::vector<const Method*> v;
   for (const Method& m : all_methods())
@@ -123,8 +130,8 @@ std::vector<StiffCase> stiff_cases() {
 
 TEST_CASE("stiff cases stay within the derived bounds, and each bound is reached to 1 %",
           "[numerics]") {
-  const std::vector<const Method*> methods = {&method_by_name("BS"), &method_by_name("BSLMBRC"),
-                                              &method_by_name("BSLC")};
+  const std::vector<const Method*> methods = {study("BS"), study("BSLMBRC"),
+                                              study("BSLC")};
   std::string table =
       "| case | linear error / bound | binary swap error / bound |\n|---|---|---|\n";
   Ratios tightest;
@@ -189,7 +196,7 @@ TEST_CASE("screens 1x1, 1xN, Nx1 and 509x503 work for every method", "[numerics]
 
 TEST_CASE("a 4096x4096 screen composites correctly at n = 2", "[numerics][large]") {
   const auto scene = random_blob_scene(4096, 4096, 2, 4096);
-  check_against_exact(scene, {&method_by_name("BS"), &method_by_name("BSLMBRC")},
+  check_against_exact(scene, {study("BS"), study("BSLMBRC")},
                       VisibilityOrder::uniform(1, false));
 }
 

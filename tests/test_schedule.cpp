@@ -1,6 +1,6 @@
 #include "inprocess.hpp"
 #include "naive.hpp"
-#include "schedule.hpp"
+#include "schedules/binary_swap.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -103,7 +103,7 @@ TEST_CASE("interleave/split round trip returns every pixel to its place", "[sche
               original.at(x, f.row_y(j));
     }
     for (const Method& m : all_methods()) {
-      if (m.splitting != sp) continue;
+      if (m.schedule != s.name()) continue;
       const InProcessResult res = run_in_process(m, parts, VisibilityOrder::uniform(4, true));
       REQUIRE(res.final_image.pixels() == original.pixels());
     }

@@ -95,7 +95,8 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
     const auto scene = random_blob_scene(96, 64, n, 11);
     const VisibilityOrder order = VisibilityOrder::uniform(3, false);
     const auto live = in_child([&] {
-      const BinarySwapSchedule schedule(m.splitting, 96, 64, n, order);
+      const auto made = make_schedule(m.schedule, {96, 64, n, [&](const CompositingTree&) { return order; }});
+      const Schedule& schedule = *made;
       std::vector<ProcessorCompositor> procs;
       std::vector<ProcessorTrace> traces(n);
       for (int r = 0; r < n; ++r) {
@@ -121,7 +122,7 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
       nlohmann::json stages = nlohmann::json::array();
       for (const ProcessorTrace& t : traces)
         for (const StageRecord& s : t.stages)
-          stages.push_back({s.header_bytes_sent, s.payload_bytes_sent, s.pack.scanned,
+          stages.push_back({s.header_bytes_sent(), s.payload_bytes_sent(), s.pack.scanned,
                             s.pack.copied, s.pack.runs_encoded, s.absorb.composited,
                             s.absorb.runs_decoded, s.absorb.rows_updated});
       return nlohmann::json{{"timings", timings}, {"same_as_in_process", same}, {"stages", stages}};
@@ -134,10 +135,7 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
     for (int r = 0; r < n; ++r)
       for (int k = 1; k <= 3; ++k, ++i) {
         const auto& s = live["stages"][i];
-        StageRecord rec;
-        rec.partner = r ^ (1 << (k - 1));
-        rec.header_bytes_sent = s[0];
-        rec.payload_bytes_sent = s[1];
+        StageRecord rec = partner_round(r ^ (1 << (k - 1)), s[0], s[1]);
         rec.pack.scanned = s[2];
         rec.pack.copied = s[3];
         rec.pack.runs_encoded = s[4];
@@ -146,7 +144,7 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
         rec.absorb.rows_updated = s[7];
         trace[static_cast<std::size_t>(r)].stages.push_back(rec);
       }
-    const auto replayed = in_child([&] { return replay(cfg, trace, m.splitting); });
+    const auto replayed = in_child([&] { return replay(cfg, trace, m.schedule); });
     REQUIRE(replayed.dump() == live["timings"].dump()); // byte-identical
   }
 }
@@ -241,7 +239,7 @@ TEST_CASE("the dag model equals CM02 without link sharing and bounds it from bel
     for (int n : {2, 64}) {
       const auto trace = kernel_trace(m, n, 128, 96, 5 + static_cast<std::uint64_t>(n));
       // with one processor per node, each NIC direction carries one flow at a time
-      const auto sim = in_child([&] { return replay(cfg, trace, method_by_name(m).splitting); });
+      const auto sim = in_child([&] { return replay(cfg, trace, method_by_name(m).schedule); });
       REQUIRE_FALSE(sim.contains("error"));
       INFO(m << " n " << n);
       require_close(dag_json(cfg, trace), sim, 1e-12); // (SimGrid's 1e-9 s clock: 1e-6)
@@ -290,7 +288,7 @@ TEST_CASE("analytic N_all: the recurrence, and Ma's halving every three stages",
   double sent = 0;
   for (const auto& p : r.processors)
     for (const auto& s : p.stages)
-      sent += double(s.pixels_sent) / n;
+      sent += double(s.pixels_sent()) / n;
   const double A = w * h;
   // the recurrence with p = A, P0 = A halves the non-blank pixels per region at each stage
   double pk = A, nall = 0;
@@ -301,7 +299,7 @@ TEST_CASE("analytic N_all: the recurrence, and Ma's halving every three stages",
   double payload = 0;
   for (const auto& p : r.processors)
     for (const auto& s : p.stages)
-      payload += double(s.payload_bytes_sent) / n;
+      payload += double(s.payload_bytes_sent()) / n;
   REQUIRE(payload == Approx(16 * takeuchi_nall(A, A, n))); // bytes = 16 N_all
 
   // Blob scenes break the uniform-density assumption: the model is off, by more than 1 %
@@ -335,7 +333,7 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
   // n = 2: one stage; the closed form is pack, header + data at L + S/B each, absorb
   for (const char* m : {"BS", "BSLMBRC", "BSLC"}) {
     const auto two = kernel_trace(m, 2, 48, 40, 3);
-    const auto sim2 = in_child([&] { return replay(cfg, two, method_by_name(m).splitting); });
+    const auto sim2 = in_child([&] { return replay(cfg, two, method_by_name(m).schedule); });
     REQUIRE_FALSE(sim2.contains("error"));
     const auto dag2 = dag_json(cfg, two);
     const Route route{cfg.platform.latency_s, cfg.platform.bandwidth_Bps};
@@ -345,11 +343,11 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
                         &theirs = two[static_cast<std::size_t>(1 - r)].stages[0];
       const double pack = std::max(cfg.costs.pack_seconds(mine.pack),
                                    cfg.costs.pack_seconds(theirs.pack)); // both must be ready
-      const std::uint64_t payload = std::max(mine.payload_bytes_sent, theirs.payload_bytes_sent);
+      const std::uint64_t payload = std::max(mine.payload_bytes_sent(), theirs.payload_bytes_sent());
       end[static_cast<std::size_t>(r)] =
           pack +
           transfer_seconds(route,
-                           double(std::max(mine.header_bytes_sent, theirs.header_bytes_sent))) +
+                           double(std::max(mine.header_bytes_sent(), theirs.header_bytes_sent()))) +
           (payload > 0 ? transfer_seconds(route, double(payload)) : 0.0) +
           cfg.costs.absorb_seconds(mine.absorb);
     }
@@ -371,6 +369,6 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
       std::vector<Image>{random_sparse(32, 16, 1.0, 1), random_sparse(32, 16, 1.0, 2)};
   const InProcessResult r =
       run_in_process(method_by_name("BS"), dense, VisibilityOrder::uniform(1, true));
-  REQUIRE(double(r.processors[0].stages[0].pixels_sent) == takeuchi_nall(512, 512, 2));
-  REQUIRE(double(r.processors[1].stages[0].pixels_sent) == ma_nall(512, 2));
+  REQUIRE(double(r.processors[0].stages[0].pixels_sent()) == takeuchi_nall(512, 512, 2));
+  REQUIRE(double(r.processors[1].stages[0].pixels_sent()) == ma_nall(512, 2));
 }

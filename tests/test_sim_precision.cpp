@@ -63,7 +63,7 @@ std::map<std::pair<int, double>, Cell> dag_vs_cm02(const std::vector<int>& ns,
           const SimulationConfig cfg =
               shipped(rate, ours ? EnginePrecision{}.clock_s : kSimGridDefaultClock);
           const auto sim =
-              in_child([&] { return replay(cfg, trace, method_by_name(m).splitting); });
+              in_child([&] { return replay(cfg, trace, method_by_name(m).schedule); });
           REQUIRE_FALSE(sim.contains("error"));
           double& slot = ours ? cell.after : cell.before;
           slot = std::max(slot, worst_relative(dag_json(cfg, trace), sim));
@@ -132,7 +132,7 @@ void check_dag_below_cm02_with_sharing(const std::vector<int>& ns,
         cfg.crosstraffic = !pair_per_node; // acknowledgement flows share the reverse direction
         cfg.processors_per_node = pair_per_node ? 2 : 1; // or two processors share one NIC
         const auto trace = kernel_trace("BSLMBRC", n, 128, 128, 9);
-        const auto sim = in_child([&] { return replay(cfg, trace, Splitting::Interleaved); });
+        const auto sim = in_child([&] { return replay(cfg, trace, "bswap-interleaved"); });
         REQUIRE_FALSE(sim.contains("error"));
         const auto dag = dag_json(cfg, trace);
         INFO("n " << n << ", rate " << rate << " B/s, "
@@ -174,7 +174,8 @@ nlohmann::json late_case(const SimulationConfig& cfg, const std::vector<Processo
                          long repeat, const std::vector<ProcessorTrace>& trace) {
   const int n = static_cast<int>(trace.size());
   Simulation sim(cfg, n);
-  const BinarySwapSchedule schedule = replay_schedule(n);
+  const auto made = replay_schedule(n);
+  const Schedule& schedule = *made;
   long advances = 0;
   simgrid::s4u::Engine::on_time_advance_cb([&](double) { ++advances; });
   for (long i = 0; i < repeat; ++i) {

@@ -3,6 +3,7 @@
 
 #include "analytic_model.hpp"
 #include "dag_model.hpp"
+#include "schedules/registry.hpp"
 #include "trace_io.hpp"
 
 #include <chrono>
@@ -80,7 +81,7 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
   for (int n : o.fig11_n) {
     double sent = 0, bytes = 0, p = 0, p0 = 0;
     for (int v = 0; v < views; ++v) {
-      const RenderedView rv = renderer.render(n, v);
+      const RenderedView rv = renderer.render(schedule_tree(m.schedule, n), v);
       std::vector<Image> dense;
       for (const SparseSubimage& s : rv.subimages) {
         dense.push_back(s.to_dense());
@@ -92,7 +93,7 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
         for (const StageRecord& st : t.stages) {
           // pixels that carry data: the non-blank ones with RLE, all footprint pixels without
           sent +=
-              double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent) / (double(n) * views);
+              double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent()) / (double(n) * views);
           bytes += double(st.bytes_sent()) / (double(n) * views);
         }
     }

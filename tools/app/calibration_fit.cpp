@@ -4,6 +4,8 @@
 #include "atomic_file.hpp"
 #include "inprocess.hpp"
 #include "least_squares.hpp"
+#include "network_bound.hpp"
+#include "schedules/registry.hpp"
 
 #include <fmt/format.h>
 #include <sstream>
@@ -23,26 +25,27 @@ RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& 
   RowFeatures f;
   const int views = sc.scene.sweep.views;
   for (int v = 0; v < views; ++v) {
-    const RenderedView rv = renderer.render(n, v);
+    const RenderedView rv = renderer.render(schedule_tree(m.schedule, n), v);
     std::vector<Image> subimages;
     for (const SparseSubimage& s : rv.subimages)
       subimages.push_back(s.to_dense());
     const InProcessResult r = run_in_process(m, std::move(subimages), rv.order);
+    const auto traffic = sim::round_traffic(r.processors);
     const double w = 1.0 / (double(views) * n);
-    for (const ProcessorTrace& p : r.processors)
-      for (const StageRecord& s : p.stages) {
+    for (std::size_t p = 0; p < r.processors.size(); ++p)
+      for (std::size_t k = 0; k < r.processors[p].stages.size(); ++k) {
+        const StageRecord& s = r.processors[p].stages[k];
         f.scanned += w * double(s.pack.scanned);
         f.copied += w * double(s.pack.copied);
         f.runs_encoded += w * double(s.pack.runs_encoded);
         f.composited += w * double(s.absorb.composited);
         f.runs_decoded += w * double(s.absorb.runs_decoded);
         f.rows_updated += w * double(s.absorb.rows_updated);
-        // header both ways at once, then data both ways at once: each takes L + largest / B
-        const StageRecord& q =
-            r.processors[static_cast<std::size_t>(s.partner)].stages[&s - p.stages.data()];
-        const double payload = double(std::max(s.payload_bytes_sent, q.payload_bytes_sent));
-        f.latencies += w * (payload > 0 ? 2.0 : 1.0);
-        f.bytes += w * (double(std::max(s.header_bytes_sent, q.header_bytes_sent)) + payload);
+        // the terms of sim::exchange_seconds: latencies, and the larger direction's bytes
+        const sim::RoundTraffic& t = traffic[p][k];
+        if (t.peers.empty()) continue;
+        f.latencies += w * sim::exchange_latencies(t.payload_out, t.payload_in);
+        f.bytes += w * (std::max(t.header_out, t.header_in) + std::max(t.payload_out, t.payload_in));
       }
   }
   return f;

@@ -1,6 +1,8 @@
 #include "case_runner.hpp"
 
 #include "reference.hpp"
+#include "case_run.hpp"
+#include "schedules/registry.hpp"
 #include "simulation.hpp"
 #include "trace_io.hpp"
 
@@ -32,38 +34,20 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
 }
 
 namespace {
-// Runs the kernels on the pixels inside the simulation and records the trace.
-struct LiveCase {
-  std::vector<ProcessorCompositor> compositors;
-  CaseTrace trace;
-};
-
-CaseTrace finish_live(LiveCase& live, const std::vector<Image>& subimages,
-                      const BinarySwapSchedule& schedule) {
-  CaseTrace& t = live.trace;
-  for (int r = 0; r < schedule.processors(); ++r)
-    for (int k = 1; k <= schedule.stages(); ++k) {
-      StageRecord& rec =
-          t.processors[static_cast<std::size_t>(r)].stages[static_cast<std::size_t>(k - 1)];
-      const StageStep st = schedule.step(r, k);
-      rec.partner = st.partner;
-      rec.partner_depth = st.partner_depth;
-    }
-  const Image final_image = gather(live.compositors);
-  const auto order = schedule.order().front_to_back(schedule.processors());
-  t.image_max_abs_error =
-      max_abs_difference(final_image, composite_reference_double(subimages, order));
-  t.nonblank_final = final_image.count_nonblank();
-  double p0 = 0;
-  for (const Image& im : subimages)
-    p0 += double(im.count_nonblank());
-  t.nonblank_p0_mean = p0 / double(subimages.size());
-  return t;
+// The schedule of a case, for the view's order on the schedule's tree.
+std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& renderer,
+                                        const Method& method, const CaseSpec& spec) {
+  return make_schedule(method.schedule,
+                       {sc.scene.width, sc.scene.height, spec.n, [&](const CompositingTree& tree) {
+                          return renderer.visibility(tree, spec.view);
+                        }});
 }
 } // namespace
 
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
-  return renderer.cache_key(spec.n, spec.view) + " method=" + spec.method +
+  const Method method = method_by_name(spec.method);
+  return renderer.cache_key(schedule_tree(method.schedule, spec.n), spec.view) +
+         " method=" + spec.method + " trace=" + std::to_string(kTraceSchema) +
          " kernels=" + std::to_string(kKernelVersion);
 }
 
@@ -78,10 +62,9 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
                         const CacheOptions& cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const MachineSpec machine = resolve_machine(sc, overrides);
-  const Method& method = method_by_name(spec.method);
+  const Method method = method_by_name(spec.method);
   SceneRenderer renderer(sc.scene, cache);
-  const BinarySwapSchedule schedule(method.splitting, sc.scene.width, sc.scene.height, spec.n,
-                                    renderer.visibility(spec.n, spec.view));
+  const std::unique_ptr<Schedule> schedule = case_schedule(sc, renderer, method, spec);
   const std::string key = trace_key(renderer, spec);
   const std::string trace_path = trace_file(renderer, cache, spec);
 
@@ -105,33 +88,23 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
     }
   }
   std::vector<sim::ActorTimeline> timelines;
-  std::vector<std::unique_ptr<sim::WorkSource>> sources;
   if (replayed) {
-    for (const ProcessorTrace& p : trace.processors)
-      sources.push_back(std::make_unique<sim::ReplayWork>(p));
-    timelines = simulation.run(schedule, sources);
+    timelines = sim::run_replay(simulation, *schedule, trace.processors);
   } else {
-    const RenderedView rv = renderer.render(spec.n, spec.view);
-    std::vector<Image> subimages;
+    const RenderedView rv = renderer.render(schedule->tree(), spec.view);
+    // the reference first, streaming over the sparse subimages: no dense copies are kept
+    const ImageD reference =
+        composite_reference_double(rv.subimages, schedule->front_to_back());
+    double p0 = 0;
     for (const SparseSubimage& s : rv.subimages)
-      subimages.push_back(s.to_dense());
-    LiveCase live;
-    live.trace.key = key;
-    live.trace.processors.resize(static_cast<std::size_t>(spec.n));
-    live.compositors.reserve(static_cast<std::size_t>(spec.n));
-    for (int r = 0; r < spec.n; ++r) {
-      live.compositors.emplace_back(method, schedule, r, subimages[static_cast<std::size_t>(r)]);
-      live.trace.processors[static_cast<std::size_t>(r)].prepare =
-          live.compositors.back().prepare();
-      live.trace.processors[static_cast<std::size_t>(r)].final_region =
-          live.compositors.back().owned();
-    }
-    for (int r = 0; r < spec.n; ++r)
-      sources.push_back(
-          std::make_unique<sim::LiveWork>(live.compositors[static_cast<std::size_t>(r)],
-                                          live.trace.processors[static_cast<std::size_t>(r)]));
-    timelines = simulation.run(schedule, sources);
-    trace = finish_live(live, subimages, schedule);
+      p0 += double(s.nonblank());
+    sim::LiveRun live = sim::run_live(simulation, method, *schedule, rv.subimages);
+    timelines = std::move(live.timelines);
+    trace.key = key;
+    trace.processors = std::move(live.trace);
+    trace.image_max_abs_error = max_abs_difference(live.final_image, reference);
+    trace.nonblank_final = live.final_image.count_nonblank();
+    trace.nonblank_p0_mean = p0 / double(rv.subimages.size());
     if (cache.enabled) write_trace(trace_path, trace);
   }
 
@@ -145,7 +118,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
         {b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3});
   j["breakdown_ms_per_proc"] = per_proc;
   nlohmann::json bytes = nlohmann::json::array();
-  for (int k = 0; k < schedule.stages(); ++k) {
+  for (int k = 0; k < schedule->rounds(); ++k) {
     nlohmann::json stage = nlohmann::json::array();
     for (const sim::ActorTimeline& a : timelines)
       stage.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);

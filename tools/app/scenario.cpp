@@ -4,7 +4,7 @@
 #include "method.hpp"
 #include "phantoms.hpp"
 #include "platform.hpp"
-#include "schedule.hpp"
+#include "schedules/registry.hpp"
 #include "toml_file.hpp"
 
 #include <algorithm>
@@ -305,9 +305,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
   run.platform_dir = default_platform_dir(file);
   if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
   for (int v : run.n)
-    if (!is_power_of_two(v) || v > 4096)
-      r.fail(r.node("n"), "n",
-             fmt::format("{} is not a power of two in [1, 4096] (binary swap)", v));
+    if (v < 1 || v > 4096)
+      r.fail(r.node("n"), "n", fmt::format("{} is not in [1, 4096]", v));
   if (const toml::node* m = r.node("methods")) {
     const toml::array* arr = m->as_array();
     if (!arr || arr->empty()) r.fail(m, "methods", "expected a list of method names");
@@ -318,9 +317,22 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
       } catch (const std::invalid_argument& err) {
         r.fail(&e, "methods", err.what());
       }
+      // the schedule must allow every n (binary swap: powers of two; radix-k: the product)
+      for (int v : run.n)
+        try {
+          make_schedule(method_by_name(*e.value<std::string>()).schedule, {64, 64, v, rank_order()});
+        } catch (const std::invalid_argument& err) {
+          r.fail(&e, "methods", fmt::format("n = {}: {}", v, err.what()));
+        }
       run.methods.push_back(*e.value<std::string>());
     }
   }
+  if (run.methods.empty()) // the study's seven, all binary swap
+    for (int v : run.n)
+      if (!is_power_of_two(v))
+        r.fail(r.node("n"), "n",
+               fmt::format("{} is not a power of two (the default methods are binary swap; name "
+                           "methods such as 23swap-MBR-RLE for other n)", v));
   if (auto model = r.get<std::string>("model", "a network model name")) {
     try {
       run.model = sim::check_network_model(*model);

@@ -3,6 +3,8 @@
 
 #include "atomic_file.hpp"
 #include "process_pool.hpp"
+#include "method.hpp"
+#include "schedules/registry.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <set>
 #include <unistd.h>
 
 namespace sortlast::app {
@@ -101,19 +104,28 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
   const MachineSpec machine = resolve_machine(sc, o.overrides);
   const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
   for (const std::string& m : methods)
-    method_by_name(m);
+    for (int n : sc.run.n)
+      make_schedule(method_by_name(m).schedule, {sc.scene.width, sc.scene.height, n, rank_order()});
   const int views = sc.scene.sweep.views;
 
   // Render once, here, what the children will read from the cache.
   {
     SceneRenderer renderer(sc.scene, o.cache);
-    for (int n : sc.run.n)
-      for (int v = 0; v < views; ++v) {
-        const RenderedView rv = renderer.render(n, v);
-        if (!o.quiet && !rv.cache_hit)
-          fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
-                     rv.volume_wall_s + rv.render_wall_s);
+    for (int n : sc.run.n) {
+      // one rendering per decomposition the methods' schedules need (the binary tree for
+      // every power-of-two schedule of a power-of-two n)
+      std::set<std::string> shapes;
+      for (const std::string& m : methods) {
+        const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
+        if (!shapes.insert(tree.shape()).second) continue;
+        for (int v = 0; v < views; ++v) {
+          const RenderedView rv = renderer.render(tree, v);
+          if (!o.quiet && !rv.cache_hit)
+            fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
+                       rv.volume_wall_s + rv.render_wall_s);
+        }
       }
+    }
   }
 
   const std::string tmp_dir =

@@ -114,7 +114,8 @@ Spacing SceneRenderer::spacing() {
   return {1.0f, 1.0f, 1.0f};
 }
 
-std::string SceneRenderer::cache_key(int n, int view) {
+std::string SceneRenderer::cache_key(const CompositingTree& tree, int view) {
+  const int n = tree.leaves();
   nlohmann::json k;
   k["renderer"] = kRendererVersion;
   k["volume"] = nlohmann::json::parse(volume_identity());
@@ -140,6 +141,8 @@ std::string SceneRenderer::cache_key(int n, int view) {
   k["brick"] = kSettings.brick;
   k["termination"] = kSettings.termination;
   k["n"] = n;
+  // (absent for the binary tree: the keys of binary-swap subimages stay valid)
+  if (!tree.is_binary()) k["tree"] = tree.shape();
   return k.dump();
 }
 
@@ -149,19 +152,20 @@ Box3 SceneRenderer::bounds() {
   return {{0, 0, 0}, scene_.size};
 }
 
-VisibilityOrder SceneRenderer::visibility(int n, int view) {
+VisibilityOrder SceneRenderer::visibility(const CompositingTree& tree, int view) {
   const Box3 b = bounds();
-  return KdDecomposition(b, n).visibility(camera(view).direction);
+  return KdDecomposition(b, tree).visibility(camera(view).direction);
 }
 
-RenderedView SceneRenderer::render(int n, int view) {
+RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
   const Box3 volume_bounds = bounds();
+  const int n = tree.leaves();
   RenderedView out;
   out.camera = camera(view);
-  const KdDecomposition kd(volume_bounds, n);
+  const KdDecomposition kd(volume_bounds, tree);
   out.order = kd.visibility(out.camera.direction);
 
-  const std::string key = cache_key(n, view);
+  const std::string key = cache_key(tree, view);
   const std::string hash = fmt::format("{:016x}", fnv1a64(key.data(), key.size()));
   out.cache_file = (std::filesystem::path(cache_.directory) / (hash + ".subimages")).string();
   if (cache_.enabled && std::filesystem::exists(out.cache_file)) {

@@ -37,12 +37,16 @@ public:
   SceneRenderer(SceneSpec scene, CacheOptions cache);
   ~SceneRenderer();
 
-  RenderedView render(int n, int view);
+  // Subimages for the decomposition that follows `tree` (a schedule's: schedule_tree()); the
+  // int forms use the standard tree of n (the binary tree for n = 2^s).
+  RenderedView render(const CompositingTree& tree, int view);
+  RenderedView render(int n, int view) { return render(CompositingTree::standard(n), view); }
   // The canonical description hashed into the cache key (JSON text).
-  std::string cache_key(int n, int view);
+  std::string cache_key(const CompositingTree& tree, int view);
+  std::string cache_key(int n, int view) { return cache_key(CompositingTree::standard(n), view); }
   Camera camera(int view); // (may load a NRRD or MetaImage volume for its extent and spacing)
   // Front/back flags of the k-d decomposition for n processors at a view (no rendering).
-  VisibilityOrder visibility(int n, int view);
+  VisibilityOrder visibility(const CompositingTree& tree, int view);
   const Volume& volume(); // built or loaded on first use
 
 private:

@@ -8,56 +8,73 @@
 
 namespace sortlast {
 
-// nlohmann's ADL hooks for the kernels' plain structs.
+// nlohmann's ADL hooks for the kernels' plain structs: named fields, so a reader fails loudly on
+// a missing one instead of shifting positions.
 void to_json(nlohmann::json& j, const WorkCounters& c) {
-  j = {c.scanned,      c.copied,       c.runs_encoded,  c.composited,
-       c.runs_decoded, c.rows_updated, c.bytes_produced};
+  j = {{"scanned", c.scanned},         {"copied", c.copied},
+       {"runs_encoded", c.runs_encoded}, {"composited", c.composited},
+       {"runs_decoded", c.runs_decoded}, {"rows_updated", c.rows_updated},
+       {"bytes_produced", c.bytes_produced}};
 }
 void from_json(const nlohmann::json& j, WorkCounters& c) {
-  if (!j.is_array() || j.size() != 7) throw std::runtime_error("work counters: expected 7 numbers");
-  c = {j[0], j[1], j[2], j[3], j[4], j[5], j[6]};
+  c.scanned = j.at("scanned");
+  c.copied = j.at("copied");
+  c.runs_encoded = j.at("runs_encoded");
+  c.composited = j.at("composited");
+  c.runs_decoded = j.at("runs_decoded");
+  c.rows_updated = j.at("rows_updated");
+  c.bytes_produced = j.at("bytes_produced");
 }
 void to_json(nlohmann::json& j, const Region& r) {
-  j = {r.x0, r.x1, r.y_first, r.y_step, r.rows};
+  j = {{"x0", r.x0}, {"x1", r.x1}, {"y_first", r.y_first}, {"y_step", r.y_step}, {"rows", r.rows}};
 }
 void from_json(const nlohmann::json& j, Region& r) {
-  if (!j.is_array() || j.size() != 5) throw std::runtime_error("region: expected 5 numbers");
-  r = {j[0], j[1], j[2], j[3], j[4]};
+  r = {j.at("x0"), j.at("x1"), j.at("y_first"), j.at("y_step"), j.at("rows")};
+}
+void to_json(nlohmann::json& j, const SendRecord& s) {
+  j = {{"to", s.to},
+       {"header_bytes", s.header_bytes},
+       {"payload_bytes", s.payload_bytes},
+       {"pixels", s.pixels}};
+}
+void from_json(const nlohmann::json& j, SendRecord& s) {
+  s = {j.at("to"), j.at("header_bytes"), j.at("payload_bytes"), j.at("pixels")};
+}
+void to_json(nlohmann::json& j, const ReceiveRecord& r) {
+  j = {{"from", r.from},
+       {"in_front", r.depth == Depth::ReceivedInFront},
+       {"replaces", r.replaces},
+       {"bytes", r.bytes}};
+}
+void from_json(const nlohmann::json& j, ReceiveRecord& r) {
+  r.from = j.at("from");
+  r.depth = j.at("in_front").get<bool>() ? Depth::ReceivedInFront : Depth::ReceivedBehind;
+  r.replaces = j.at("replaces");
+  r.bytes = j.at("bytes");
 }
 void to_json(nlohmann::json& j, const StageRecord& s) {
-  j = {{"partner", s.partner},
-       {"partner_in_front", s.partner_depth == Depth::ReceivedInFront},
-       {"header_bytes", s.header_bytes_sent},
-       {"payload_bytes", s.payload_bytes_sent},
-       {"bytes_received", s.bytes_received},
-       {"pixels_sent", s.pixels_sent},
-       {"pack", s.pack},
-       {"absorb", s.absorb}};
+  j = {{"sends", s.sends}, {"receives", s.receives}, {"pack", s.pack}, {"absorb", s.absorb}};
 }
 void from_json(const nlohmann::json& j, StageRecord& s) {
-  s.partner = j.at("partner");
-  s.partner_depth =
-      j.at("partner_in_front").get<bool>() ? Depth::ReceivedInFront : Depth::ReceivedBehind;
-  s.header_bytes_sent = j.at("header_bytes");
-  s.payload_bytes_sent = j.at("payload_bytes");
-  s.bytes_received = j.at("bytes_received");
-  s.pixels_sent = j.at("pixels_sent");
+  s.sends = j.at("sends").get<std::vector<SendRecord>>();
+  s.receives = j.at("receives").get<std::vector<ReceiveRecord>>();
   s.pack = j.at("pack");
   s.absorb = j.at("absorb");
 }
 void to_json(nlohmann::json& j, const ProcessorTrace& p) {
-  j = {{"prepare", p.prepare}, {"stages", p.stages}, {"final_region", p.final_region}};
+  j = {{"prepare", p.prepare}, {"rounds", p.stages}, {"final_region", p.final_region}};
 }
 void from_json(const nlohmann::json& j, ProcessorTrace& p) {
   p.prepare = j.at("prepare");
-  p.stages = j.at("stages").get<std::vector<StageRecord>>();
+  p.stages = j.at("rounds").get<std::vector<StageRecord>>();
   p.final_region = j.at("final_region");
 }
 
 namespace app {
 
 void write_trace(const std::string& path, const CaseTrace& t) {
-  const nlohmann::json j = {{"key", t.key},
+  const nlohmann::json j = {{"schema", kTraceSchema},
+                            {"key", t.key},
                             {"image_max_abs_error", t.image_max_abs_error},
                             {"nonblank_final", t.nonblank_final},
                             {"nonblank_p0_mean", t.nonblank_p0_mean},
@@ -71,6 +88,9 @@ CaseTrace read_trace(const std::string& path) {
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     CaseTrace t;
+    if (j.at("schema") != kTraceSchema)
+      throw std::runtime_error(fmt::format("{}: work trace schema {}, this program reads {}", path,
+                                           j.at("schema").dump(), kTraceSchema));
     t.key = j.at("key");
     t.image_max_abs_error = j.at("image_max_abs_error");
     t.nonblank_final = j.at("nonblank_final");

@@ -1,6 +1,6 @@
 #pragma once
-// The work trace of one case (scene, view, n, method) as JSON: per processor and stage the
-// kernels' counters and message sizes, plus what the live run measured on the pixels. A case
+// The work trace of one case (scene, view, n, method) as JSON: per processor and round the
+// kernels' counters and every message's size, all as named fields, plus what the live run measured on the pixels. A case
 // that differs only in platform, network model or costs replays it without touching a pixel.
 #include "inprocess.hpp"
 
@@ -8,6 +8,10 @@
 #include <vector>
 
 namespace sortlast::app {
+
+// Version of the trace file's layout (named fields; schema 1 had positional arrays and one
+// partner per stage). Part of the cache key: a layout change never reads an old file.
+constexpr int kTraceSchema = 2;
 
 struct CaseTrace {
   std::string key; // what the trace was recorded for

@@ -42,7 +42,7 @@ void run_render(const RenderOptions& o) {
                                          o.scenario, sc.scene.sweep.views - 1));
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const app::RenderedView rv = renderer.render(n, o.view);
-  const Image final_image = composite_reference(dense(rv.subimages), rv.order.front_to_back(n));
+  const Image final_image = composite_reference(dense(rv.subimages), rv.order.front_to_back(CompositingTree::standard(n)));
   const app::RenderedView whole = renderer.render(1, o.view);
   const double error = max_abs_difference(final_image, whole.subimages[0].to_dense());
 
@@ -95,8 +95,7 @@ void register_render(CLI::App& app) {
       app.add_subcommand("render", "Render one view of a scenario's scene and report its sparsity");
   cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--n", opts->n, "processors (overrides the scenario)")
-      ->check(CLI::Range(1, 4096))
-      ->check(power_of_two());
+      ->check(CLI::Range(1, 4096));
   cmd->add_option("--view", opts->view, "view index in the sweep")->check(CLI::NonNegativeNumber);
   cmd->add_option("--png", opts->png, "write the composited image as PNG");
   cmd->add_option("--json", opts->json, "write the sparsity report as JSON");

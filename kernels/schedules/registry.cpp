@@ -1,0 +1,49 @@
+#include "registry.hpp"
+
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace sortlast {
+
+namespace {
+using Factory = std::unique_ptr<Schedule> (*)(std::string_view, const ScheduleRequest&);
+struct Entry {
+  Factory factory;
+  ScheduleInfo info;
+};
+const std::vector<Entry>& entries() {
+  static const std::vector<Entry> list{
+#define SORTLAST_SCHEDULE(factory, pattern, summary) {&factory, {pattern, summary}},
+#include "schedule_list.def"
+#undef SORTLAST_SCHEDULE
+  };
+  return list;
+}
+} // namespace
+
+const std::vector<ScheduleInfo>& schedule_list() {
+  static const std::vector<ScheduleInfo> list = [] {
+    std::vector<ScheduleInfo> v;
+    for (const Entry& e : entries())
+      v.push_back(e.info);
+    return v;
+  }();
+  return list;
+}
+
+std::unique_ptr<Schedule> make_schedule(std::string_view name, const ScheduleRequest& request) {
+  if (request.n < 1)
+    throw std::invalid_argument(fmt::format("schedule {}: n = {} < 1", name, request.n));
+  for (const Entry& e : entries())
+    if (auto s = e.factory(name, request)) return s;
+  std::string valid;
+  for (const Entry& e : entries())
+    valid += (valid.empty() ? "" : ", ") + std::string(e.info.pattern);
+  throw std::invalid_argument(fmt::format("unknown schedule '{}': expected one of {}", name, valid));
+}
+
+CompositingTree schedule_tree(std::string_view name, int n) {
+  return make_schedule(name, {1, 1, n, rank_order()})->tree();
+}
+
+} // namespace sortlast

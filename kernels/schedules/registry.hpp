@@ -1,0 +1,30 @@
+#pragma once
+// The one place that selects a schedule by name. Every schedule is one file in this folder
+// with one factory, listed by one line in schedule_list.def; the factory returns null for a
+// name that is not its own and throws std::invalid_argument for one it cannot run (e.g. an n
+// it does not allow).
+#include "schedule.hpp"
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace sortlast {
+
+#define SORTLAST_SCHEDULE(factory, pattern, summary)                                               \
+  std::unique_ptr<Schedule> factory(std::string_view name, const ScheduleRequest& request);
+#include "schedule_list.def"
+#undef SORTLAST_SCHEDULE
+
+struct ScheduleInfo {
+  std::string_view pattern, summary;
+};
+const std::vector<ScheduleInfo>& schedule_list();
+
+// Throws std::invalid_argument naming the valid schedules for an unknown name.
+std::unique_ptr<Schedule> make_schedule(std::string_view name, const ScheduleRequest& request);
+// The tree a schedule composites over for n processors (the decomposition must follow it).
+CompositingTree schedule_tree(std::string_view name, int n);
+
+} // namespace sortlast
