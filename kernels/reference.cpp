@@ -146,7 +146,12 @@ ErrorBound linear_composite_bound(long long layers) {
 }
 
 ErrorBound tree_composite_bound(long long layers) {
-  const double d = std::ceil(std::log2(static_cast<double>(std::max(1LL, layers))));
+  return over_depth_bound(
+      static_cast<int>(std::ceil(std::log2(static_cast<double>(std::max(1LL, layers))))), layers);
+}
+
+ErrorBound over_depth_bound(int depth, long long layers) {
+  const double d = depth;
   return {gamma(3 * d), gamma(1.5 * d * (d + 1)),
           6 * static_cast<double>(layers) * std::ldexp(1.0, -150)};
 }

@@ -59,6 +59,9 @@ struct ErrorBound {
 };
 ErrorBound linear_composite_bound(long long layers);
 ErrorBound tree_composite_bound(long long layers); // layers = 2^d: depth d = log2(layers)
+// Any schedule: `depth` over operations at most on the way from a layer to the final pixel
+// (Schedule::over_depth(); the tree bound's recursion needs only the depth, not the balance).
+ErrorBound over_depth_bound(int depth, long long layers);
 
 // Largest measured error / bound over every pixel and channel of `computed` against `exact`.
 double error_to_bound_ratio(const Image& computed, const ImageLD& exact, const ErrorBound& bound);

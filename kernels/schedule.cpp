@@ -74,6 +74,18 @@ Schedule::Schedule(std::string name, int width, int height, CompositingTree tree
                                          k + 1, group_level_[k]));
   if (!group_level_.empty() && group_level_.back() != tree_.depth())
     throw std::logic_error(fmt::format("schedule {}: the last round does not span the root", name_));
+  for (int k = 1; k <= rounds(); ++k) {
+    // children of a round-k group: the level-group_level(k - 1) nodes inside it
+    const std::vector<int>& groups = tree_.starts(group_level(k));
+    const std::vector<int>& below = tree_.starts(group_level(k - 1));
+    int widest = 1;
+    for (std::size_t g = 0; g + 1 < groups.size(); ++g) {
+      const auto first = std::lower_bound(below.begin(), below.end(), groups[g]);
+      const auto last = std::lower_bound(below.begin(), below.end(), groups[g + 1]);
+      widest = std::max(widest, static_cast<int>(last - first));
+    }
+    over_depth_ += widest - 1;
+  }
   front_to_back_ = order_.front_to_back(tree_);
   position_.assign(front_to_back_.size(), 0);
   for (std::size_t i = 0; i < front_to_back_.size(); ++i)

@@ -80,6 +80,9 @@ public:
   int height() const { return height_; }
   const CompositingTree& tree() const { return tree_; }
   const VisibilityOrder& order() const { return order_; }
+  // The most over operations a pixel goes through on its way to the final image: per round, one
+  // fewer than the children of the round's group (the pieces are composited one at a time).
+  int over_depth() const { return over_depth_; }
   // Ranks nearest first for this schedule's tree and order.
   const std::vector<int>& front_to_back() const { return front_to_back_; }
 
@@ -111,6 +114,7 @@ private:
   VisibilityOrder order_;
   std::vector<int> group_level_;
   std::vector<int> front_to_back_, position_; // position_[rank]: index in front_to_back_
+  int over_depth_ = 0;
   std::vector<std::vector<Region>> owned_;
 };
 

@@ -9,6 +9,7 @@ add_executable(sortlast-tests
   test_bounding.cpp
   test_rle.cpp
   test_schedule.cpp
+  test_schedules.cpp
   test_methods.cpp
   test_numerics.cpp
   test_bad_input.cpp
