@@ -112,18 +112,127 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
 }
 } // namespace
 
+// What a rung's prediction function gets: the scenario, the options, the resolved machine, the
+// methods to predict and a renderer over the scenario's cache (traces recorded by the warm-up).
+struct LadderContext {
+  const Scenario& sc;
+  const AccuracyOptions& o;
+  const MachineSpec& machine;
+  const std::vector<std::string>& methods;
+  SceneRenderer& renderer;
+};
+
+namespace {
+
+// The SimGrid rungs: the same cases under another network model (ns-3: SimGrid's packet-level
+// binding, on the same platform declared as an XML <cluster>).
+LadderPrediction simgrid_rung(const LadderContext& c, const std::string& network_model) {
+  RunOptions run = c.o.run;
+  run.overrides.model = network_model;
+  run.quiet = true;
+  LadderPrediction p;
+  const nlohmann::json r = run_scenario(c.sc, run);
+  for (const auto& rc : r["cases"])
+    p.cases.push_back({{"method", rc["method"]},
+                       {"n", rc["n"]},
+                       {"breakdown_ms", rc["breakdown_ms"]},
+                       {"wall_s", rc["wall_s"]}});
+  return p;
+}
+
+// The in-process rungs: one breakdown per (method, n), each timed on its own; `critical` may
+// receive a critical path for the case.
+template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Model&& model) {
+  LadderPrediction p;
+  for (int n : c.sc.run.n)
+    for (const std::string& method : c.methods) {
+      const auto tc = clock::now();
+      nlohmann::json critical;
+      const sim::Breakdown b = model(method, n, critical);
+      p.cases.push_back({{"method", method},
+                         {"n", n},
+                         {"breakdown_ms", breakdown_ms(b)},
+                         {"wall_s", since(tc)}});
+      if (!critical.is_null()) p.cases.back()["critical_path_view0"] = critical;
+    }
+  return p;
+}
+
+// Takeuchi's closed form for N_all through the analytic cost model; `measured_p0`: P0 from the
+// traces, else from the block model p n^-2/3.
+LadderPrediction analytic_rung(const LadderContext& c, bool measured_p0) {
+  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json&) {
+    const auto [p, p0] = sparsity_case(c.sc, c.renderer, c.o.run.cache, method, n);
+    const double P0 = measured_p0 ? p0 : sim::p0_block_model(p, n);
+    return n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
+                                           c.machine.calibration.costs, c.machine.platform)
+                 : sim::Breakdown{};
+  });
+}
+
+LadderPrediction dag_rung(const LadderContext& c) {
+  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json& critical) {
+    return dag_case(c.sc, c.renderer, c.o.run.cache, c.machine, method, n, critical);
+  });
+}
+
+} // namespace
+
+// The ladder, fastest first: later entries are higher fidelity (the highest that ran and is
+// credible is the reference where the paper has no value).
+const std::vector<LadderModel>& ladder() {
+  static const std::vector<LadderModel> table{
+      {"analytic-p0model",
+       "Takeuchi's closed form, P0 from the block model p n^-2/3 (p from the traces)",
+       [](const LadderContext& c) { return analytic_rung(c, false); }},
+      {"analytic", "Takeuchi's closed form, P0 measured in the traces",
+       [](const LadderContext& c) { return analytic_rung(c, true); }},
+      {"dag", "the work traces on a contention-free dependency graph (with its critical path)",
+       [](const LadderContext& c) { return dag_rung(c); }},
+      {"simgrid-CM02", "the work traces replayed in SimGrid, CM02 flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "CM02"); }},
+      {"simgrid-LV08", "the work traces replayed in SimGrid, LV08 flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "LV08"); }},
+      {"simgrid-SMPI", "the work traces replayed in SimGrid, SMPI flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "SMPI"); }},
+      {"ns3", "the work traces replayed in SimGrid's ns-3 packet-level binding (TCP)",
+       [](const LadderContext& c) {
+         try {
+           return simgrid_rung(c, "ns-3");
+         } catch (const std::exception& e) {
+           // only ns-3 is known to abort; anything else is a real error (the other rungs
+           // let theirs through)
+           LadderPrediction p;
+           p.status = fmt::format("failed: {}", e.what());
+           return p;
+         }
+       }},
+  };
+  return table;
+}
+
 const std::vector<std::string>& ladder_models() {
-  static const std::vector<std::string> models{
-      "analytic-p0model", "analytic", "dag", "simgrid-CM02", "simgrid-LV08", "simgrid-SMPI", "ns3"};
+  static const std::vector<std::string> models = [] {
+    std::vector<std::string> names;
+    for (const LadderModel& m : ladder())
+      names.push_back(m.name);
+    return names;
+  }();
   return models;
 }
 
+const LadderModel& ladder_model(const std::string& name) {
+  for (const LadderModel& m : ladder())
+    if (m.name == name) return m;
+  throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}",
+                                          name, fmt::join(ladder_models(), ", ")));
+}
+
 nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
-  std::vector<std::string> models = o.models.empty() ? ladder_models() : o.models;
-  for (const std::string& m : models)
-    if (std::find(ladder_models().begin(), ladder_models().end(), m) == ladder_models().end())
-      throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}",
-                                              m, fmt::join(ladder_models(), ", ")));
+  const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
+  std::vector<const LadderModel*> models;
+  for (const std::string& m : names)
+    models.push_back(&ladder_model(m));
   const MachineSpec machine = resolve_machine(sc, o.run.overrides);
   const std::vector<std::string>& methods = o.run.methods.empty() ? sc.run.methods : o.run.methods;
 
@@ -134,6 +243,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   run_scenario(sc, warm);
 
   SceneRenderer renderer(sc.scene, o.run.cache);
+  const LadderContext context{sc, o, machine, methods, renderer};
   nlohmann::json out;
   out["scenario"] = sc.path;
   out["code_version"] = code_version();
@@ -141,50 +251,13 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   out["calibration_file"] = machine.calibration.file;
   if (o.reference) out["reference"] = o.reference->file;
   nlohmann::json rows = nlohmann::json::array();
-  for (const std::string& model : models) {
+  for (const LadderModel* model : models) {
     nlohmann::json row;
-    row["model"] = model;
-    row["cases"] = nlohmann::json::array();
+    row["model"] = model->name;
     const auto t0 = clock::now();
-    if (model.rfind("simgrid-", 0) == 0 || model == "ns3") {
-      // the SimGrid rungs: the same cases under another network model (ns3: SimGrid's
-      // packet-level binding, on the same platform declared as an XML <cluster>)
-      RunOptions run = o.run;
-      run.overrides.model = model == "ns3" ? "ns-3" : model.substr(8);
-      run.quiet = true;
-      try {
-        const nlohmann::json r = run_scenario(sc, run);
-        for (const auto& c : r["cases"])
-          row["cases"].push_back({{"method", c["method"]},
-                                  {"n", c["n"]},
-                                  {"breakdown_ms", c["breakdown_ms"]},
-                                  {"wall_s", c["wall_s"]}});
-      } catch (const std::exception& e) {
-        if (model != "ns3") throw; // only ns-3 is known to abort; anything else is a real error
-        row["status"] = fmt::format("failed: {}", e.what());
-      }
-    } else {
-      for (int n : sc.run.n)
-        for (const std::string& method : methods) {
-          const auto tc = clock::now();
-          sim::Breakdown b;
-          nlohmann::json critical;
-          if (model == "dag") {
-            b = dag_case(sc, renderer, o.run.cache, machine, method, n, critical);
-          } else {
-            const auto [p, p0] = sparsity_case(sc, renderer, o.run.cache, method, n);
-            const double P0 = model == "analytic" ? p0 : sim::p0_block_model(p, n);
-            b = n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
-                                                machine.calibration.costs, machine.platform)
-                      : sim::Breakdown{};
-          }
-          row["cases"].push_back({{"method", method},
-                                  {"n", n},
-                                  {"breakdown_ms", breakdown_ms(b)},
-                                  {"wall_s", since(tc)}});
-          if (!critical.is_null()) row["cases"].back()["critical_path_view0"] = critical;
-        }
-    }
+    const LadderPrediction p = model->predict(context);
+    row["cases"] = p.cases;
+    if (!p.status.empty()) row["status"] = p.status;
     row["wall_s"] = since(t0);
     rows.push_back(row);
   }

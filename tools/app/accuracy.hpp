@@ -12,8 +12,29 @@
 
 namespace sortlast::app {
 
-// Fastest first; later entries are higher fidelity.
+struct LadderContext; // what a rung's prediction reads (accuracy.cpp)
+
+// One rung's output: per (method, n) {"method", "n", "breakdown_ms", "wall_s"} (and possibly
+// "critical_path_view0"), or no cases and a status saying why.
+struct LadderPrediction {
+  nlohmann::json cases = nlohmann::json::array();
+  std::string status;
+};
+
+// One rung of the ladder: its name (as --models takes it), what it computes, and the function
+// that predicts every case of the scenario with it.
+struct LadderModel {
+  std::string name;
+  std::string description;
+  LadderPrediction (*predict)(const LadderContext&);
+};
+
+// The registry of the ladder, fastest first; later entries are higher fidelity.
+const std::vector<LadderModel>& ladder();
+// The names of ladder(), in its order.
 const std::vector<std::string>& ladder_models();
+// The rung called `name`; std::invalid_argument naming the ladder if there is none.
+const LadderModel& ladder_model(const std::string& name);
 
 struct AccuracyOptions {
   RunOptions run;

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <string>
 
 namespace sortlast::app {
@@ -109,22 +110,27 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   }
 
   nlohmann::json j;
+  j["schema"] = kCaseSchema;
   j["method"] = spec.method;
   j["n"] = spec.n;
   j["view"] = spec.view;
   nlohmann::json per_proc = nlohmann::json::array();
   for (const sim::Breakdown& b : sim::breakdowns(timelines))
-    per_proc.push_back(
-        {b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3});
+    per_proc.push_back({{"cpy", b.cpy * 1e3},
+                        {"syn", b.syn * 1e3},
+                        {"com", b.com * 1e3},
+                        {"cal", b.cal * 1e3},
+                        {"fin", b.fin * 1e3},
+                        {"all", b.all() * 1e3}});
   j["breakdown_ms_per_proc"] = per_proc;
   nlohmann::json bytes = nlohmann::json::array();
   for (int k = 0; k < schedule->rounds(); ++k) {
-    nlohmann::json stage = nlohmann::json::array();
+    nlohmann::json round = nlohmann::json::array();
     for (const sim::ActorTimeline& a : timelines)
-      stage.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);
-    bytes.push_back(stage);
+      round.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);
+    bytes.push_back(round);
   }
-  j["bytes_per_stage_per_proc"] = bytes;
+  j["bytes_per_round_per_proc"] = bytes;
   std::uint64_t traced = 0, simulated = 0;
   for (std::size_t r = 0; r < timelines.size(); ++r)
     for (std::size_t k = 0; k < timelines[r].stages.size(); ++k) {
@@ -138,6 +144,55 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   j["nonblank_p0_mean"] = trace.nonblank_p0_mean;
   j["trace_replayed"] = replayed;
   j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return j;
+}
+
+void check_case_result(const nlohmann::json& j, const std::string& where) {
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error(fmt::format("{}: case file {}", where, what));
+  };
+  if (!j.is_object()) fail("is not a JSON object");
+  const nlohmann::json* schema = j.contains("schema") ? &j["schema"] : nullptr;
+  if (!schema || !schema->is_number_integer() || schema->get<long long>() != kCaseSchema)
+    fail(fmt::format("has schema {}, expected {} (written by another version of sortlast: "
+                     "run the case again)",
+                     !schema ? std::string("1 (no \"schema\" field)") : schema->dump(),
+                     kCaseSchema));
+  for (const char* key : {"method", "n", "view", "breakdown_ms_per_proc",
+                          "bytes_per_round_per_proc", "bytes_sent_total", "bytes_counted_total",
+                          "image_max_abs_error", "nonblank_final", "nonblank_p0_mean", "wall_s"})
+    if (!j.contains(key)) fail(fmt::format("has no \"{}\"", key));
+  const nlohmann::json& procs = j["breakdown_ms_per_proc"];
+  if (!procs.is_array() || procs.empty())
+    fail("has no processors in \"breakdown_ms_per_proc\"");
+  if (!j["n"].is_number_integer() || j["n"].get<long long>() != static_cast<long long>(procs.size()))
+    fail(fmt::format("has n = {} but {} processors in \"breakdown_ms_per_proc\"", j["n"].dump(),
+                     procs.size()));
+  for (std::size_t r = 0; r < procs.size(); ++r)
+    for (const char* part : kBreakdownParts)
+      if (!procs[r].is_object() || !procs[r].contains(part) || !procs[r][part].is_number())
+        fail(fmt::format("has no number \"{}\" in breakdown_ms_per_proc[{}]", part, r));
+  const nlohmann::json& rounds = j["bytes_per_round_per_proc"];
+  if (!rounds.is_array()) fail("has no list \"bytes_per_round_per_proc\"");
+  for (std::size_t k = 0; k < rounds.size(); ++k) {
+    if (!rounds[k].is_array() || rounds[k].size() != procs.size())
+      fail(fmt::format("bytes_per_round_per_proc[{}] is not a list of {} processors' bytes", k,
+                       procs.size()));
+    for (const auto& x : rounds[k])
+      if (!x.is_number()) fail(fmt::format("bytes_per_round_per_proc[{}] holds a non-number", k));
+  }
+}
+
+nlohmann::json read_case_result(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot read the case file", path));
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: case file is not valid JSON ({})", path, e.what()));
+  }
+  check_case_result(j, path);
   return j;
 }
 

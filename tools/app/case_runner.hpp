@@ -37,9 +37,27 @@ MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overri
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec);
 std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec);
 
-// Per-processor breakdown (ms), per-stage bytes sent per processor, and the trace's pixel
-// measurements, as JSON; `wall_s` is the only wall-clock field.
+// The case file `sortlast case` writes and `sortlast run` reads back (a JSON object):
+//   "schema": kCaseSchema, "method", "n", "view",
+//   "breakdown_ms_per_proc": one {"cpy", "syn", "com", "cal", "fin", "all"} per processor (ms),
+//   "bytes_per_round_per_proc": one list per round of the schedule, holding per processor the
+//     bytes it sent in that round (all its messages of the round),
+//   "bytes_sent_total", "bytes_counted_total", "image_max_abs_error", "nonblank_final",
+//   "nonblank_p0_mean", "trace_replayed", and "wall_s" (the only wall-clock field).
+// Schema 1 (no "schema" key) had positional [cpy, syn, com, cal, fin, all] arrays and
+// "bytes_per_stage_per_proc".
+inline constexpr int kCaseSchema = 2;
+inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
+
+// Simulates one case (SimGrid: once per process) and returns its case document.
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
                         const RunOverrides& overrides, const CacheOptions& cache);
+
+// Checks a case document's schema and layout; throws std::runtime_error starting with `where`
+// (the file it came from) if the schema is not kCaseSchema or a field is missing or misshapen.
+void check_case_result(const nlohmann::json& result, const std::string& where);
+
+// Reads and checks a case file (errors name the file).
+nlohmann::json read_case_result(const std::string& path);
 
 } // namespace sortlast::app

@@ -18,8 +18,6 @@
 namespace sortlast::app {
 
 namespace {
-const char* kParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
-
 double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v)
@@ -42,28 +40,31 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   double parts[6] = {0, 0, 0, 0, 0, 0};
   double all_spread = 0, error = 0, nonblank = 0, p0 = 0, wall = 0;
   bool bytes_match = true;
-  const std::size_t stages = first["bytes_per_stage_per_proc"].size();
-  std::vector<double> bmax(stages, 0), bmean(stages, 0), bstd(stages, 0);
+  const std::size_t rounds = first.at("bytes_per_round_per_proc").size();
+  std::vector<double> bmax(rounds, 0), bmean(rounds, 0), bstd(rounds, 0);
   nlohmann::json per_view = nlohmann::json::array();
   for (const nlohmann::json& v : views) {
-    const auto& procs = v["breakdown_ms_per_proc"];
+    const auto& procs = v.at("breakdown_ms_per_proc");
     double lo = 1e300, hi = -1e300, view_parts[6] = {0, 0, 0, 0, 0, 0};
     for (const auto& p : procs) {
       for (int i = 0; i < 6; ++i)
-        view_parts[i] += p[static_cast<std::size_t>(i)].get<double>() / double(procs.size());
-      lo = std::min(lo, p[5].get<double>());
-      hi = std::max(hi, p[5].get<double>());
+        view_parts[i] += p.at(kBreakdownParts[i]).get<double>() / double(procs.size());
+      lo = std::min(lo, p.at("all").get<double>());
+      hi = std::max(hi, p.at("all").get<double>());
     }
     nlohmann::json vb;
     for (int i = 0; i < 6; ++i) {
       parts[i] += view_parts[i] / double(views.size());
-      vb[kParts[i]] = view_parts[i];
+      vb[kBreakdownParts[i]] = view_parts[i];
     }
     per_view.push_back(vb);
     all_spread = std::max(all_spread, hi - lo);
-    for (std::size_t k = 0; k < stages; ++k) {
+    if (v.at("bytes_per_round_per_proc").size() != rounds)
+      throw std::runtime_error(fmt::format("{} n = {}: views disagree on the number of rounds",
+                                           first["method"].get<std::string>(), first["n"].dump()));
+    for (std::size_t k = 0; k < rounds; ++k) {
       std::vector<double> b;
-      for (const auto& x : v["bytes_per_stage_per_proc"][k])
+      for (const auto& x : v["bytes_per_round_per_proc"][k])
         b.push_back(x.get<double>());
       const double m = mean(b);
       double var = 0, mx = 0;
@@ -83,12 +84,12 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   }
   nlohmann::json b;
   for (int i = 0; i < 6; ++i)
-    b[kParts[i]] = parts[i];
+    b[kBreakdownParts[i]] = parts[i];
   c["breakdown_ms"] = b;
   c["breakdown_ms_per_view"] = per_view;
   c["t_all_spread_ms"] = all_spread; // max over views of (max - min) T_all across processors
-  nlohmann::json st = nlohmann::json::array();
-  for (std::size_t k = 0; k < stages; ++k)
+  nlohmann::json st = nlohmann::json::array(); // per round (named "stages" in results files)
+  for (std::size_t k = 0; k < rounds; ++k)
     st.push_back({{"bytes_max", bmax[k]}, {"bytes_mean", bmean[k]}, {"bytes_std", bstd[k]}});
   c["stages"] = st;
   c["bytes_match_counters"] = bytes_match;
@@ -165,9 +166,12 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
     throw;
   }
   std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
-  for (const Job& j : jobs) {
-    std::ifstream in(j.out);
-    grouped[{j.n, j.method}].push_back(nlohmann::json::parse(in));
+  try {
+    for (const Job& j : jobs)
+      grouped[{j.n, j.method}].push_back(read_case_result(j.out));
+  } catch (...) {
+    std::filesystem::remove_all(tmp_dir);
+    throw;
   }
   std::filesystem::remove_all(tmp_dir);
 

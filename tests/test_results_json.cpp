@@ -1,0 +1,216 @@
+// The case file between `sortlast case` and `sortlast run` (schema 2: named breakdown fields,
+// bytes per round), its reader's errors, and the accuracy ladder's registry.
+#include "app/accuracy.hpp"
+#include "app/case_runner.hpp"
+#include "app/scenario_run.hpp"
+#include "method.hpp"
+#include "schedules/registry.hpp"
+#include "temp_dir.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+
+using sortlast::testing::TempDir;
+namespace app = sortlast::app;
+
+namespace {
+// A schema-2 case document of two processors and two rounds, every number distinct.
+nlohmann::json two_processor_case() {
+  return nlohmann::json::parse(R"({
+    "schema": 2, "method": "BS", "n": 2, "view": 0,
+    "breakdown_ms_per_proc": [
+      {"cpy": 1, "syn": 2, "com": 3, "cal": 4, "fin": 5, "all": 15},
+      {"cpy": 10, "syn": 20, "com": 30, "cal": 40, "fin": 0, "all": 100}],
+    "bytes_per_round_per_proc": [[100, 300], [50, 50]],
+    "bytes_sent_total": 500, "bytes_counted_total": 500, "image_max_abs_error": 0.001,
+    "nonblank_final": 7, "nonblank_p0_mean": 3, "trace_replayed": false, "wall_s": 0.5})");
+}
+
+std::string error_of(const std::string& path) {
+  try {
+    app::read_case_result(path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST_CASE("case file: another schema is rejected with a message naming the file", "[results]") {
+  const TempDir dir("case-schema");
+  // what `sortlast case` wrote before schema 2: positional arrays and no "schema"
+  const std::string old = dir.write(
+      "old.json", R"({"method": "BS", "n": 2, "view": 0,
+      "breakdown_ms_per_proc": [[1, 2, 3, 4, 5, 15], [10, 20, 30, 40, 0, 100]],
+      "bytes_per_stage_per_proc": [[100, 300]], "bytes_sent_total": 400,
+      "bytes_counted_total": 400, "image_max_abs_error": 0, "nonblank_final": 1,
+      "nonblank_p0_mean": 1, "trace_replayed": false, "wall_s": 0.1})");
+  std::string e = error_of(old);
+  INFO(e);
+  REQUIRE(e.rfind(old + ": ", 0) == 0);
+  REQUIRE(e.find("schema 1") != std::string::npos);
+  REQUIRE(e.find("expected 2") != std::string::npos);
+
+  nlohmann::json j = two_processor_case();
+  j["schema"] = 3;
+  const std::string newer = dir.write("newer.json", j.dump());
+  e = error_of(newer);
+  INFO(e);
+  REQUIRE(e.rfind(newer + ": ", 0) == 0);
+  REQUIRE(e.find("schema 3, expected 2") != std::string::npos);
+
+  j["schema"] = "2"; // a string is not the schema number
+  const std::string text = dir.write("text.json", j.dump());
+  REQUIRE(error_of(text).rfind(text + ": ", 0) == 0);
+
+  // schema 2 but a part missing, or rounds not of n processors: named, with the file
+  j = two_processor_case();
+  j["breakdown_ms_per_proc"][1].erase("cal");
+  const std::string no_cal = dir.write("no_cal.json", j.dump());
+  e = error_of(no_cal);
+  INFO(e);
+  REQUIRE(e.rfind(no_cal + ": ", 0) == 0);
+  REQUIRE(e.find("\"cal\" in breakdown_ms_per_proc[1]") != std::string::npos);
+  j = two_processor_case();
+  j["bytes_per_round_per_proc"][1] = {50};
+  const std::string short_round = dir.write("short_round.json", j.dump());
+  e = error_of(short_round);
+  INFO(e);
+  REQUIRE(e.find("bytes_per_round_per_proc[1]") != std::string::npos);
+
+  const std::string broken = dir.write("broken.json", "{\"schema\": 2,");
+  REQUIRE(error_of(broken).rfind(broken + ": case file is not valid JSON", 0) == 0);
+  REQUIRE(error_of(dir.file("absent.json")).rfind(dir.file("absent.json") + ": ", 0) == 0);
+
+  const std::string good = dir.write("good.json", two_processor_case().dump());
+  REQUIRE(error_of(good).empty());
+  REQUIRE(app::read_case_result(good) == two_processor_case());
+}
+
+TEST_CASE("case file: the results are aggregated from the named fields", "[results]") {
+  app::Scenario sc;
+  sc.scene.volume = "blobs";
+  app::MachineSpec machine;
+  machine.platform.name = "test";
+  machine.model = "CM02";
+  nlohmann::json second_view = two_processor_case();
+  second_view["view"] = 1;
+  second_view["breakdown_ms_per_proc"][0]["cpy"] = 3; // view means 2 and 6.5: mean 4.25
+  second_view["breakdown_ms_per_proc"][0]["all"] = 17;
+  second_view["bytes_per_round_per_proc"] = {{300, 100}, {150, 50}};
+  const nlohmann::json c = app::aggregate_case(sc, machine, {two_processor_case(), second_view});
+  INFO(c.dump(1));
+  const auto& b = c["breakdown_ms"];
+  REQUIRE(b["cpy"].get<double>() == Approx((5.5 + 6.5) / 2));
+  REQUIRE(b["syn"].get<double>() == Approx(11));
+  REQUIRE(b["com"].get<double>() == Approx(16.5));
+  REQUIRE(b["cal"].get<double>() == Approx(22));
+  REQUIRE(b["fin"].get<double>() == Approx(2.5));
+  REQUIRE(b["all"].get<double>() == Approx((57.5 + 58.5) / 2));
+  REQUIRE(c["breakdown_ms_per_view"][1]["cpy"].get<double>() == Approx(6.5));
+  REQUIRE(c["t_all_spread_ms"].get<double>() == Approx(85)); // view 0: 100 - 15
+  // per round: the results file keeps the name "stages"
+  REQUIRE(c["stages"].size() == 2);
+  REQUIRE(c["stages"][0]["bytes_max"].get<double>() == Approx(300));
+  REQUIRE(c["stages"][0]["bytes_mean"].get<double>() == Approx(200));
+  REQUIRE(c["stages"][0]["bytes_std"].get<double>() == Approx(100));
+  REQUIRE(c["stages"][1]["bytes_max"].get<double>() == Approx(100)); // (50 + 150) / 2
+  REQUIRE(c["stages"][1]["bytes_mean"].get<double>() == Approx(75));
+  REQUIRE(c["stages"][1]["bytes_std"].get<double>() == Approx(25));
+  REQUIRE(c["bytes_match_counters"].get<bool>());
+  REQUIRE(c["image_max_abs_error"].get<double>() == Approx(0.001));
+  REQUIRE(c["wall_s"].get<double>() == Approx(1.0));
+}
+
+TEST_CASE("case file: what sortlast case writes reads back with named fields", "[sim]") {
+  const TempDir dir("case-roundtrip");
+  const std::string toml =
+      dir.write("tiny.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
+                             "views = 1\n[run]\nn = [4]\nmethods = [\"BSLMBRC\"]\n");
+  const std::string out = dir.file("case.json");
+  const std::string cmd = fmt::format(
+      "{} case {} --method BSLMBRC --n 4 --view 0 --out {} --cache-dir {} > {} 2>&1",
+      SORTLAST_PROGRAM, toml, out, dir.file("cache"), dir.file("case.log"));
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  const nlohmann::json j = app::read_case_result(out);
+  INFO(j.dump(1));
+  REQUIRE(j["schema"] == app::kCaseSchema);
+  REQUIRE(j["method"] == "BSLMBRC");
+  REQUIRE(j["n"] == 4);
+  REQUIRE_FALSE(j.contains("bytes_per_stage_per_proc"));
+  const auto& procs = j["breakdown_ms_per_proc"];
+  REQUIRE(procs.size() == 4);
+  double last_all = -1;
+  for (const auto& p : procs) {
+    REQUIRE(p.is_object());
+    REQUIRE(p.size() == 6);
+    const double sum = p["cpy"].get<double>() + p["syn"].get<double>() + p["com"].get<double>() +
+                       p["cal"].get<double>() + p["fin"].get<double>();
+    REQUIRE(sum == Approx(p["all"].get<double>()).epsilon(1e-12));
+    REQUIRE(p["all"].get<double>() > 0);
+    if (last_all >= 0) REQUIRE(p["all"].get<double>() == Approx(last_all)); // T_fin evens out
+    last_all = p["all"].get<double>();
+  }
+  const app::Scenario sc = app::load_scenario(toml);
+  const int rounds = sortlast::make_schedule(sortlast::method_by_name("BSLMBRC").schedule,
+                                             {sc.scene.width, sc.scene.height, 4,
+                                              sortlast::rank_order()})
+                         ->rounds();
+  const auto& bytes = j["bytes_per_round_per_proc"];
+  REQUIRE(bytes.size() == static_cast<std::size_t>(rounds));
+  double total = 0;
+  for (const auto& round : bytes) {
+    REQUIRE(round.size() == 4);
+    for (const auto& x : round)
+      total += x.get<double>();
+  }
+  REQUIRE(total > 0);
+  REQUIRE(total == j["bytes_sent_total"].get<double>());
+  REQUIRE(j["bytes_sent_total"] == j["bytes_counted_total"]);
+
+  // and `sortlast run`'s aggregation of it
+  const nlohmann::json c = app::aggregate_case(sc, app::resolve_machine(sc, {}), {j});
+  REQUIRE(c["stages"].size() == static_cast<std::size_t>(rounds));
+  double mean_total = 0;
+  for (const auto& s : c["stages"])
+    mean_total += 4 * s["bytes_mean"].get<double>();
+  REQUIRE(mean_total == Approx(total));
+  REQUIRE(c["breakdown_ms"]["all"].get<double>() == Approx(last_all));
+}
+
+TEST_CASE("accuracy: the registry is the ladder and rejects unknown names", "[results]") {
+  const std::vector<std::string> expected{"analytic-p0model", "analytic",     "dag",
+                                          "simgrid-CM02",     "simgrid-LV08", "simgrid-SMPI",
+                                          "ns3"};
+  REQUIRE(app::ladder_models() == expected);
+  REQUIRE(app::ladder().size() == expected.size());
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    INFO(expected[i]);
+    const app::LadderModel& m = app::ladder()[i];
+    REQUIRE(m.name == expected[i]);
+    REQUIRE_FALSE(m.description.empty());
+    REQUIRE(m.predict != nullptr);
+    REQUIRE(&app::ladder_model(expected[i]) == &m);
+  }
+  const std::string listed = "expected some of analytic-p0model, analytic, dag, simgrid-CM02, "
+                             "simgrid-LV08, simgrid-SMPI, ns3";
+  for (const std::string bad : {"bogus", "ns-3", "CM02", "DAG", ""}) {
+    INFO(bad);
+    try {
+      app::ladder_model(bad);
+      FAIL("accepted");
+    } catch (const std::invalid_argument& e) {
+      REQUIRE(std::string(e.what()) == "--models: unknown model '" + bad + "': " + listed);
+    }
+  }
+  // run_accuracy checks every name before it loads or runs anything
+  app::AccuracyOptions o;
+  o.models = {"dag", "simgrid-XY"};
+  app::Scenario nothing; // no platform, no scene: any work would fail otherwise
+  REQUIRE_THROWS_WITH(app::run_accuracy(nothing, o),
+                      "--models: unknown model 'simgrid-XY': " + listed);
+}
