@@ -8,6 +8,23 @@ namespace sortlast {
 
 ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
                                          Image subimage)
+    : ProcessorCompositor(method, schedule, rank, std::move(subimage), Validated{}) {
+  validate_image(image_, fmt::format("subimage {}", rank));
+}
+
+ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
+                                         const SparseSubimage& subimage)
+    : ProcessorCompositor(method, schedule, rank,
+                          (subimage.validate(fmt::format("subimage {}", rank)), subimage.to_dense()),
+                          Validated{}) {
+  if (method.rect != RectMode::None) {
+    prescan_mbr_ = subimage.scan_mbr(prescan_counters_);
+    prescanned_ = true;
+  }
+}
+
+ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
+                                         Image subimage, Validated)
     : method_(method), schedule_(schedule), rank_(rank), image_(std::move(subimage)),
       owned_(Region::whole(schedule.width(), schedule.height())), br_(owned_.bounds()), mbr_(0) {
   if (image_.width() != schedule.width() || image_.height() != schedule.height())
@@ -17,7 +34,6 @@ ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& s
   if (rank < 0 || rank >= schedule.processors())
     throw std::invalid_argument(
         fmt::format("rank {} outside [0, {})", rank, schedule.processors()));
-  validate_image(image_, fmt::format("subimage {}", rank));
 }
 
 const Round& ProcessorCompositor::round(int k) {
@@ -30,6 +46,17 @@ const Round& ProcessorCompositor::round(int k) {
 
 WorkCounters ProcessorCompositor::prepare() {
   WorkCounters c;
+  if (prescanned_ && owned_ == Region::whole(schedule_.width(), schedule_.height())) {
+    // the whole screen's scan, done on the sparse subimage: same spans, same counters
+    c = prescan_counters_;
+    if (method_.rect == RectMode::Single) br_ = hull(prescan_mbr_, owned_);
+    else {
+      mbr_ = std::move(prescan_mbr_);
+      br_ = hull(mbr_, owned_);
+    }
+    prescanned_ = false;
+    return c;
+  }
   if (method_.rect == RectMode::Single) {
     br_ = compute_br(image_, owned_, c);
   } else if (method_.rect == RectMode::Multiple) {

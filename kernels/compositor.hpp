@@ -9,6 +9,7 @@
 #include "message.hpp"
 #include "method.hpp"
 #include "schedule.hpp"
+#include "sparse_image.hpp"
 
 #include <vector>
 
@@ -23,6 +24,10 @@ public:
   // `subimage` must match the schedule's screen; it is validated (throws std::invalid_argument).
   // The schedule must outlive the compositor.
   ProcessorCompositor(const Method& method, const Schedule& schedule, int rank, Image subimage);
+  // From a sparse subimage: validates only its stored pixels, so the screen's untouched pages
+  // are never read (reading maps them, a page fault each).
+  ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
+                      const SparseSubimage& subimage);
 
   // Builds the BR or MBR of the whole subimage (O(A)); nothing for RectMode::None.
   WorkCounters prepare();
@@ -43,6 +48,9 @@ public:
   const Round& round(int k); // the schedule's round k for this processor (cached)
 
 private:
+  struct Validated {};
+  ProcessorCompositor(const Method& method, const Schedule& schedule, int rank, Image subimage,
+                      Validated);
   Message pack_one(const Region& region, WorkCounters& counters) const;
   void update_rectangles(const Region& kept, const std::vector<const Message*>& received,
                          WorkCounters& counters);
@@ -56,6 +64,10 @@ private:
   RowSpans mbr_;
   int round_k_ = 0;
   Round round_;
+  // from a sparse subimage: prepare()'s MBR and counters, found without reading the screen
+  bool prescanned_ = false;
+  RowSpans prescan_mbr_;
+  WorkCounters prescan_counters_;
 };
 
 } // namespace sortlast

@@ -1,17 +1,30 @@
 #pragma once
-// The pixel storage of an Image: W x H pixels, all blank at first, allocated with calloc so that
-// large buffers come straight from fresh (zero) pages. Nothing is written when a buffer is
-// made, so a sparse subimage or a compositor's screen costs memory only where pixels are
-// written; reading a never-written pixel reads the kernel's shared zero page.
+// The pixel storage of an Image: W x H pixels, all blank at first. Large buffers are anonymous
+// mappings of their own (mmap), small ones come from calloc. A mapping's pages are the kernel's
+// zero page until written, so a sparse subimage or a compositor's screen costs memory only
+// where pixels are written, and nothing is zeroed by hand (calloc would memset a large block
+// that glibc's allocator serves from memory it reuses, touching every page of it).
 #include "pixel.hpp"
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
+#include <limits>
+#include <sys/mman.h>
 #include <memory>
 #include <new>
 
 namespace sortlast {
+
+namespace detail {
+struct PixelFree {
+  std::size_t bytes = 0; // of the mapping; 0: from calloc
+  void operator()(Pixel* p) const {
+    if (bytes) ::munmap(p, bytes);
+    else std::free(p);
+  }
+};
+} // namespace detail
 
 class PixelBuffer {
 public:
@@ -42,15 +55,21 @@ public:
   }
 
 private:
-  struct Free {
-    void operator()(Pixel* p) const { std::free(p); }
-  };
+  static constexpr std::size_t kMapBytes = std::size_t{1} << 20; // mmap from 1 MiB up
+  using Free = detail::PixelFree;
   static std::unique_ptr<Pixel[], Free> allocate(std::size_t size) {
-    if (size == 0) return nullptr;
-    // calloc's zero bytes are blank pixels (0.0f is all-zero bits); Pixel is trivial
+    if (size == 0) return std::unique_ptr<Pixel[], Free>(nullptr, Free{0});
+    if (size > std::numeric_limits<std::size_t>::max() / sizeof(Pixel)) throw std::bad_alloc();
+    const std::size_t bytes = size * sizeof(Pixel);
+    // zero bytes are blank pixels (0.0f is all-zero bits); Pixel is trivial
+    if (bytes >= kMapBytes) {
+      void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      if (p == MAP_FAILED) throw std::bad_alloc();
+      return std::unique_ptr<Pixel[], Free>(static_cast<Pixel*>(p), Free{bytes});
+    }
     void* p = std::calloc(size, sizeof(Pixel));
     if (!p) throw std::bad_alloc();
-    return std::unique_ptr<Pixel[], Free>(static_cast<Pixel*>(p));
+    return std::unique_ptr<Pixel[], Free>(static_cast<Pixel*>(p), Free{0});
   }
 
   std::unique_ptr<Pixel[], Free> data_;

@@ -1,5 +1,8 @@
 #include "sparse_image.hpp"
 
+#include <fmt/format.h>
+#include <stdexcept>
+
 #include <istream>
 #include <ostream>
 #include <stdexcept>
@@ -64,6 +67,39 @@ std::uint64_t SparseSubimage::nonblank() const {
 std::size_t SparseSubimage::memory_bytes() const {
   return sizeof(*this) + spans_.capacity() * sizeof(Span) +
          offsets_.capacity() * sizeof(std::uint64_t) + pixels_.capacity() * sizeof(Pixel);
+}
+
+void SparseSubimage::validate(const std::string& what) const {
+  for (int y = br_.y0; y < br_.y1 && !br_.empty(); ++y) {
+    const Span sp = span(y);
+    const Pixel* px = span_pixels(y);
+    for (int x = sp.x0; x < sp.x1; ++x, ++px)
+      if (const char* problem = pixel_problem(*px))
+        throw std::invalid_argument(fmt::format("{}: pixel ({}, {}) = ({}, {}, {}, {}): {}", what,
+                                                x, y, px->r, px->g, px->b, px->a, problem));
+  }
+}
+
+RowSpans SparseSubimage::scan_mbr(WorkCounters& counters) const {
+  RowSpans mbr(height_);
+  for (int y = 0; y < height_; ++y) {
+    const Span sp = span(y);
+    const Pixel* px = span_pixels(y);
+    int first = sp.x0, last = sp.x1 - 1;
+    while (first < sp.x1 && is_blank(px[first - sp.x0]))
+      ++first;
+    while (last > first && is_blank(px[last - sp.x0]))
+      --last;
+    if (sp.empty() || first == sp.x1) { // scan_row found nothing: it looked at the whole row
+      counters.scanned += static_cast<std::uint64_t>(width_);
+      continue;
+    }
+    // scan_row: the blanks before `first` and the pixel there, then from the right end down to
+    // `last` (that pixel only once when first == last)
+    counters.scanned += static_cast<std::uint64_t>(first + 1 + (width_ - last)) - (last == first);
+    mbr[y] = {first, last + 1};
+  }
+  return mbr;
 }
 
 Image SparseSubimage::to_dense() const {

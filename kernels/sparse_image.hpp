@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <iosfwd>
+#include <string>
 #include <vector>
 
 namespace sortlast {
@@ -34,6 +35,12 @@ public:
   std::uint64_t nonblank() const;
   std::size_t memory_bytes() const;
   Image to_dense() const;
+  // Throws std::invalid_argument naming `what` and the first invalid stored pixel (the blank
+  // pixels outside the spans are valid by construction). O(stored pixels), not O(screen).
+  void validate(const std::string& what) const;
+  // The MBR of the whole screen and the work counters of building it by scanning the dense
+  // screen (compute_mbr), from the stored pixels alone: identical spans and counters.
+  RowSpans scan_mbr(WorkCounters& counters) const;
 
   // Binary form for the on-disk cache; read throws std::runtime_error on a malformed stream.
   void write(std::ostream& out) const;

@@ -16,7 +16,7 @@ LiveRun run_live(Simulation& simulation, const Method& method, const Schedule& s
   std::vector<ProcessorCompositor> compositors;
   compositors.reserve(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {
-    compositors.emplace_back(method, schedule, r, subimages[static_cast<std::size_t>(r)].to_dense());
+    compositors.emplace_back(method, schedule, r, subimages[static_cast<std::size_t>(r)]);
     ProcessorTrace& t = out.trace[static_cast<std::size_t>(r)];
     t.prepare = compositors.back().prepare();
     t.final_region = compositors.back().owned();

@@ -2,6 +2,7 @@
 #include "inprocess.hpp"
 #include "schedules/binary_swap.hpp"
 #include "naive.hpp"
+#include "sparse_image.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstring>
@@ -159,4 +160,15 @@ TEST_CASE("a message that does not fit the stage is rejected", "[bad-input]") {
   short_msg.raw.pop_back();
   REQUIRE_THROWS_WITH(p0.absorb(1, {&short_msg}, c), Contains("carries"));
   REQUIRE_THROWS_WITH(p0.absorb(1, {}, c), Contains("0 messages for 1 receives"));
+}
+
+TEST_CASE("a compositor built from a sparse subimage validates its stored pixels", "[bad-input]") {
+  Image im(8, 8);
+  im.at(5, 6) = {0.9f, 0, 0, 0.5f}; // not premultiplied
+  const SparseSubimage sparse = SparseSubimage::from_image(im);
+  const BinarySwapSchedule s(Splitting::Block, 8, 8, 2, VisibilityOrder::uniform(1, true));
+  REQUIRE_THROWS_WITH(ProcessorCompositor(method_by_name("BS"), s, 1, sparse),
+                      Contains("subimage 1: pixel (5, 6)") && Contains("not premultiplied"));
+  im.at(5, 6) = {0.2f, 0, 0, 0.5f};
+  REQUIRE_NOTHROW(ProcessorCompositor(method_by_name("BS"), s, 1, SparseSubimage::from_image(im)));
 }

@@ -1,6 +1,7 @@
 #include "bounding.hpp"
 #include "footprint.hpp"
 #include "naive.hpp"
+#include "sparse_image.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -75,4 +76,31 @@ TEST_CASE("footprints cover exactly the region pixels the rectangle mode keeps",
       if (mode == RectMode::None) REQUIRE(f.pixels == static_cast<std::uint64_t>(region.area()));
     }
   }
+}
+
+TEST_CASE("the MBR scan of a sparse subimage equals the dense scan, counters included",
+          "[bounding]") {
+  for (double density : {0.0, 0.002, 0.05, 0.5, 1.0})
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const Image im = random_sparse(53, 41, density, seed);
+      WorkCounters dense, sparse;
+      const RowSpans a = compute_mbr(im, Region::whole(53, 41), dense);
+      const RowSpans b = SparseSubimage::from_image(im).scan_mbr(sparse);
+      INFO("density " << density << " seed " << seed);
+      REQUIRE(dense == sparse);
+      for (int y = 0; y < 41; ++y) {
+        REQUIRE(a[y].x0 == b[y].x0);
+        REQUIRE(a[y].x1 == b[y].x1);
+      }
+    }
+  // one non-blank pixel per row, at the ends and in the middle: the first == last case
+  Image im(9, 3);
+  im.at(0, 0) = {0.1f, 0, 0, 0.5f};
+  im.at(8, 1) = {0.1f, 0, 0, 0.5f};
+  im.at(4, 2) = {0.1f, 0, 0, 0.5f};
+  WorkCounters dense, sparse;
+  compute_mbr(im, Region::whole(9, 3), dense);
+  SparseSubimage::from_image(im).scan_mbr(sparse);
+  REQUIRE(dense == sparse);
+  REQUIRE(dense.scanned == 9 + 9 + 9);
 }
