@@ -12,10 +12,13 @@ import json
 import os
 import sys
 
-import matplotlib
+try:  # the figures need matplotlib (python3-matplotlib); the markdown tables do not
+    import matplotlib
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt  # noqa: E402
+except ImportError:
+    plt = None
 
 
 def fail(msg):
@@ -143,6 +146,52 @@ def sparsity(args):
     save(fig, args.png)
 
 
+def schedules_table(args):
+    """Markdown: T_all (T_com) in ms per schedule, n and platform, from tools/schedules-table.sh."""
+    import glob
+    runs = {}
+    for path in sorted(glob.glob(os.path.join(args.input, "n*-*.json"))):
+        doc = load(path, "cases")
+        for c in doc["cases"]:
+            runs.setdefault((c["n"], c["platform"]), {})[c["method"]] = c["breakdown_ms"]
+    if not runs:
+        fail(f"{args.input}: no n*-*.json results")
+    ns = sorted({n for n, _ in runs})
+    platforms = sorted({p for _, p in runs}, key=lambda p: p != "myrinet2000")
+    rows = [("BSLMBRC (binary swap, interleaved)", "BSLMBRC"), ("radix-k, best k-vector", None),
+            ("2-3 swap", "23swap-MBR-RLE"), ("direct send", "directsend-MBR-RLE"),
+            ("binary tree", "tree-MBR-RLE")]
+    lines = ["T_all (T_com) in ms, mean over the 12 views; all schedules with MBR + RLE.", ""]
+    head = "| schedule | " + " | ".join(f"{p} n = {n}" for p in platforms for n in ns) + " |"
+    lines += [head, "|---" * (1 + len(ns) * len(platforms)) + "|"]
+    for label, method in rows:
+        cells = []
+        for p in platforms:
+            for n in ns:
+                r = runs.get((n, p), {})
+                if method is None:
+                    radix = {m: b for m, b in r.items() if m.startswith("radixk")}
+                    if not radix:
+                        cells.append("-")
+                        continue
+                    best = min(radix, key=lambda m: radix[m]["all"])
+                    cells.append(f"{radix[best]['all']:.1f} ({radix[best]['com']:.1f}) {best.split('-')[0][6:]}")
+                else:
+                    b = r.get(method)
+                    cells.append(f"{b['all']:.1f} ({b['com']:.1f})" if b else "-")
+        lines.append(f"| {label} | " + " | ".join(cells) + " |")
+    lines += ["", "Every radix-k k-vector (T_all, ms):", ""]
+    for p in platforms:
+        for n in ns:
+            r = runs.get((n, p), {})
+            radix = sorted((b["all"], m.split("-")[0][6:]) for m, b in r.items() if m.startswith("radixk"))
+            lines.append(f"- {p}, n = {n}: " + ", ".join(f"{v} {t:.1f}" for t, v in radix))
+    text = "\n".join(lines) + "\n"
+    with open(args.output, "w") as f:
+        f.write(text)
+    print(text, end="")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="figure", required=True)
@@ -156,7 +205,13 @@ def main():
     p.add_argument("--n", type=int, default=64)
     p.add_argument("--png", required=True)
     p.set_defaults(fn=sparsity)
+    p = sub.add_parser("schedules-table")
+    p.add_argument("input", help="directory of tools/schedules-table.sh results")
+    p.add_argument("output", help="markdown file to write")
+    p.set_defaults(fn=schedules_table)
     args = ap.parse_args()
+    if plt is None and args.figure != "schedules-table":
+        fail("matplotlib is missing (tools/setup.sh installs python3-matplotlib)")
     args.fn(args)
 
 

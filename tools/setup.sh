@@ -16,6 +16,7 @@ packages=(
   zlib1g-dev              # gzip NRRD and compressed MetaImage volumes
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
+  time jq                 # bench/live_case.sh: GNU time (peak RSS, page faults) and its JSON
 )
 
 missing=()
