@@ -1,5 +1,5 @@
 // Stiff and extreme cases, measured against the exact (long double) result and the error bounds
-// derived for the code as written (kernels/reference.hpp, docs/numerics.md): many layers of low
+// derived for the code as written (kernels/compositing/reference.hpp, docs/numerics.md): many layers of low
 // alpha, alpha near 1, tiny alpha and denormals, a layer sequence that makes every rounding of
 // the linear path go the same way, odd and huge screens, degenerate images.
 #include "inprocess.hpp"

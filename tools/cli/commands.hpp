@@ -15,7 +15,7 @@ void register_accuracy(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();
-// Rejects names that are not one of the methods (kernels/method.hpp), at parse time.
+// Rejects names that are not one of the methods (kernels/compositing/method.hpp), at parse time.
 CLI::Validator method_name();
 
 } // namespace sortlast::cli
