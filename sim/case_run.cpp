@@ -22,6 +22,7 @@ LiveRun run_live(Simulation& simulation, const Method& method, const Schedule& s
     t.final_region = compositors.back().owned();
   }
   std::vector<std::unique_ptr<WorkSource>> sources;
+  sources.reserve(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r)
     sources.push_back(std::make_unique<LiveWork>(compositors[static_cast<std::size_t>(r)],
                                                  out.trace[static_cast<std::size_t>(r)]));

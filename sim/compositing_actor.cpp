@@ -71,6 +71,7 @@ void CompositingActor::operator()() {
       header.push_back(mailbox("head", rank_, k)->get_async<PackedStage>(&slot));
     auto [start, finish] = wait_all(header);
     std::vector<std::unique_ptr<PackedStage>> theirs;
+    theirs.reserve(slots.size());
     for (PackedStage* s : slots)
       theirs.emplace_back(s);
     t.syn += start - posted;
@@ -94,14 +95,15 @@ void CompositingActor::operator()() {
     }
 
     // headers arrive in any order: composite in the schedule's
-    std::sort(theirs.begin(), theirs.end(), [](const auto& a, const auto& b) { return a->from < b->from; });
+    std::sort(theirs.begin(), theirs.end(),
+              [](const auto& a, const auto& b) { return a->from < b->from; });
     std::vector<const PackedStage*> ordered;
     for (const Receive& rc : round.receives) {
       const auto it = std::lower_bound(theirs.begin(), theirs.end(), rc.from,
                                        [](const auto& s, int from) { return s->from < from; });
       if (it == theirs.end() || (*it)->from != rc.from)
-        throw std::logic_error(fmt::format("processor {} round {}: no message from {}", rank_, k,
-                                           rc.from));
+        throw std::logic_error(
+            fmt::format("processor {} round {}: no message from {}", rank_, k, rc.from));
       ordered.push_back(it->get());
     }
     t.cal = compute(costs_.absorb_seconds(work_.absorb(k, ordered)));

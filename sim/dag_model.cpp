@@ -19,7 +19,10 @@ DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec
   const int n = static_cast<int>(trace.size());
   const int s = n == 0 ? 0 : static_cast<int>(trace[0].stages.size());
   auto id = [&](int r, int k, int phase) {
-    return static_cast<std::size_t>((r * s + (k - 1)) * 3 + phase);
+    return (static_cast<std::size_t>(r) * static_cast<std::size_t>(s) +
+            static_cast<std::size_t>(k - 1)) *
+               3 +
+           static_cast<std::size_t>(phase);
   };
   Graph g(static_cast<std::size_t>(n * s * 3));
   std::vector<double> weight(static_cast<std::size_t>(n * s * 3), 0.0);

@@ -2,12 +2,12 @@
 // The compositing run as a task graph (Boost.Graph): per processor and round a pack, an exchange
 // and an absorb vertex; edges for the processor's own order and, for each exchange, from the
 // pack of every peer of the round. Weights come from the work trace and the contention-free
-// exchange_seconds() (network_bound.hpp). The longest path gives T_all; per-processor slack gives T_syn and T_fin.
-// With one peer a round (binary swap) it equals SimGrid's CM02 when no two transfers share a
-// link at once, and is a lower bound otherwise (e.g. with network/crosstraffic, whose
-// acknowledgements share the reverse links). With several peers a round (direct send, radix-k,
-// 2-3 swap, tree) it is an estimate: it serialises the round's bytes on the NIC after the last
-// peer is ready, where SimGrid starts the flows of early peers at once; tests measure 0.90 to
+// exchange_seconds() (network_bound.hpp). The longest path gives T_all; per-processor slack gives
+// T_syn and T_fin. With one peer a round (binary swap) it equals SimGrid's CM02 when no two
+// transfers share a link at once, and is a lower bound otherwise (e.g. with network/crosstraffic,
+// whose acknowledgements share the reverse links). With several peers a round (direct send,
+// radix-k, 2-3 swap, tree) it is an estimate: it serialises the round's bytes on the NIC after the
+// last peer is ready, where SimGrid starts the flows of early peers at once; tests measure 0.90 to
 // 1.006 times CM02 (tests/test_sim_schedules.cpp).
 #include "cost_model.hpp"
 #include "inprocess.hpp"

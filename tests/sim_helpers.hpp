@@ -62,7 +62,8 @@ inline std::vector<ProcessorTrace> fixed_trace(int n, std::uint64_t header, std:
   const int s = binary_swap_stages(n);
   for (int r = 0; r < n; ++r)
     for (int k = 1; k <= s; ++k) {
-      t[static_cast<std::size_t>(r)].stages.push_back(partner_round(r ^ (1 << (k - 1)), header, payload));
+      t[static_cast<std::size_t>(r)].stages.push_back(
+          partner_round(r ^ (1 << (k - 1)), header, payload));
     }
   return t;
 }
@@ -96,7 +97,8 @@ replay_sources(const std::vector<ProcessorTrace>& trace) {
 }
 
 // A schedule for replaying: only its peers and round count matter, not the screen.
-inline std::unique_ptr<Schedule> replay_schedule(int n, const std::string& schedule = "bswap-block") {
+inline std::unique_ptr<Schedule> replay_schedule(int n,
+                                                 const std::string& schedule = "bswap-block") {
   return make_schedule(schedule, {64, 64, n, rank_order()});
 }
 

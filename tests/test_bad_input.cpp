@@ -1,7 +1,7 @@
 // Bad input must give a clear error naming what is wrong: never a crash or out-of-bounds read.
 #include "inprocess.hpp"
-#include "schedules/binary_swap.hpp"
 #include "naive.hpp"
+#include "schedules/binary_swap.hpp"
 #include "sparse_image.hpp"
 
 #include <catch2/catch.hpp>

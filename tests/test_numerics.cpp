@@ -1,7 +1,7 @@
 // Stiff and extreme cases, measured against the exact (long double) result and the error bounds
-// derived for the code as written (kernels/compositing/reference.hpp, docs/numerics.md): many layers of low
-// alpha, alpha near 1, tiny alpha and denormals, a layer sequence that makes every rounding of
-// the linear path go the same way, odd and huge screens, degenerate images.
+// derived for the code as written (kernels/compositing/reference.hpp, docs/numerics.md): many
+// layers of low alpha, alpha near 1, tiny alpha and denormals, a layer sequence that makes every
+// rounding of the linear path go the same way, odd and huge screens, degenerate images.
 #include "inprocess.hpp"
 #include "naive.hpp"
 
@@ -130,8 +130,7 @@ std::vector<StiffCase> stiff_cases() {
 
 TEST_CASE("stiff cases stay within the derived bounds, and each bound is reached to 1 %",
           "[numerics]") {
-  const std::vector<const Method*> methods = {study("BS"), study("BSLMBRC"),
-                                              study("BSLC")};
+  const std::vector<const Method*> methods = {study("BS"), study("BSLMBRC"), study("BSLC")};
   std::string table =
       "| case | linear error / bound | binary swap error / bound |\n|---|---|---|\n";
   Ratios tightest;
@@ -196,8 +195,7 @@ TEST_CASE("screens 1x1, 1xN, Nx1 and 509x503 work for every method", "[numerics]
 
 TEST_CASE("a 4096x4096 screen composites correctly at n = 2", "[numerics][large]") {
   const auto scene = random_blob_scene(4096, 4096, 2, 4096);
-  check_against_exact(scene, {study("BS"), study("BSLMBRC")},
-                      VisibilityOrder::uniform(1, false));
+  check_against_exact(scene, {study("BS"), study("BSLMBRC")}, VisibilityOrder::uniform(1, false));
 }
 
 TEST_CASE("a 4096x4096 screen at n = 64, every method", "[numerics][heavy]") {

@@ -43,8 +43,7 @@ std::string error_of(const std::string& path) {
 TEST_CASE("case file: another schema is rejected with a message naming the file", "[results]") {
   const TempDir dir("case-schema");
   // what `sortlast case` wrote before schema 2: positional arrays and no "schema"
-  const std::string old = dir.write(
-      "old.json", R"({"method": "BS", "n": 2, "view": 0,
+  const std::string old = dir.write("old.json", R"({"method": "BS", "n": 2, "view": 0,
       "breakdown_ms_per_proc": [[1, 2, 3, 4, 5, 15], [10, 20, 30, 40, 0, 100]],
       "bytes_per_stage_per_proc": [[100, 300]], "bytes_sent_total": 400,
       "bytes_counted_total": 400, "image_max_abs_error": 0, "nonblank_final": 1,
@@ -132,9 +131,9 @@ TEST_CASE("case file: what sortlast case writes reads back with named fields", "
       dir.write("tiny.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
                              "views = 1\n[run]\nn = [4]\nmethods = [\"BSLMBRC\"]\n");
   const std::string out = dir.file("case.json");
-  const std::string cmd = fmt::format(
-      "{} case {} --method BSLMBRC --n 4 --view 0 --out {} --cache-dir {} > {} 2>&1",
-      SORTLAST_PROGRAM, toml, out, dir.file("cache"), dir.file("case.log"));
+  const std::string cmd =
+      fmt::format("{} case {} --method BSLMBRC --n 4 --view 0 --out {} --cache-dir {} > {} 2>&1",
+                  SORTLAST_PROGRAM, toml, out, dir.file("cache"), dir.file("case.log"));
   REQUIRE(std::system(cmd.c_str()) == 0);
   const nlohmann::json j = app::read_case_result(out);
   INFO(j.dump(1));
@@ -156,10 +155,10 @@ TEST_CASE("case file: what sortlast case writes reads back with named fields", "
     last_all = p["all"].get<double>();
   }
   const app::Scenario sc = app::load_scenario(toml);
-  const int rounds = sortlast::make_schedule(sortlast::method_by_name("BSLMBRC").schedule,
-                                             {sc.scene.width, sc.scene.height, 4,
-                                              sortlast::rank_order()})
-                         ->rounds();
+  const int rounds =
+      sortlast::make_schedule(sortlast::method_by_name("BSLMBRC").schedule,
+                              {sc.scene.width, sc.scene.height, 4, sortlast::rank_order()})
+          ->rounds();
   const auto& bytes = j["bytes_per_round_per_proc"];
   REQUIRE(bytes.size() == static_cast<std::size_t>(rounds));
   double total = 0;
@@ -183,9 +182,8 @@ TEST_CASE("case file: what sortlast case writes reads back with named fields", "
 }
 
 TEST_CASE("accuracy: the registry is the ladder and rejects unknown names", "[results]") {
-  const std::vector<std::string> expected{"analytic-p0model", "analytic",     "dag",
-                                          "simgrid-CM02",     "simgrid-LV08", "simgrid-SMPI",
-                                          "ns3"};
+  const std::vector<std::string> expected{"analytic-p0model", "analytic",     "dag", "simgrid-CM02",
+                                          "simgrid-LV08",     "simgrid-SMPI", "ns3"};
   REQUIRE(app::ladder_models() == expected);
   REQUIRE(app::ladder().size() == expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) {

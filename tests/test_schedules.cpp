@@ -25,13 +25,17 @@ std::vector<std::string> schedules_for(int n) {
     v.emplace_back("bswap-interleaved");
   }
   static const std::map<int, std::vector<std::string>> radix{
-      {2, {"radixk2"}},           {3, {"radixk3"}},
-      {5, {"radixk5"}},           {6, {"radixk2x3", "radixk3x2"}},
-      {7, {"radixk7"}},           {12, {"radixk3x4", "radixk4x3", "radixk2x2x3"}},
+      {2, {"radixk2"}},
+      {3, {"radixk3"}},
+      {5, {"radixk5"}},
+      {6, {"radixk2x3", "radixk3x2"}},
+      {7, {"radixk7"}},
+      {12, {"radixk3x4", "radixk4x3", "radixk2x2x3"}},
       {64, {"radixk8x8", "radixk4x4x4", "radixk2x32"}},
       {100, {"radixk10x10", "radixk4x25"}},
       {1024, {"radixk32x32", "radixk4x4x4x4x4"}}};
-  if (auto it = radix.find(n); it != radix.end()) v.insert(v.end(), it->second.begin(), it->second.end());
+  if (auto it = radix.find(n); it != radix.end())
+    v.insert(v.end(), it->second.begin(), it->second.end());
   return v;
 }
 
@@ -159,7 +163,8 @@ TEST_CASE("radix-k with k = 2 everywhere is binary swap with block splitting", "
     for (const char* rc : {"BR-raw", "MBR-RLE", "none-RLE"}) {
       const InProcessResult a =
           run_in_process(method_by_name(fmt::format("bswap-block-{}", rc)), scene, mixed());
-      const InProcessResult b = run_in_process(method_by_name(fmt::format("{}-{}", ks, rc)), scene, mixed());
+      const InProcessResult b =
+          run_in_process(method_by_name(fmt::format("{}-{}", ks, rc)), scene, mixed());
       REQUIRE(a.final_image.pixels() == b.final_image.pixels());
       for (int r = 0; r < n; ++r)
         for (std::size_t k = 0; k < a.processors[0].stages.size(); ++k) {
@@ -184,8 +189,8 @@ TEST_CASE("every schedule's final image is the serial reference within its bound
       const ImageLD exact = composite_reference_long_double(scene, s->front_to_back());
       const ErrorBound bound = over_depth_bound(s->over_depth(), n);
       const std::vector<std::string> modes =
-          n <= 100 ? std::vector<std::string>{"none-raw", "BR-raw", "MBR-raw", "none-RLE",
-                                              "BR-RLE", "MBR-RLE"}
+          n <= 100 ? std::vector<std::string>{"none-raw", "BR-raw", "MBR-raw",
+                                              "none-RLE", "BR-RLE", "MBR-RLE"}
                    : std::vector<std::string>{"none-raw", "MBR-RLE"};
       for (const std::string& mode : modes) {
         INFO(fmt::format("{}-{} n = {}", name, mode, n));
@@ -225,7 +230,8 @@ TEST_CASE("bytes on dense images follow each schedule's closed form", "[schedule
         REQUIRE(header == messages * kMessageFixedHeaderBytes);
         total += static_cast<std::int64_t>(pixels);
         const std::int64_t kept = s->final_region(rank).area();
-        if (name == "tree") REQUIRE(pixels == static_cast<std::uint64_t>(rank == 0 ? 0 : area));
+        if (name == "tree")
+          REQUIRE(pixels == static_cast<std::uint64_t>(rank == 0 ? 0 : area));
         else if (name != "23swap" || is_power_of_two(n))
           REQUIRE(pixels == static_cast<std::uint64_t>(area - kept));
         else
@@ -239,8 +245,10 @@ TEST_CASE("bytes on dense images follow each schedule's closed form", "[schedule
           for (int c : s->tree().child_counts(l))
             floor += (c - 1) * area;
         REQUIRE(total >= floor);
-        if (is_power_of_two(n)) REQUIRE(total == floor);
-        else REQUIRE(total <= floor + floor / 2);
+        if (is_power_of_two(n))
+          REQUIRE(total == floor);
+        else
+          REQUIRE(total <= floor + floor / 2);
       }
     }
   }
@@ -257,5 +265,6 @@ TEST_CASE("schedules are chosen by name in one registry", "[schedules][bad-input
   REQUIRE(method_by_name("BSLMBRC").canonical() == "bswap-interleaved-MBR-RLE");
   REQUIRE(method_by_name("BS").canonical() == "bswap-block-BR-raw");
   REQUIRE(method_by_name("radixk4x4x4-none-RLE").name == "radixk4x4x4-none-RLE");
-  for (const Method& m : all_methods()) REQUIRE(method_by_name(m.canonical()).canonical() == m.canonical());
+  for (const Method& m : all_methods())
+    REQUIRE(method_by_name(m.canonical()).canonical() == m.canonical());
 }

@@ -95,7 +95,8 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
     const auto scene = random_blob_scene(96, 64, n, 11);
     const VisibilityOrder order = VisibilityOrder::uniform(3, false);
     const auto live = in_child([&] {
-      const auto made = make_schedule(m.schedule, {96, 64, n, [&](const CompositingTree&) { return order; }});
+      const auto made =
+          make_schedule(m.schedule, {96, 64, n, [&](const CompositingTree&) { return order; }});
       const Schedule& schedule = *made;
       std::vector<ProcessorCompositor> procs;
       std::vector<ProcessorTrace> traces(n);
@@ -343,7 +344,8 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
                         &theirs = two[static_cast<std::size_t>(1 - r)].stages[0];
       const double pack = std::max(cfg.costs.pack_seconds(mine.pack),
                                    cfg.costs.pack_seconds(theirs.pack)); // both must be ready
-      const std::uint64_t payload = std::max(mine.payload_bytes_sent(), theirs.payload_bytes_sent());
+      const std::uint64_t payload =
+          std::max(mine.payload_bytes_sent(), theirs.payload_bytes_sent());
       end[static_cast<std::size_t>(r)] =
           pack +
           transfer_seconds(route,

@@ -62,8 +62,7 @@ std::map<std::pair<int, double>, Cell> dag_vs_cm02(const std::vector<int>& ns,
         for (const bool ours : {false, true}) {
           const SimulationConfig cfg =
               shipped(rate, ours ? EnginePrecision{}.clock_s : kSimGridDefaultClock);
-          const auto sim =
-              in_child([&] { return replay(cfg, trace, method_by_name(m).schedule); });
+          const auto sim = in_child([&] { return replay(cfg, trace, method_by_name(m).schedule); });
           REQUIRE_FALSE(sim.contains("error"));
           double& slot = ours ? cell.after : cell.before;
           slot = std::max(slot, worst_relative(dag_json(cfg, trace), sim));

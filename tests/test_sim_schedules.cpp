@@ -18,9 +18,9 @@ struct Case {
   const char* schedule;
   int n;
 };
-const Case kCases[] = {{"directsend", 6},  {"23swap", 5}, {"23swap", 7},    {"radixk3x2", 6},
-                       {"tree", 7},        {"tree", 8},   {"radixk4x4", 16}, {"directsend", 16},
-                       {"bswap-block", 8}};
+const Case kCases[] = {{"directsend", 6}, {"23swap", 5},      {"23swap", 7},
+                       {"radixk3x2", 6},  {"tree", 7},        {"tree", 8},
+                       {"radixk4x4", 16}, {"directsend", 16}, {"bswap-block", 8}};
 
 nlohmann::json trace_json(const std::vector<ProcessorTrace>& t) {
   nlohmann::json j = nlohmann::json::array();
@@ -77,6 +77,7 @@ TEST_CASE("every schedule runs live in SimGrid as in process, and its trace repl
       INFO("dag / CM02 " << dag_all / sim_all);
       REQUIRE(dag_all <= sim_all * 1.01);
       REQUIRE(dag_all >= sim_all * 0.85);
-      if (std::string(c.schedule).rfind("bswap", 0) == 0) REQUIRE(dag_all == Approx(sim_all).epsilon(1e-12));
+      if (std::string(c.schedule).rfind("bswap", 0) == 0)
+        REQUIRE(dag_all == Approx(sim_all).epsilon(1e-12));
     }
 }

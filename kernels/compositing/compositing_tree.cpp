@@ -18,14 +18,15 @@ CompositingTree::CompositingTree(int leaves, std::vector<std::vector<int>> level
     std::size_t used = 0;
     for (int count : levels[l]) {
       if (count < 1 || used + static_cast<std::size_t>(count) > below.size() - 1)
-        throw std::invalid_argument(
-            fmt::format("compositing tree: level {} groups more nodes than level {} has", l + 1, l));
+        throw std::invalid_argument(fmt::format(
+            "compositing tree: level {} groups more nodes than level {} has", l + 1, l));
       used += static_cast<std::size_t>(count);
       starts.push_back(below[used]);
     }
     if (used != below.size() - 1)
-      throw std::invalid_argument(fmt::format(
-          "compositing tree: level {} groups {} of the {} nodes below", l + 1, used, below.size() - 1));
+      throw std::invalid_argument(
+          fmt::format("compositing tree: level {} groups {} of the {} nodes below", l + 1, used,
+                      below.size() - 1));
     starts_.push_back(starts);
     below = starts;
   }

@@ -23,7 +23,7 @@ public:
   // right). Throws std::invalid_argument unless the counts nest exactly into one root.
   CompositingTree(int leaves, std::vector<std::vector<int>> levels);
 
-  static CompositingTree binary(int n);          // n = 2^s (throws otherwise)
+  static CompositingTree binary(int n);                            // n = 2^s (throws otherwise)
   static CompositingTree uniform(const std::vector<int>& arities); // leaf level first
   // Any n >= 1: groups of 2 (and one group of 3 where a level has an odd count); for n = 2^s
   // this is the binary tree.
@@ -50,8 +50,8 @@ public:
 
 private:
   int leaves_ = 0;
-  std::vector<std::vector<int>> starts_;    // [level] node starts, leaves_ appended
-  std::vector<std::vector<int>> node_of_;   // [level][rank] node index
+  std::vector<std::vector<int>> starts_;  // [level] node starts, leaves_ appended
+  std::vector<std::vector<int>> node_of_; // [level][rank] node index
 };
 
 } // namespace sortlast

@@ -14,9 +14,9 @@ ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& s
 
 ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
                                          const SparseSubimage& subimage)
-    : ProcessorCompositor(method, schedule, rank,
-                          (subimage.validate(fmt::format("subimage {}", rank)), subimage.to_dense()),
-                          Validated{}) {
+    : ProcessorCompositor(
+          method, schedule, rank,
+          (subimage.validate(fmt::format("subimage {}", rank)), subimage.to_dense()), Validated{}) {
   if (method.rect != RectMode::None) {
     prescan_mbr_ = subimage.scan_mbr(prescan_counters_);
     prescanned_ = true;
@@ -49,7 +49,8 @@ WorkCounters ProcessorCompositor::prepare() {
   if (prescanned_ && owned_ == Region::whole(schedule_.width(), schedule_.height())) {
     // the whole screen's scan, done on the sparse subimage: same spans, same counters
     c = prescan_counters_;
-    if (method_.rect == RectMode::Single) br_ = hull(prescan_mbr_, owned_);
+    if (method_.rect == RectMode::Single)
+      br_ = hull(prescan_mbr_, owned_);
     else {
       mbr_ = std::move(prescan_mbr_);
       br_ = hull(mbr_, owned_);
@@ -118,8 +119,8 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
     } else {
       if (message.raw.size() != message.footprint.pixels)
         throw std::invalid_argument(
-            fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}",
-                        rank_, k, message.raw.size(), message.footprint.pixels));
+            fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}", rank_,
+                        k, message.raw.size(), message.footprint.pixels));
       const Pixel* next = message.raw.data();
       for (const RowSegment& s : message.footprint.segments) {
         const auto w = static_cast<std::size_t>(s.width());
@@ -131,7 +132,8 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
   }
   // a processor that receives nothing this round only gives its pixels away (tree reduction):
   // it has no rectangle left to maintain
-  if (!received.empty()) update_rectangles(rd.kept, received, counters);
+  if (!received.empty())
+    update_rectangles(rd.kept, received, counters);
   else {
     br_ = Rect::empty_rect();
     if (method_.rect == RectMode::Multiple)
@@ -157,8 +159,8 @@ void ProcessorCompositor::update_rectangles(const Region& kept,
     std::uint64_t segments = 0;
     for (int j = 0; j < owned_.rows; ++j) {
       const int y = owned_.row_y(j);
-      mbr_[y] = still_mine.contains_row(y) ? intersect(mbr_[y], still_mine.x0, still_mine.x1)
-                                           : Span{};
+      mbr_[y] =
+          still_mine.contains_row(y) ? intersect(mbr_[y], still_mine.x0, still_mine.x1) : Span{};
     }
     for (const Message* m : received) {
       for (const RowSegment& s : m->footprint.segments)

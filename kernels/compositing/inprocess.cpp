@@ -37,9 +37,8 @@ std::uint64_t StageRecord::bytes_received() const {
 InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
                                const OrderForTree& order) {
   if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
-  const auto schedule =
-      make_schedule(method.schedule, {subimages[0].width(), subimages[0].height(),
-                                      static_cast<int>(subimages.size()), order});
+  const auto schedule = make_schedule(method.schedule, {subimages[0].width(), subimages[0].height(),
+                                                        static_cast<int>(subimages.size()), order});
   return run_schedule(method, *schedule, std::move(subimages));
 }
 
@@ -53,8 +52,8 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
                              std::vector<Image> subimages) {
   const int n = static_cast<int>(subimages.size());
   if (n != schedule.processors())
-    throw std::invalid_argument(fmt::format("run_in_process: {} subimages for {} processors", n,
-                                            schedule.processors()));
+    throw std::invalid_argument(
+        fmt::format("run_in_process: {} subimages for {} processors", n, schedule.processors()));
   std::vector<ProcessorCompositor> procs;
   procs.reserve(subimages.size());
   for (int r = 0; r < n; ++r)

@@ -26,8 +26,8 @@ struct ReceiveRecord {
 struct StageRecord {
   std::vector<SendRecord> sends;       // the schedule's send order
   std::vector<ReceiveRecord> receives; // the schedule's compositing order
-  WorkCounters pack;   // send side: copy, RLE encode      (the study's T_cpy)
-  WorkCounters absorb; // receive side: decode, over, BR/MBR update (T_cal)
+  WorkCounters pack;                   // send side: copy, RLE encode      (the study's T_cpy)
+  WorkCounters absorb;                 // receive side: decode, over, BR/MBR update (T_cal)
 
   std::uint64_t header_bytes_sent() const;
   std::uint64_t payload_bytes_sent() const;

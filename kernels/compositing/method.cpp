@@ -43,13 +43,20 @@ Method method_by_name(std::string_view name) {
   m.name = std::string(name);
   m.schedule = std::string(name.substr(0, r));
   const std::string_view rect = name.substr(r + 1, c - r - 1), codec = name.substr(c + 1);
-  if (rect == "none") m.rect = RectMode::None;
-  else if (rect == "BR") m.rect = RectMode::Single;
-  else if (rect == "MBR") m.rect = RectMode::Multiple;
-  else throw expected();
-  if (codec == "raw") m.codec = Codec::None;
-  else if (codec == "RLE") m.codec = Codec::Rle;
-  else throw expected();
+  if (rect == "none")
+    m.rect = RectMode::None;
+  else if (rect == "BR")
+    m.rect = RectMode::Single;
+  else if (rect == "MBR")
+    m.rect = RectMode::Multiple;
+  else
+    throw expected();
+  if (codec == "raw")
+    m.codec = Codec::None;
+  else if (codec == "RLE")
+    m.codec = Codec::Rle;
+  else
+    throw expected();
   return m;
 }
 

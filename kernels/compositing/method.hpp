@@ -10,7 +10,7 @@
 
 namespace sortlast {
 
-enum class Splitting { Block, Interleaved }; // binary swap's two ways to halve a region
+enum class Splitting { Block, Interleaved };    // binary swap's two ways to halve a region
 enum class RectMode { None, Single, Multiple }; // no rectangle, one BR, one span per scanline
 enum class Codec { None, Rle };
 

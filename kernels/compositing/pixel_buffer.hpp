@@ -10,9 +10,9 @@
 #include <cstddef>
 #include <cstdlib>
 #include <limits>
-#include <sys/mman.h>
 #include <memory>
 #include <new>
+#include <sys/mman.h>
 
 namespace sortlast {
 
@@ -20,8 +20,10 @@ namespace detail {
 struct PixelFree {
   std::size_t bytes = 0; // of the mapping; 0: from calloc
   void operator()(Pixel* p) const {
-    if (bytes) ::munmap(p, bytes);
-    else std::free(p);
+    if (bytes)
+      ::munmap(p, bytes);
+    else
+      std::free(p);
   }
 };
 } // namespace detail

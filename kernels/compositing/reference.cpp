@@ -75,7 +75,8 @@ ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
     throw std::invalid_argument(fmt::format("reference compositor: order lists {} of {} subimages",
                                             order.size(), subimages.size()));
   for (int i : order) {
-    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() || seen[static_cast<std::size_t>(i)])
+    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() ||
+        seen[static_cast<std::size_t>(i)])
       throw std::invalid_argument(
           fmt::format("reference compositor: order is not a permutation (entry {})", i));
     seen[static_cast<std::size_t>(i)] = true;
@@ -84,8 +85,9 @@ ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
   for (const SparseSubimage& s : subimages)
     if (s.width() != w || s.height() != h)
       throw std::invalid_argument("reference compositor: subimages differ in size");
-  ImageD out{w, h, std::vector<PixelD>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
-                                       PixelD{0, 0, 0, 0})};
+  ImageD out{w, h,
+             std::vector<PixelD>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
+                                 PixelD{0, 0, 0, 0})};
   for (int i : order) {
     const SparseSubimage& layer = subimages[static_cast<std::size_t>(i)];
     for (int y = layer.br().y0; y < layer.br().y1; ++y) {

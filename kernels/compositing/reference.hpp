@@ -3,8 +3,8 @@
 // (what a single processor would compute) or in wider arithmetic (to measure error), and the
 // rounding-error bounds of the code as written (derivation: docs/numerics.md).
 //
-// kernels/compositing/over.hpp computes, per channel, t = fl(1 - A_front), out = fl(front + fl(t * back)):
-// three roundings, and t inherits the absolute error of the accumulated front alpha (with
+// kernels/compositing/over.hpp computes, per channel, t = fl(1 - A_front), out = fl(front + fl(t *
+// back)): three roundings, and t inherits the absolute error of the accumulated front alpha (with
 // cancellation as A -> 1). With unit roundoff u = 2^-24, inputs exact and premultiplied
 // (colour <= alpha <= 1), the first-order analysis gives, per pixel, relative to the exact
 // final opacity A of that pixel:

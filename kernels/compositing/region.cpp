@@ -90,8 +90,10 @@ Region intersect(const Region& a, const Region& b) {
   const long long lo = std::max(a.y_first, b.y_first);
   const long long hi = std::min(static_cast<long long>(a.row_y(a.rows - 1)),
                                 static_cast<long long>(b.row_y(b.rows - 1)));
-  if (y < lo) y += (lo - y + step - 1) / step * step;
-  else y -= (y - lo) / step * step;
+  if (y < lo)
+    y += (lo - y + step - 1) / step * step;
+  else
+    y -= (y - lo) / step * step;
   if (y > hi) return Region{};
   out.y_first = static_cast<int>(y);
   out.y_step = static_cast<int>(step);

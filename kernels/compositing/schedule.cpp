@@ -66,14 +66,16 @@ Schedule::Schedule(std::string name, int width, int height, CompositingTree tree
   if (width < 1 || height < 1)
     throw std::invalid_argument(fmt::format("schedule: screen {} x {} is empty", width, height));
   if (order_.levels() < tree_.depth())
-    throw std::invalid_argument(fmt::format("schedule: visibility order has {} levels, n = {} needs {}",
-                                            order_.levels(), tree_.leaves(), tree_.depth()));
+    throw std::invalid_argument(
+        fmt::format("schedule: visibility order has {} levels, n = {} needs {}", order_.levels(),
+                    tree_.leaves(), tree_.depth()));
   for (std::size_t k = 0; k < group_level_.size(); ++k)
     if (group_level_[k] <= (k ? group_level_[k - 1] : 0) || group_level_[k] > tree_.depth())
       throw std::logic_error(fmt::format("schedule {}: round {} groups at tree level {}", name_,
                                          k + 1, group_level_[k]));
   if (!group_level_.empty() && group_level_.back() != tree_.depth())
-    throw std::logic_error(fmt::format("schedule {}: the last round does not span the root", name_));
+    throw std::logic_error(
+        fmt::format("schedule {}: the last round does not span the root", name_));
   for (int k = 1; k <= rounds(); ++k) {
     // children of a round-k group: the level-group_level(k - 1) nodes inside it
     const std::vector<int>& groups = tree_.starts(group_level(k));
@@ -105,8 +107,9 @@ void Schedule::set_owned(std::vector<std::vector<Region>> owned) {
 
 const Region& Schedule::owned_after(int rank, int k) const {
   if (rank < 0 || rank >= processors() || k < 0 || k > rounds())
-    throw std::out_of_range(fmt::format("schedule: rank {} round {} out of range (n = {}, {} rounds)",
-                                        rank, k, processors(), rounds()));
+    throw std::out_of_range(
+        fmt::format("schedule: rank {} round {} out of range (n = {}, {} rounds)", rank, k,
+                    processors(), rounds()));
   return owned_[static_cast<std::size_t>(rank)][static_cast<std::size_t>(k)];
 }
 
@@ -127,21 +130,23 @@ Round Schedule::round(int rank, int k) const {
     const Region take = intersect(owned_after(q, k - 1), out.kept);
     if (take.empty()) continue;
     const bool same_child = tree_.node_index(q, child) == my_child;
-    out.receives.push_back({q, take, same_child ? Depth::ReceivedBehind : depth_of(q, rank), same_child});
+    out.receives.push_back(
+        {q, take, same_child ? Depth::ReceivedBehind : depth_of(q, rank), same_child});
   }
   // own group's pixels first (onto blank); then the groups in front, nearest first; then the
   // groups behind, nearest first. Pieces of one group are disjoint: their order is immaterial.
   const auto pos = [&](const Receive& r) { return position_[static_cast<std::size_t>(r.from)]; };
   const int me = position_[static_cast<std::size_t>(rank)];
-  std::stable_sort(out.receives.begin(), out.receives.end(), [&](const Receive& a, const Receive& b) {
-    const auto key = [&](const Receive& r) {
-      const int p = pos(r);
-      if (r.replaces) return std::pair<int, int>{0, p};
-      if (p < me) return std::pair<int, int>{1, me - p};
-      return std::pair<int, int>{2, p - me};
-    };
-    return key(a) < key(b);
-  });
+  std::stable_sort(out.receives.begin(), out.receives.end(),
+                   [&](const Receive& a, const Receive& b) {
+                     const auto key = [&](const Receive& r) {
+                       const int p = pos(r);
+                       if (r.replaces) return std::pair<int, int>{0, p};
+                       if (p < me) return std::pair<int, int>{1, me - p};
+                       return std::pair<int, int>{2, p - me};
+                     };
+                     return key(a) < key(b);
+                   });
   return out;
 }
 

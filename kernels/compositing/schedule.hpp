@@ -100,7 +100,9 @@ protected:
            std::vector<int> group_levels);
   // Called by the derived constructor: owned[rank][k], k = 0..rounds() (k = 0: whole screen).
   void set_owned(std::vector<std::vector<Region>> owned);
-  int group_level(int k) const { return k == 0 ? 0 : group_level_[static_cast<std::size_t>(k - 1)]; }
+  int group_level(int k) const {
+    return k == 0 ? 0 : group_level_[static_cast<std::size_t>(k - 1)];
+  }
   Depth depth_of(int from, int rank) const {
     return position_[static_cast<std::size_t>(from)] < position_[static_cast<std::size_t>(rank)]
                ? Depth::ReceivedInFront

@@ -92,8 +92,8 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
       for (const ProcessorTrace& t : r.processors)
         for (const StageRecord& st : t.stages) {
           // pixels that carry data: the non-blank ones with RLE, all footprint pixels without
-          sent +=
-              double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent()) / (double(n) * views);
+          sent += double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent()) /
+                  (double(n) * views);
           bytes += double(st.bytes_sent()) / (double(n) * views);
         }
     }
@@ -149,10 +149,8 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
       const auto tc = clock::now();
       nlohmann::json critical;
       const sim::Breakdown b = model(method, n, critical);
-      p.cases.push_back({{"method", method},
-                         {"n", n},
-                         {"breakdown_ms", breakdown_ms(b)},
-                         {"wall_s", since(tc)}});
+      p.cases.push_back(
+          {{"method", method}, {"n", n}, {"breakdown_ms", breakdown_ms(b)}, {"wall_s", since(tc)}});
       if (!critical.is_null()) p.cases.back()["critical_path_view0"] = critical;
     }
   return p;
@@ -224,8 +222,8 @@ const std::vector<std::string>& ladder_models() {
 const LadderModel& ladder_model(const std::string& name) {
   for (const LadderModel& m : ladder())
     if (m.name == name) return m;
-  throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}",
-                                          name, fmt::join(ladder_models(), ", ")));
+  throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}", name,
+                                          fmt::join(ladder_models(), ", ")));
 }
 
 nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {

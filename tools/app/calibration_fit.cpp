@@ -45,7 +45,8 @@ RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& 
         const sim::RoundTraffic& t = traffic[p][k];
         if (t.peers.empty()) continue;
         f.latencies += w * sim::exchange_latencies(t.payload_out, t.payload_in);
-        f.bytes += w * (std::max(t.header_out, t.header_in) + std::max(t.payload_out, t.payload_in));
+        f.bytes +=
+            w * (std::max(t.header_out, t.header_in) + std::max(t.payload_out, t.payload_in));
       }
   }
   return f;

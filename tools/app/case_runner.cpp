@@ -1,7 +1,7 @@
 #include "case_runner.hpp"
 
-#include "reference.hpp"
 #include "case_run.hpp"
+#include "reference.hpp"
 #include "schedules/registry.hpp"
 #include "simulation.hpp"
 #include "trace_io.hpp"
@@ -94,8 +94,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   } else {
     const RenderedView rv = renderer.render(schedule->tree(), spec.view);
     // the reference first, streaming over the sparse subimages: no dense copies are kept
-    const ImageD reference =
-        composite_reference_double(rv.subimages, schedule->front_to_back());
+    const ImageD reference = composite_reference_double(rv.subimages, schedule->front_to_back());
     double p0 = 0;
     for (const SparseSubimage& s : rv.subimages)
       p0 += double(s.nonblank());
@@ -163,9 +162,9 @@ void check_case_result(const nlohmann::json& j, const std::string& where) {
                           "image_max_abs_error", "nonblank_final", "nonblank_p0_mean", "wall_s"})
     if (!j.contains(key)) fail(fmt::format("has no \"{}\"", key));
   const nlohmann::json& procs = j["breakdown_ms_per_proc"];
-  if (!procs.is_array() || procs.empty())
-    fail("has no processors in \"breakdown_ms_per_proc\"");
-  if (!j["n"].is_number_integer() || j["n"].get<long long>() != static_cast<long long>(procs.size()))
+  if (!procs.is_array() || procs.empty()) fail("has no processors in \"breakdown_ms_per_proc\"");
+  if (!j["n"].is_number_integer() ||
+      j["n"].get<long long>() != static_cast<long long>(procs.size()))
     fail(fmt::format("has n = {} but {} processors in \"breakdown_ms_per_proc\"", j["n"].dump(),
                      procs.size()));
   for (std::size_t r = 0; r < procs.size(); ++r)

@@ -305,8 +305,7 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
   run.platform_dir = default_platform_dir(file);
   if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
   for (int v : run.n)
-    if (v < 1 || v > 4096)
-      r.fail(r.node("n"), "n", fmt::format("{} is not in [1, 4096]", v));
+    if (v < 1 || v > 4096) r.fail(r.node("n"), "n", fmt::format("{} is not in [1, 4096]", v));
   if (const toml::node* m = r.node("methods")) {
     const toml::array* arr = m->as_array();
     if (!arr || arr->empty()) r.fail(m, "methods", "expected a list of method names");
@@ -320,7 +319,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
       // the schedule must allow every n (binary swap: powers of two; radix-k: the product)
       for (int v : run.n)
         try {
-          make_schedule(method_by_name(*e.value<std::string>()).schedule, {64, 64, v, rank_order()});
+          make_schedule(method_by_name(*e.value<std::string>()).schedule,
+                        {64, 64, v, rank_order()});
         } catch (const std::invalid_argument& err) {
           r.fail(&e, "methods", fmt::format("n = {}: {}", v, err.what()));
         }
@@ -332,7 +332,8 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
       if (!is_power_of_two(v))
         r.fail(r.node("n"), "n",
                fmt::format("{} is not a power of two (the default methods are binary swap; name "
-                           "methods such as 23swap-MBR-RLE for other n)", v));
+                           "methods such as 23swap-MBR-RLE for other n)",
+                           v));
   if (auto model = r.get<std::string>("model", "a network model name")) {
     try {
       run.model = sim::check_network_model(*model);

@@ -2,8 +2,8 @@
 #include "app/code_version.hpp"
 
 #include "atomic_file.hpp"
-#include "process_pool.hpp"
 #include "method.hpp"
+#include "process_pool.hpp"
 #include "schedules/registry.hpp"
 
 #include <chrono>

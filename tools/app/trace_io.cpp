@@ -11,9 +11,12 @@ namespace sortlast {
 // nlohmann's ADL hooks for the kernels' plain structs: named fields, so a reader fails loudly on
 // a missing one instead of shifting positions.
 void to_json(nlohmann::json& j, const WorkCounters& c) {
-  j = {{"scanned", c.scanned},         {"copied", c.copied},
-       {"runs_encoded", c.runs_encoded}, {"composited", c.composited},
-       {"runs_decoded", c.runs_decoded}, {"rows_updated", c.rows_updated},
+  j = {{"scanned", c.scanned},
+       {"copied", c.copied},
+       {"runs_encoded", c.runs_encoded},
+       {"composited", c.composited},
+       {"runs_decoded", c.runs_decoded},
+       {"rows_updated", c.rows_updated},
        {"bytes_produced", c.bytes_produced}};
 }
 void from_json(const nlohmann::json& j, WorkCounters& c) {

@@ -1,7 +1,8 @@
 #pragma once
 // The work trace of one case (scene, view, n, method) as JSON: per processor and round the
-// kernels' counters and every message's size, all as named fields, plus what the live run measured on the pixels. A case
-// that differs only in platform, network model or costs replays it without touching a pixel.
+// kernels' counters and every message's size, all as named fields, plus what the live run measured
+// on the pixels. A case that differs only in platform, network model or costs replays it without
+// touching a pixel.
 #include "inprocess.hpp"
 
 #include <string>

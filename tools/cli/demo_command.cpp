@@ -57,13 +57,12 @@ void run_demo(const DemoOptions& o) {
       o.width, o.height, o.seed);
   fmt::print("mean non-blank pixels per subimage (P0): {:.0f}\n\n",
              static_cast<double>(nonblank_p0) / o.n);
-  fmt::print("{:<8} {:>17} {:>11} {:>12} {:>12} {:>10} {:>10}\n", "method", "schedule", "rect+codec",
-             "KB sent/proc", "max KB/proc", "copied/p", "compos./p");
+  fmt::print("{:<8} {:>17} {:>11} {:>12} {:>12} {:>10} {:>10}\n", "method", "schedule",
+             "rect+codec", "KB sent/proc", "max KB/proc", "copied/p", "compos./p");
   for (const Method& m : all_methods()) {
     const MethodSummary s = summarise(run_in_process(m, scene, order), reference);
     fmt::print("{:<8} {:>17} {:>11} {:>12.1f} {:>12.1f} {:>10.0f} {:>10.0f}   max |err| {:.2e}\n",
-               m.name, m.schedule,
-               fmt::format("{}+{}", to_string(m.rect), to_string(m.codec)),
+               m.name, m.schedule, fmt::format("{}+{}", to_string(m.rect), to_string(m.codec)),
                s.mean_bytes_sent / 1024.0, s.max_bytes_sent / 1024.0, s.mean_copied,
                s.mean_composited, s.error);
   }

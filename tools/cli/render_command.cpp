@@ -42,7 +42,8 @@ void run_render(const RenderOptions& o) {
                                          o.scenario, sc.scene.sweep.views - 1));
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const app::RenderedView rv = renderer.render(n, o.view);
-  const Image final_image = composite_reference(dense(rv.subimages), rv.order.front_to_back(CompositingTree::standard(n)));
+  const Image final_image = composite_reference(
+      dense(rv.subimages), rv.order.front_to_back(CompositingTree::standard(n)));
   const app::RenderedView whole = renderer.render(1, o.view);
   const double error = max_abs_difference(final_image, whole.subimages[0].to_dense());
 

@@ -59,9 +59,12 @@ Round BinarySwapSchedule::round(int rank, int k) const {
 
 std::unique_ptr<Schedule> make_bswap(std::string_view name, const ScheduleRequest& q) {
   Splitting sp;
-  if (name == "bswap-block") sp = Splitting::Block;
-  else if (name == "bswap-interleaved") sp = Splitting::Interleaved;
-  else return nullptr;
+  if (name == "bswap-block")
+    sp = Splitting::Block;
+  else if (name == "bswap-interleaved")
+    sp = Splitting::Interleaved;
+  else
+    return nullptr;
   binary_swap_stages(q.n); // the error names n before any tree is built
   const CompositingTree tree = CompositingTree::binary(q.n);
   return std::make_unique<BinarySwapSchedule>(sp, q.width, q.height, q.n, q.order(tree));

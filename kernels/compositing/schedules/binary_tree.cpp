@@ -9,7 +9,7 @@ namespace sortlast {
 namespace {
 class TreeSchedule final : public Schedule {
 public:
-  TreeSchedule(CompositingTree tree, std::vector<int> levels, const ScheduleRequest& q)
+  TreeSchedule(const CompositingTree& tree, std::vector<int> levels, const ScheduleRequest& q)
       : Schedule("tree", q.width, q.height, tree, q.order(tree), std::move(levels)) {
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n));
     for (int r = 0; r < q.n; ++r)
@@ -23,11 +23,11 @@ public:
 
 std::unique_ptr<Schedule> make_tree(std::string_view name, const ScheduleRequest& q) {
   if (name != "tree") return nullptr;
-  CompositingTree tree = CompositingTree::standard(q.n);
+  const CompositingTree tree = CompositingTree::standard(q.n);
   std::vector<int> levels;
   for (int l = 1; l <= tree.depth(); ++l)
     levels.push_back(l);
-  return std::make_unique<TreeSchedule>(std::move(tree), std::move(levels), q);
+  return std::make_unique<TreeSchedule>(tree, std::move(levels), q);
 }
 
 } // namespace sortlast

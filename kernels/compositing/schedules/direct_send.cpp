@@ -8,7 +8,7 @@ namespace sortlast {
 namespace {
 class DirectSendSchedule final : public Schedule {
 public:
-  DirectSendSchedule(CompositingTree tree, const ScheduleRequest& q)
+  DirectSendSchedule(const CompositingTree& tree, const ScheduleRequest& q)
       : Schedule("directsend", q.width, q.height, tree, q.order(tree),
                  q.n > 1 ? std::vector<int>{tree.depth()} : std::vector<int>{}) {
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n));

@@ -16,7 +16,7 @@ namespace sortlast {
 namespace {
 class RadixKSchedule final : public Schedule {
 public:
-  RadixKSchedule(std::string name, const std::vector<int>& ks, CompositingTree tree,
+  RadixKSchedule(std::string name, const std::vector<int>& ks, const CompositingTree& tree,
                  std::vector<int> group_levels, const ScheduleRequest& q)
       : Schedule(std::move(name), q.width, q.height, tree, q.order(tree), std::move(group_levels)) {
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n));
@@ -25,7 +25,8 @@ public:
       chain.push_back(Region::whole(q.width, q.height));
       int rest = r;
       for (std::size_t j = 0; j < ks.size(); ++j) {
-        chain.push_back(split_block_piece(chain.back(), static_cast<int>(j % 2), ks[j], rest % ks[j]));
+        chain.push_back(
+            split_block_piece(chain.back(), static_cast<int>(j % 2), ks[j], rest % ks[j]));
         rest /= ks[j];
       }
     }
@@ -60,8 +61,8 @@ std::unique_ptr<Schedule> make_radixk(std::string_view name, const ScheduleReque
   for (int k : ks)
     product *= k;
   if (ks.empty() || product != q.n)
-    throw std::invalid_argument(fmt::format("schedule {}: the k-vector's product is {}, n = {}",
-                                            name, product, q.n));
+    throw std::invalid_argument(
+        fmt::format("schedule {}: the k-vector's product is {}, n = {}", name, product, q.n));
   std::vector<int> arities, group_levels;
   for (int k : ks) {
     if (is_power_of_two(k))

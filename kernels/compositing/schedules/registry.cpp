@@ -13,7 +13,7 @@ struct Entry {
 };
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list{
-#define SORTLAST_SCHEDULE(factory, pattern, summary) {&factory, {pattern, summary}},
+#define SORTLAST_SCHEDULE(factory, pattern, summary) {&(factory), {(pattern), (summary)}},
 #include "schedule_list.def"
 #undef SORTLAST_SCHEDULE
   };
@@ -39,7 +39,8 @@ std::unique_ptr<Schedule> make_schedule(std::string_view name, const ScheduleReq
   std::string valid;
   for (const Entry& e : entries())
     valid += (valid.empty() ? "" : ", ") + std::string(e.info.pattern);
-  throw std::invalid_argument(fmt::format("unknown schedule '{}': expected one of {}", name, valid));
+  throw std::invalid_argument(
+      fmt::format("unknown schedule '{}': expected one of {}", name, valid));
 }
 
 CompositingTree schedule_tree(std::string_view name, int n) {

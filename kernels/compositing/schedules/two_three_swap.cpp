@@ -15,7 +15,7 @@ namespace sortlast {
 namespace {
 class TwoThreeSchedule final : public Schedule {
 public:
-  TwoThreeSchedule(CompositingTree tree, std::vector<int> levels, const ScheduleRequest& q)
+  TwoThreeSchedule(const CompositingTree& tree, std::vector<int> levels, const ScheduleRequest& q)
       : Schedule("23swap", q.width, q.height, tree, q.order(tree), std::move(levels)) {
     const CompositingTree& t = this->tree();
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n),
@@ -47,11 +47,11 @@ public:
 
 std::unique_ptr<Schedule> make_twothree(std::string_view name, const ScheduleRequest& q) {
   if (name != "23swap") return nullptr;
-  CompositingTree tree = CompositingTree::two_three(q.n);
+  const CompositingTree tree = CompositingTree::two_three(q.n);
   std::vector<int> levels;
   for (int l = 1; l <= tree.depth(); ++l)
     levels.push_back(l);
-  return std::make_unique<TwoThreeSchedule>(std::move(tree), std::move(levels), q);
+  return std::make_unique<TwoThreeSchedule>(tree, std::move(levels), q);
 }
 
 } // namespace sortlast
