@@ -10,7 +10,9 @@
 namespace sortlast {
 
 namespace {
-void check_inputs(const std::vector<Image>& subimages, const std::vector<int>& order) {
+// Dense or sparse subimages: non-empty, one size, and `order` a permutation of them.
+template <class Subimage>
+void check_inputs(const std::vector<Subimage>& subimages, const std::vector<int>& order) {
   if (subimages.empty()) throw std::invalid_argument("reference compositor: no subimages");
   if (order.size() != subimages.size())
     throw std::invalid_argument(fmt::format("reference compositor: order lists {} of {} subimages",
@@ -23,7 +25,7 @@ void check_inputs(const std::vector<Image>& subimages, const std::vector<int>& o
           fmt::format("reference compositor: order is not a permutation (entry {})", i));
     seen[static_cast<std::size_t>(i)] = true;
   }
-  for (const Image& im : subimages)
+  for (const Subimage& im : subimages)
     if (im.width() != subimages[0].width() || im.height() != subimages[0].height())
       throw std::invalid_argument("reference compositor: subimages differ in size");
 }
@@ -69,22 +71,8 @@ double gamma(double k) {
 
 ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
                                   const std::vector<int>& order) {
-  if (subimages.empty()) throw std::invalid_argument("reference compositor: no subimages");
-  std::vector<bool> seen(subimages.size(), false);
-  if (order.size() != subimages.size())
-    throw std::invalid_argument(fmt::format("reference compositor: order lists {} of {} subimages",
-                                            order.size(), subimages.size()));
-  for (int i : order) {
-    if (i < 0 || static_cast<std::size_t>(i) >= subimages.size() ||
-        seen[static_cast<std::size_t>(i)])
-      throw std::invalid_argument(
-          fmt::format("reference compositor: order is not a permutation (entry {})", i));
-    seen[static_cast<std::size_t>(i)] = true;
-  }
+  check_inputs(subimages, order);
   const int w = subimages[0].width(), h = subimages[0].height();
-  for (const SparseSubimage& s : subimages)
-    if (s.width() != w || s.height() != h)
-      throw std::invalid_argument("reference compositor: subimages differ in size");
   ImageD out{w, h,
              std::vector<PixelD>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h),
                                  PixelD{0, 0, 0, 0})};

@@ -120,6 +120,14 @@ private:
   std::vector<std::vector<Region>> owned_;
 };
 
+// Round k groups at tree level k: one round per level (binary swap, 2-3 swap, tree reduction).
+inline std::vector<int> one_round_per_level(const CompositingTree& tree) {
+  std::vector<int> levels;
+  for (int l = 1; l <= tree.depth(); ++l)
+    levels.push_back(l);
+  return levels;
+}
+
 // What a schedule needs besides its name: the screen, n, and the view's order for its tree.
 using OrderForTree = std::function<VisibilityOrder(const CompositingTree&)>;
 struct ScheduleRequest {

@@ -7,19 +7,11 @@
 
 namespace sortlast {
 
-namespace {
-std::vector<int> levels_one_to(int s) {
-  std::vector<int> v;
-  for (int k = 1; k <= s; ++k)
-    v.push_back(k);
-  return v;
-}
-} // namespace
-
 BinarySwapSchedule::BinarySwapSchedule(Splitting splitting, int width, int height, int n,
                                        VisibilityOrder order)
     : Schedule(splitting == Splitting::Block ? "bswap-block" : "bswap-interleaved", width, height,
-               CompositingTree::binary(n), std::move(order), levels_one_to(binary_swap_stages(n))),
+               CompositingTree::binary(n), std::move(order),
+               one_round_per_level(CompositingTree::binary(n))),
       splitting_(splitting) {
   std::vector<std::vector<Region>> owned(static_cast<std::size_t>(n));
   for (int r = 0; r < n; ++r) {

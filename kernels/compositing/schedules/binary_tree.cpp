@@ -9,8 +9,8 @@ namespace sortlast {
 namespace {
 class TreeSchedule final : public Schedule {
 public:
-  TreeSchedule(const CompositingTree& tree, std::vector<int> levels, const ScheduleRequest& q)
-      : Schedule("tree", q.width, q.height, tree, q.order(tree), std::move(levels)) {
+  TreeSchedule(const CompositingTree& tree, const ScheduleRequest& q)
+      : Schedule("tree", q.width, q.height, tree, q.order(tree), one_round_per_level(tree)) {
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n));
     for (int r = 0; r < q.n; ++r)
       for (int k = 0; k <= rounds(); ++k)
@@ -24,10 +24,7 @@ public:
 std::unique_ptr<Schedule> make_tree(std::string_view name, const ScheduleRequest& q) {
   if (name != "tree") return nullptr;
   const CompositingTree tree = CompositingTree::standard(q.n);
-  std::vector<int> levels;
-  for (int l = 1; l <= tree.depth(); ++l)
-    levels.push_back(l);
-  return std::make_unique<TreeSchedule>(tree, std::move(levels), q);
+  return std::make_unique<TreeSchedule>(tree, q);
 }
 
 } // namespace sortlast

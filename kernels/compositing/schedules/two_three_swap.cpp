@@ -15,8 +15,8 @@ namespace sortlast {
 namespace {
 class TwoThreeSchedule final : public Schedule {
 public:
-  TwoThreeSchedule(const CompositingTree& tree, std::vector<int> levels, const ScheduleRequest& q)
-      : Schedule("23swap", q.width, q.height, tree, q.order(tree), std::move(levels)) {
+  TwoThreeSchedule(const CompositingTree& tree, const ScheduleRequest& q)
+      : Schedule("23swap", q.width, q.height, tree, q.order(tree), one_round_per_level(tree)) {
     const CompositingTree& t = this->tree();
     std::vector<std::vector<Region>> owned(static_cast<std::size_t>(q.n),
                                            {Region::whole(q.width, q.height)});
@@ -48,10 +48,7 @@ public:
 std::unique_ptr<Schedule> make_twothree(std::string_view name, const ScheduleRequest& q) {
   if (name != "23swap") return nullptr;
   const CompositingTree tree = CompositingTree::two_three(q.n);
-  std::vector<int> levels;
-  for (int l = 1; l <= tree.depth(); ++l)
-    levels.push_back(l);
-  return std::make_unique<TwoThreeSchedule>(tree, std::move(levels), q);
+  return std::make_unique<TwoThreeSchedule>(tree, q);
 }
 
 } // namespace sortlast
