@@ -268,3 +268,31 @@ TEST_CASE("schedules are chosen by name in one registry", "[schedules][bad-input
   for (const Method& m : all_methods())
     REQUIRE(method_by_name(m.canonical()).canonical() == m.canonical());
 }
+
+TEST_CASE("an image gives back the pages outside the region it keeps, and keeps the region",
+          "[schedules][memory]") {
+  const Pixel full{0.25f, 0.25f, 0.25f, 0.5f};
+  Image im(1024, 1024); // 16 MiB: a mapping of its own
+  for (Pixel& p : im.pixels())
+    p = full;
+  for (const Region keep : {Region{100, 600, 200, 1, 300}, Region{0, 1024, 7, 8, 100}}) {
+    Image copy = im;
+    const std::size_t given = copy.discard_outside(keep);
+    REQUIRE(given > 0);
+    bool kept = true, blank_far_away = true;
+    for (int y = 0; y < 1024; ++y)
+      for (int x = 0; x < 1024; ++x) {
+        if (keep.contains(x, y)) kept = kept && copy.at(x, y) == full;
+        // a page holds 256 pixels: pixels farther than a row from the region were given back
+        else if (keep.y_step == 1 && (y < keep.y_first - 1 || y > keep.row_y(keep.rows - 1) + 1))
+          blank_far_away = blank_far_away && is_blank(copy.at(x, y));
+      }
+    REQUIRE(kept);
+    REQUIRE(blank_far_away);
+  }
+  Image small(16, 16); // from calloc: nothing is given back, nothing changes
+  for (Pixel& p : small.pixels())
+    p = full;
+  REQUIRE(small.discard_outside(Region{0, 4, 0, 1, 4}) == 0);
+  REQUIRE(small.at(15, 15) == full);
+}

@@ -140,6 +140,8 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
       for (int j = 0; j < owned_.rows; ++j)
         if (!rd.kept.contains_row(owned_.row_y(j))) mbr_[owned_.row_y(j)] = Span{};
   }
+  // what I gave away is never read again: its memory goes back (whole pages only)
+  if (!(rd.kept == owned_)) image_.discard_outside(rd.kept);
   owned_ = rd.kept;
 }
 

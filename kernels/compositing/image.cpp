@@ -35,6 +35,17 @@ const char* pixel_problem(const Pixel& p) {
   return nullptr;
 }
 
+std::size_t Image::discard_outside(const Region& keep) {
+  // the gaps between consecutive rows' pieces of the region are contiguous in memory
+  std::size_t given = 0, from = 0;
+  for (int j = 0; j < keep.rows && !keep.empty(); ++j) {
+    const std::size_t start = index(keep.x0, keep.row_y(j));
+    given += pixels_.discard(from, start);
+    from = start + static_cast<std::size_t>(keep.width());
+  }
+  return given + pixels_.discard(from, area());
+}
+
 void validate_image(const Image& image, const std::string& what) {
   for (int y = 0; y < image.height(); ++y) {
     const Pixel* row = image.row(y);

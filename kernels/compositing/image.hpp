@@ -2,6 +2,7 @@
 // A W x H row-major image of premultiplied pixels, any size from 1 x 1 to 16384 x 16384.
 // A new image is blank and costs memory only where pixels are later written.
 #include "pixel_buffer.hpp"
+#include "region.hpp"
 
 #include <cstddef>
 #include <string>
@@ -28,6 +29,9 @@ public:
   const PixelBuffer& pixels() const { return pixels_; }
 
   std::size_t count_nonblank() const;
+  // Gives back the memory of the whole pages that hold no pixel of `keep` (they read as blank
+  // afterwards); returns the bytes given back. A compositor calls it when its region shrinks.
+  std::size_t discard_outside(const Region& keep);
 
 private:
   std::size_t index(int x, int y) const {

@@ -12,7 +12,9 @@
 #include <limits>
 #include <memory>
 #include <new>
+#include <cstdint>
 #include <sys/mman.h>
+#include <unistd.h>
 
 namespace sortlast {
 
@@ -52,6 +54,19 @@ public:
   Pixel& operator[](std::size_t i) { return data_[i]; }
   const Pixel& operator[](std::size_t i) const { return data_[i]; }
 
+  // Gives the whole pages inside pixels [first, last) back to the kernel (a mapped buffer only):
+  // they read as blank again and cost no memory until written. Returns the bytes given back.
+  std::size_t discard(std::size_t first, std::size_t last) {
+    if (data_.get_deleter().bytes == 0 || last <= first) return 0;
+    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    const auto lo = reinterpret_cast<std::uintptr_t>(data_.get() + first);
+    const auto hi = reinterpret_cast<std::uintptr_t>(data_.get() + std::min(last, size_));
+    const std::uintptr_t a = (lo + page - 1) / page * page, b = hi / page * page;
+    if (b < a + kMinDiscardBytes) return 0; // a system call per small gap costs more than it saves
+    ::madvise(reinterpret_cast<void*>(a), b - a, MADV_DONTNEED);
+    return b - a;
+  }
+
   friend bool operator==(const PixelBuffer& a, const PixelBuffer& b) {
     return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
   }
@@ -59,6 +74,7 @@ public:
 private:
   static constexpr std::size_t kMapBytes = std::size_t{1} << 20; // mmap from 1 MiB up
   using Free = detail::PixelFree;
+  static constexpr std::uintptr_t kMinDiscardBytes = 64 * 1024;
   static std::unique_ptr<Pixel[], Free> allocate(std::size_t size) {
     if (size == 0) return std::unique_ptr<Pixel[], Free>(nullptr, Free{0});
     if (size > std::numeric_limits<std::size_t>::max() / sizeof(Pixel)) throw std::bad_alloc();
