@@ -18,18 +18,17 @@ PackedRound LiveWork::pack(int round) {
   std::vector<Message> messages = c_.pack(round, p.counters);
   const Round& rd = c_.round(round);
   StageRecord& rec = record(trace_, round);
-  rec.sends.clear();
+  record_sends(rec, rd, messages);
+  rec.pack = p.counters;
   for (std::size_t m = 0; m < messages.size(); ++m) {
     PackedStage s;
     s.from = c_.rank();
     s.to = rd.sends[m].to;
     s.header_bytes = messages[m].header_bytes;
     s.payload_bytes = messages[m].payload_bytes;
-    rec.sends.push_back({s.to, s.header_bytes, s.payload_bytes, messages[m].footprint.pixels});
     s.message = std::make_unique<const Message>(std::move(messages[m]));
     p.messages.push_back(std::move(s));
   }
-  rec.pack = p.counters;
   return p;
 }
 
@@ -40,8 +39,7 @@ WorkCounters LiveWork::absorb(int round, const std::vector<const PackedStage*>& 
   const Round& rd = c_.round(round);
   for (std::size_t i = 0; i < received.size(); ++i) {
     in.push_back(received[i]->message.get());
-    rec.receives.push_back({received[i]->from, rd.receives.at(i).depth, rd.receives.at(i).replaces,
-                            received[i]->header_bytes + received[i]->payload_bytes});
+    record_receive(rec, rd.receives.at(i), *received[i]->message);
   }
   WorkCounters c;
   c_.absorb(round, in, c);

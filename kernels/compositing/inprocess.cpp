@@ -34,6 +34,20 @@ std::uint64_t StageRecord::bytes_received() const {
   return s;
 }
 
+void record_sends(StageRecord& record, const Round& round, const std::vector<Message>& packed) {
+  if (packed.size() != round.sends.size())
+    throw std::logic_error(
+        fmt::format("{} messages packed for {} sends", packed.size(), round.sends.size()));
+  record.sends.clear();
+  for (std::size_t m = 0; m < packed.size(); ++m)
+    record.sends.push_back({round.sends[m].to, packed[m].header_bytes, packed[m].payload_bytes,
+                            packed[m].footprint.pixels});
+}
+
+void record_receive(StageRecord& record, const Receive& receive, const Message& message) {
+  record.receives.push_back({receive.from, receive.depth, receive.replaces, message.bytes()});
+}
+
 InProcessResult run_in_process(const Method& method, std::vector<Image> subimages,
                                const OrderForTree& order) {
   if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
@@ -74,12 +88,9 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
       const auto i = static_cast<std::size_t>(r);
       outbox[i] = procs[i].pack(k, records[i].pack);
       const Round& rd = procs[i].round(k);
-      for (std::size_t m = 0; m < outbox[i].size(); ++m) {
-        const Message& msg = outbox[i][m];
-        records[i].sends.push_back(
-            {rd.sends[m].to, msg.header_bytes, msg.payload_bytes, msg.footprint.pixels});
+      record_sends(records[i], rd, outbox[i]);
+      for (std::size_t m = 0; m < outbox[i].size(); ++m)
         inbox[static_cast<std::size_t>(rd.sends[m].to)].emplace_back(r, m);
-      }
     }
     for (int r = 0; r < n; ++r) {
       const auto i = static_cast<std::size_t>(r);
@@ -93,7 +104,7 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
                                              schedule.name(), k, r, rc.from));
         const Message& msg = outbox[static_cast<std::size_t>(rc.from)][it->second];
         in.push_back(&msg);
-        records[i].receives.push_back({rc.from, rc.depth, rc.replaces, msg.bytes()});
+        record_receive(records[i], rc, msg);
       }
       procs[i].absorb(k, in, records[i].absorb);
       result.processors[i].stages.push_back(std::move(records[i]));

@@ -36,6 +36,12 @@ struct StageRecord {
   std::uint64_t bytes_received() const;
 };
 
+// The one place a round's record is filled (the in-process driver and the SimGrid actors' live
+// work both call these): what the compositor packed, in the round's send order, and each
+// message it absorbed, in the round's receive order.
+void record_sends(StageRecord& record, const Round& round, const std::vector<Message>& packed);
+void record_receive(StageRecord& record, const Receive& receive, const Message& message);
+
 struct ProcessorTrace {
   WorkCounters prepare; // initial BR/MBR over the whole subimage
   std::vector<StageRecord> stages;
