@@ -49,6 +49,8 @@ void CompositingActor::operator()() {
 
     PackedRound mine = work_.pack(k);
     t.cpy = compute(costs_.pack_seconds(mine.counters));
+    // interval ends are all (clock - origin): consecutive intervals share their ends exactly
+    t.intervals.push_back({Phase::Copy, t.start, sg4::Engine::get_clock() - origin_});
     if (mine.messages.size() != round.sends.size())
       throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank_,
                                          k, mine.messages.size(), round.sends.size()));
@@ -76,6 +78,8 @@ void CompositingActor::operator()() {
       theirs.emplace_back(s);
     t.syn += start - posted;
     t.com += finish - start;
+    t.intervals.push_back({Phase::Wait, posted - origin_, start - origin_});
+    t.intervals.push_back({Phase::Transfer, start - origin_, finish - origin_});
 
     // data exchange: only the messages that carry something; the content came with the header,
     // so these transfers carry only their size (SimGrid refuses a null payload: they carry a
@@ -92,6 +96,8 @@ void CompositingActor::operator()() {
       std::tie(start, finish) = wait_all(data);
       t.syn += start - posted;
       t.com += finish - start;
+      t.intervals.push_back({Phase::Wait, posted - origin_, start - origin_});
+      t.intervals.push_back({Phase::Transfer, start - origin_, finish - origin_});
     }
 
     // headers arrive in any order: composite in the schedule's
@@ -106,7 +112,9 @@ void CompositingActor::operator()() {
             fmt::format("processor {} round {}: no message from {}", rank_, k, rc.from));
       ordered.push_back(it->get());
     }
+    const double absorb_start = sg4::Engine::get_clock() - origin_;
     t.cal = compute(costs_.absorb_seconds(work_.absorb(k, ordered)));
+    t.intervals.push_back({Phase::Composite, absorb_start, sg4::Engine::get_clock() - origin_});
     timeline_.stages.push_back(t);
   }
   timeline_.end = sg4::Engine::get_clock() - origin_;

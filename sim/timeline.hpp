@@ -5,6 +5,14 @@
 
 namespace sortlast::sim {
 
+// One interval of a processor's round, as the study's Fig. 4 draws them.
+enum class Phase { Copy, Wait, Transfer, Composite };
+const char* to_string(Phase p);
+struct Interval {
+  Phase phase;
+  double begin, end; // simulated seconds from the case's origin
+};
+
 struct StageTiming {
   int partner = 0;
   double start = 0; // simulated time the stage began, from the case's origin
@@ -13,6 +21,9 @@ struct StageTiming {
   double com = 0;   // transfers: header, then data
   double cal = 0;   // compositing (charged compute)
   std::uint64_t bytes_sent = 0;
+  // the round's intervals in order, tiling [start, end of its composite]: copy, then per
+  // exchange phase (headers, then data if any) a wait and a transfer, then composite
+  std::vector<Interval> intervals;
 };
 
 struct ActorTimeline {
@@ -44,6 +55,20 @@ inline std::vector<Breakdown> breakdowns(const std::vector<ActorTimeline>& actor
     out.push_back(b);
   }
   return out;
+}
+
+inline const char* to_string(Phase p) {
+  switch (p) {
+  case Phase::Copy:
+    return "copy";
+  case Phase::Wait:
+    return "wait";
+  case Phase::Transfer:
+    return "transfer";
+  case Phase::Composite:
+    return "composite";
+  }
+  return "?";
 }
 
 } // namespace sortlast::sim

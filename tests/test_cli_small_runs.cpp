@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 using sortlast::testing::TempDir;
@@ -90,4 +91,46 @@ TEST_CASE("n = 1 and n = 2 through sortlast run and sortlast accuracy", "[sim]")
         REQUIRE(c["breakdown_ms"]["all"].get<double>() == 0.0);
         REQUIRE(c["error_vs_reference"].get<double>() == 0.0); // exact, not undefined
       }
+}
+
+TEST_CASE("timeline: each processor's intervals tile [0, T_all] and add up to its breakdown",
+          "[timeline]") {
+  const TempDir dir("timeline-cli");
+  const std::string toml =
+      dir.write("t.toml", "[scene]\nvolume = \"blobs\"\nsize = [40, 40, 40]\nscreen = [48, 48]\n"
+                          "views = 2\n[run]\nn = [8]\n");
+  for (const char* method : {"BS", "BSLMBRC", "directsend-MBR-RLE", "23swap-BR-raw"}) {
+    INFO(method);
+    const int n = std::string(method).rfind("23swap", 0) == 0 ? 6 : 8;
+    const std::string tl = dir.file(fmt::format("{}.json", method)),
+                      cs = dir.file(fmt::format("{}.case.json", method));
+    const std::string cache = dir.file("cache");
+    REQUIRE(std::system(fmt::format("{} timeline {} --n {} --method {} --view 1 --json {} "
+                                    "--cache-dir {} > {}.log 2>&1",
+                                    SORTLAST_PROGRAM, toml, n, method, tl, cache, tl)
+                            .c_str()) == 0);
+    REQUIRE(std::system(fmt::format("{} case {} --n {} --method {} --view 1 --out {} "
+                                    "--cache-dir {} > {}.log 2>&1",
+                                    SORTLAST_PROGRAM, toml, n, method, cs, cache, cs)
+                            .c_str()) == 0);
+    std::ifstream a(tl), b(cs);
+    const nlohmann::json t = nlohmann::json::parse(a), c = nlohmann::json::parse(b);
+    REQUIRE(t["processors"].size() == static_cast<std::size_t>(n));
+    for (std::size_t r = 0; r < t["processors"].size(); ++r) {
+      double at = 0;
+      std::map<std::string, double> sum;
+      for (const auto& i : t["processors"][r]["intervals"]) {
+        REQUIRE(i["begin_ms"].get<double>() == at); // no gap, no overlap
+        at = i["end_ms"].get<double>();
+        sum[i["phase"].get<std::string>()] += at - i["begin_ms"].get<double>();
+      }
+      REQUIRE(at == t["t_all_ms"].get<double>());
+      const auto& bd = c["breakdown_ms_per_proc"][r];
+      REQUIRE(sum["copy"] == Approx(bd["cpy"].get<double>()).margin(1e-9));
+      REQUIRE(sum["wait"] == Approx(bd["syn"].get<double>()).margin(1e-9));
+      REQUIRE(sum["transfer"] == Approx(bd["com"].get<double>()).margin(1e-9));
+      REQUIRE(sum["composite"] == Approx(bd["cal"].get<double>()).margin(1e-9));
+      REQUIRE(sum["finish"] == Approx(bd["fin"].get<double>()).margin(1e-9));
+    }
+  }
 }

@@ -40,6 +40,7 @@ add_executable(sortlast
   cli/run_command.cpp
   cli/sparsity_command.cpp
   cli/table2_command.cpp
+  cli/timeline_command.cpp
   cli/validators.cpp
 )
 target_compile_definitions(sortlast PRIVATE SORTLAST_VERSION="${PROJECT_VERSION}")

@@ -21,6 +21,7 @@ int run(int argc, char** argv) {
   sortlast::cli::register_table2(app);
   sortlast::cli::register_calibrate(app);
   sortlast::cli::register_accuracy(app);
+  sortlast::cli::register_timeline(app);
   sortlast::cli::register_case(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.

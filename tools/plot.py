@@ -146,6 +146,31 @@ def sparsity(args):
     save(fig, args.png)
 
 
+def timeline(args):
+    """The study's Fig. 4: per processor, its copy / wait / transfer / composite / finish
+    intervals over time (from sortlast timeline --json)."""
+    doc = load(args.input, "processors")
+    colours = {"copy": "tab:blue", "wait": "tab:orange", "transfer": "tab:green",
+               "composite": "tab:red", "finish": "lightgrey"}
+    procs = doc["processors"]
+    fig, ax = plt.subplots(figsize=(11, max(3.0, 0.18 * len(procs) + 1.5)))
+    for p in procs:
+        for phase, colour in colours.items():
+            spans = [(i["begin_ms"], i["end_ms"] - i["begin_ms"]) for i in p["intervals"]
+                     if i["phase"] == phase and i["end_ms"] > i["begin_ms"]]
+            ax.broken_barh(spans, (p["rank"] - 0.4, 0.8), color=colour, linewidth=0)
+    for phase, colour in colours.items():
+        ax.bar(0, 0, color=colour, label=phase)  # legend entries
+    ax.set_xlabel("simulated time (ms)")
+    ax.set_ylabel("processor")
+    ax.set_ylim(-0.6, len(procs) - 0.4)
+    ax.invert_yaxis()
+    ax.set_title(f"{doc['method']}, n = {doc['n']}, view {doc['view']}, {doc['platform']} "
+                 f"({doc['model']}): T_all {doc['t_all_ms']:.1f} ms")
+    ax.legend(ncol=5, fontsize=8, loc="lower right")
+    save(fig, args.png)
+
+
 def schedules_table(args):
     """Markdown: T_all (T_com) in ms per schedule, n and platform, from tools/schedules-table.sh."""
     import glob
@@ -195,7 +220,8 @@ def schedules_table(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="figure", required=True)
-    for name, fn in [("accuracy", accuracy), ("fig9", fig9), ("fig11", fig11), ("breakdown", breakdown)]:
+    for name, fn in [("accuracy", accuracy), ("fig9", fig9), ("fig11", fig11), ("breakdown", breakdown),
+                     ("timeline", timeline)]:
         p = sub.add_parser(name)
         p.add_argument("input")
         p.add_argument("--png", required=True)

@@ -59,9 +59,8 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
       .string();
 }
 
-nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
-                        const CacheOptions& cache) {
-  const auto t0 = std::chrono::steady_clock::now();
+SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
+                            const CacheOptions& cache) {
   const MachineSpec machine = resolve_machine(sc, overrides);
   const Method method = method_by_name(spec.method);
   SceneRenderer renderer(sc.scene, cache);
@@ -107,7 +106,16 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
     trace.nonblank_p0_mean = p0 / double(rv.subimages.size());
     if (cache.enabled) write_trace(trace_path, trace);
   }
+  return {std::move(timelines), std::move(trace), replayed, schedule->rounds()};
+}
 
+nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
+                        const CacheOptions& cache) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const SimulatedCase run = simulate_case(sc, spec, overrides, cache);
+  const std::vector<sim::ActorTimeline>& timelines = run.timelines;
+  const CaseTrace& trace = run.trace;
+  const bool replayed = run.replayed;
   nlohmann::json j;
   j["schema"] = kCaseSchema;
   j["method"] = spec.method;
@@ -123,7 +131,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
                         {"all", b.all() * 1e3}});
   j["breakdown_ms_per_proc"] = per_proc;
   nlohmann::json bytes = nlohmann::json::array();
-  for (int k = 0; k < schedule->rounds(); ++k) {
+  for (int k = 0; k < run.rounds; ++k) {
     nlohmann::json round = nlohmann::json::array();
     for (const sim::ActorTimeline& a : timelines)
       round.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);

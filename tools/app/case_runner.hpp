@@ -6,6 +6,7 @@
 #include "scenario.hpp"
 #include "scene.hpp"
 #include "timeline.hpp"
+#include "trace_io.hpp"
 
 #include <nlohmann/json.hpp>
 #include <string>
@@ -50,6 +51,16 @@ inline constexpr int kCaseSchema = 2;
 inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
 
 // Simulates one case (SimGrid: once per process) and returns its case document.
+// One case simulated (live, or replaying its cached trace): every processor's timeline.
+struct SimulatedCase {
+  std::vector<sim::ActorTimeline> timelines;
+  CaseTrace trace;
+  bool replayed = false;
+  int rounds = 0;
+};
+SimulatedCase simulate_case(const Scenario& scenario, const CaseSpec& spec,
+                            const RunOverrides& overrides, const CacheOptions& cache);
+
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
                         const RunOverrides& overrides, const CacheOptions& cache);
 

@@ -12,6 +12,7 @@ void register_run(CLI::App& app);
 void register_table2(CLI::App& app);
 void register_calibrate(CLI::App& app);
 void register_accuracy(CLI::App& app);
+void register_timeline(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();
