@@ -3,12 +3,14 @@
 // skip); `sortlast run` and `sortlast accuracy` at n = 1 and n = 2.
 #include "temp_dir.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sys/wait.h>
 
 using sortlast::testing::TempDir;
 
@@ -133,4 +135,22 @@ TEST_CASE("timeline: each processor's intervals tile [0, T_all] and add up to it
       REQUIRE(sum["finish"] == Approx(bd["fin"].get<double>()).margin(1e-9));
     }
   }
+}
+
+TEST_CASE("timeline: an n the method's schedule does not allow is one line naming both, exit 1",
+          "[timeline][bad-input]") {
+  const TempDir dir("timeline-bad-n");
+  const std::string toml = dir.write(
+      "t.toml", "[scene]\nvolume = \"blobs\"\nsize = [16, 16, 16]\nscreen = [16, 16]\nviews = 1\n");
+  const std::string err = dir.file("err.txt");
+  const int status =
+      std::system(fmt::format("{} timeline {} --n 12 --method BS --json {} --cache-dir {} 2> {}",
+                              SORTLAST_PROGRAM, toml, dir.file("t.json"), dir.file("c"), err)
+                      .c_str());
+  REQUIRE(WEXITSTATUS(status) == 1);
+  std::ifstream in(err);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  REQUIRE(text.find("method BS, n = 12: binary swap needs n = 2^s") != std::string::npos);
+  REQUIRE(std::count(text.begin(), text.end(), '\n') == 1);
+  REQUIRE_FALSE(std::ifstream(dir.file("t.json")).good()); // nothing written
 }

@@ -259,7 +259,7 @@ TEST_CASE("schedules are chosen by name in one registry", "[schedules][bad-input
   REQUIRE_THROWS_WITH(schedule("bswap-block", 8, 8, 12), Contains("got n = 12"));
   REQUIRE_THROWS_WITH(schedule("radixk8x8", 8, 8, 32), Contains("product is 64, n = 32"));
   REQUIRE_THROWS_WITH(schedule("radixk8x", 8, 8, 8), Contains("ends in 'x'"));
-  REQUIRE_THROWS_WITH(schedule("radixk", 8, 8, 8), Contains("product is 1"));
+  REQUIRE_THROWS_WITH(schedule("radixk", 8, 8, 8), Contains("expected radixk<k1>x<k2>"));
   REQUIRE_THROWS_WITH(schedule("binaryswap", 8, 8, 8),
                       Contains("unknown schedule 'binaryswap'") && Contains("radixk<k1>x<k2>"));
   REQUIRE(method_by_name("BSLMBRC").canonical() == "bswap-interleaved-MBR-RLE");

@@ -9,7 +9,8 @@
 
 namespace {
 int run(int argc, char** argv) {
-  CLI::App app{"sortlast: simulate sort-last image compositing (binary swap and its variants) "
+  CLI::App app{"sortlast: simulate sort-last image compositing (binary swap, radix-k, 2-3 swap, "
+               "direct send, tree) "
                "on cluster networks"};
   app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
                                         sortlast::app::code_version() + ")");

@@ -37,6 +37,9 @@ public:
 std::vector<int> parse_ks(std::string_view name) {
   std::vector<int> ks;
   std::string_view rest = name.substr(6);
+  if (rest.empty())
+    throw std::invalid_argument(
+        fmt::format("schedule {}: expected radixk<k1>x<k2>... (e.g. radixk8x8)", name));
   while (!rest.empty()) {
     const std::size_t x = rest.find('x');
     const std::string token(rest.substr(0, x));
