@@ -39,15 +39,14 @@ namespace {
 std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& renderer,
                                         const Method& method, const CaseSpec& spec) {
   try {
-    make_schedule(method.schedule, {sc.scene.width, sc.scene.height, spec.n, rank_order()});
+    return make_schedule(method.schedule, {sc.scene.width, sc.scene.height, spec.n,
+                                           [&](const CompositingTree& tree) {
+                                             return renderer.visibility(tree, spec.view);
+                                           }});
   } catch (const std::invalid_argument& e) { // name the method and n the user wrote
     throw std::invalid_argument(
         fmt::format("method {}, n = {}: {}", spec.method, spec.n, e.what()));
   }
-  return make_schedule(method.schedule,
-                       {sc.scene.width, sc.scene.height, spec.n, [&](const CompositingTree& tree) {
-                          return renderer.visibility(tree, spec.view);
-                        }});
 }
 } // namespace
 
