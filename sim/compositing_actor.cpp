@@ -42,9 +42,6 @@ void CompositingActor::operator()() {
   for (int k = 1; k <= schedule_.rounds(); ++k) {
     const Round round = schedule_.round(rank_, k);
     StageTiming t;
-    t.partner = !round.sends.empty()      ? round.sends.front().to
-                : !round.receives.empty() ? round.receives.front().from
-                                          : -1;
     t.start = sg4::Engine::get_clock() - origin_;
 
     PackedRound mine = work_.pack(k);

@@ -14,7 +14,6 @@ struct Interval {
 };
 
 struct StageTiming {
-  int partner = 0;
   double start = 0; // simulated time the stage began, from the case's origin
   double cpy = 0;   // packing (charged compute)
   double syn = 0;   // blocked until the partner was ready: transfer start - post

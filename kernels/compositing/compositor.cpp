@@ -131,15 +131,10 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
     }
   }
   // a processor that receives nothing this round only gives its pixels away (tree reduction):
-  // it has no rectangle left to maintain
-  if (!received.empty())
-    update_rectangles(rd.kept, received, counters);
-  else {
-    br_ = Rect::empty_rect();
-    if (method_.rect == RectMode::Multiple)
-      for (int j = 0; j < owned_.rows; ++j)
-        if (!rd.kept.contains_row(owned_.row_y(j))) mbr_[owned_.row_y(j)] = Span{};
-  }
+  // its rectangles are clipped to what it keeps, work a real code would not do, so not charged
+  WorkCounters rectangles;
+  update_rectangles(rd.kept, received, rectangles);
+  if (!received.empty()) counters += rectangles;
   // what I gave away is never read again: its memory goes back (whole pages only)
   if (!(rd.kept == owned_)) image_.discard_outside(rd.kept);
   owned_ = rd.kept;

@@ -50,18 +50,24 @@ std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& rende
 }
 } // namespace
 
-std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
-  const Method method = method_by_name(spec.method);
-  return renderer.cache_key(schedule_tree(method.schedule, spec.n), spec.view) +
-         " method=" + spec.method + " trace=" + std::to_string(kTraceSchema) +
-         " kernels=" + std::to_string(kKernelVersion);
+namespace {
+std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec, const CompositingTree& tree) {
+  return renderer.cache_key(tree, spec.view) + " method=" + spec.method +
+         " trace=" + std::to_string(kTraceSchema) + " kernels=" + std::to_string(kKernelVersion);
 }
-
-std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec) {
-  const std::string key = trace_key(renderer, spec);
+std::string trace_file_for(const CacheOptions& cache, const std::string& key) {
   return (std::filesystem::path(cache.directory) /
           fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
       .string();
+}
+} // namespace
+
+std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
+  return trace_key(renderer, spec, schedule_tree(method_by_name(spec.method).schedule, spec.n));
+}
+
+std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec) {
+  return trace_file_for(cache, trace_key(renderer, spec));
 }
 
 SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
@@ -70,8 +76,8 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   const Method method = method_by_name(spec.method);
   SceneRenderer renderer(sc.scene, cache);
   const std::unique_ptr<Schedule> schedule = case_schedule(sc, renderer, method, spec);
-  const std::string key = trace_key(renderer, spec);
-  const std::string trace_path = trace_file(renderer, cache, spec);
+  const std::string key = trace_key(renderer, spec, schedule->tree());
+  const std::string trace_path = trace_file_for(cache, key);
 
   sim::SimulationConfig config;
   config.platform = machine.platform;
