@@ -33,6 +33,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage
 find_package(Threads REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE) # calibration: least squares, SVD
 
 add_subdirectory(kernels)
 add_subdirectory(sim)

@@ -7,6 +7,7 @@ add_executable(sortlast-tests
   test_over.cpp
   test_region.cpp
   test_bounding.cpp
+  test_least_squares.cpp
   test_rle.cpp
   test_schedule.cpp
   test_schedules.cpp

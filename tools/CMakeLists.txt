@@ -13,6 +13,7 @@ add_library(sortlast_app STATIC
   app/atomic_file.cpp
   app/calibration_fit.cpp
   app/case_runner.cpp
+  app/identifiability.cpp
   app/least_squares.cpp
   app/png_writer.cpp
   app/process_pool.cpp
@@ -28,7 +29,7 @@ add_dependencies(sortlast_app sortlast_code_version)
 target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
+                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt Eigen3::Eigen)
 
 add_executable(sortlast
   main.cpp

@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev      # results files
   libpng-dev              # PNG images
   zlib1g-dev              # gzip NRRD and compressed MetaImage volumes
+  libeigen3-dev           # Eigen: calibration's least squares and SVD
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
   time jq                 # bench/live_case.sh: GNU time (peak RSS, page faults) and its JSON
