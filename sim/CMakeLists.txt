@@ -9,6 +9,7 @@ add_library(sortlast_sim STATIC
   simulation.cpp
   toml_file.cpp
   work_source.cpp
+  system_model.cpp
   case_run.cpp
 )
 target_include_directories(sortlast_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

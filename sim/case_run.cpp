@@ -6,7 +6,7 @@
 namespace sortlast::sim {
 
 LiveRun run_live(Simulation& simulation, const Method& method, const Schedule& schedule,
-                 const std::vector<SparseSubimage>& subimages) {
+                 const std::vector<SparseSubimage>& subimages, std::uint64_t seed) {
   const int n = schedule.processors();
   if (static_cast<int>(subimages.size()) != n)
     throw std::invalid_argument(
@@ -26,17 +26,18 @@ LiveRun run_live(Simulation& simulation, const Method& method, const Schedule& s
   for (int r = 0; r < n; ++r)
     sources.push_back(std::make_unique<LiveWork>(compositors[static_cast<std::size_t>(r)],
                                                  out.trace[static_cast<std::size_t>(r)]));
-  out.timelines = simulation.run(schedule, sources);
+  out.timelines = simulation.run(schedule, sources, seed);
   out.final_image = gather(compositors);
   return out;
 }
 
 std::vector<ActorTimeline> run_replay(Simulation& simulation, const Schedule& schedule,
-                                      const std::vector<ProcessorTrace>& trace) {
+                                      const std::vector<ProcessorTrace>& trace,
+                                      std::uint64_t seed) {
   std::vector<std::unique_ptr<WorkSource>> sources;
   for (std::size_t r = 0; r < trace.size(); ++r)
     sources.push_back(std::make_unique<ReplayWork>(trace[r], static_cast<int>(r)));
-  return simulation.run(schedule, sources);
+  return simulation.run(schedule, sources, seed);
 }
 
 } // namespace sortlast::sim

@@ -17,9 +17,11 @@ struct LiveRun {
 
 // Each processor's dense subimage is made from its sparse one inside its compositor (the only
 // copy); the subimages are not kept.
+// `seed` draws the noise when the simulation has it on.
 LiveRun run_live(Simulation& simulation, const Method& method, const Schedule& schedule,
-                 const std::vector<SparseSubimage>& subimages);
+                 const std::vector<SparseSubimage>& subimages, std::uint64_t seed = 1);
 std::vector<ActorTimeline> run_replay(Simulation& simulation, const Schedule& schedule,
-                                      const std::vector<ProcessorTrace>& trace);
+                                      const std::vector<ProcessorTrace>& trace,
+                                      std::uint64_t seed = 1);
 
 } // namespace sortlast::sim

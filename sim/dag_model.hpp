@@ -9,6 +9,9 @@
 // radix-k, 2-3 swap, tree) it is an estimate: it serialises the round's bytes on the NIC after the
 // last peer is ready, where SimGrid starts the flows of early peers at once; tests measure 0.90 to
 // 1.006 times CM02 (tests/test_sim_schedules.cpp).
+// It models neither the platform's MPI protocol (per-message overhead, eager / rendezvous) nor
+// its system noise (sim/system_model.hpp): it is the ideal-protocol, noise-free bound, and is
+// compared with SimGrid under that protocol.
 #include "cost_model.hpp"
 #include "inprocess.hpp"
 #include "platform.hpp"

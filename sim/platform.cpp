@@ -3,6 +3,7 @@
 #include "toml_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <simgrid/s4u.hpp>
@@ -35,6 +36,53 @@ void reject_unknown(const toml::table& t, const std::string& file, const char* s
       throw std::runtime_error(
           fmt::format("{}:{}: {}.{}: unknown key", file, v.source().begin.line, section, k.str()));
 }
+double non_negative(const toml::table& t, const std::string& file, const char* section,
+                    const char* key) {
+  const toml::node* n = t.get(key);
+  if (!n) return 0.0;
+  if (!n->is_number() || !(*n->value<double>() >= 0.0) || !std::isfinite(*n->value<double>()))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a number >= 0", file,
+                                         n->source().begin.line, section, key));
+  return *n->value<double>();
+}
+
+NoiseSpec read_noise(const toml::node* node, const std::string& file) {
+  const toml::table* t = node->as_table();
+  if (!t)
+    throw std::runtime_error(
+        fmt::format("{}:{}: noise: expected a table", file, node->source().begin.line));
+  reject_unknown(*t, file, "noise",
+                 {"detour_period_s", "detour_duration_s", "compute_jitter", "message_jitter_s"});
+  NoiseSpec s;
+  s.detour_period_s = non_negative(*t, file, "noise", "detour_period_s");
+  s.detour_duration_s = non_negative(*t, file, "noise", "detour_duration_s");
+  s.compute_jitter = non_negative(*t, file, "noise", "compute_jitter");
+  s.message_jitter_s = non_negative(*t, file, "noise", "message_jitter_s");
+  if (s.detour_duration_s > 0 && !(s.detour_duration_s < s.detour_period_s))
+    throw std::runtime_error(
+        fmt::format("{}:{}: noise.detour_duration_s: expected less than detour_period_s ({} s)",
+                    file, t->source().begin.line, s.detour_period_s));
+  return s;
+}
+
+ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
+  const toml::table* t = node->as_table();
+  if (!t)
+    throw std::runtime_error(
+        fmt::format("{}:{}: mpi: expected a table", file, node->source().begin.line));
+  reject_unknown(*t, file, "mpi", {"overhead_s", "eager_threshold_bytes", "control_bytes"});
+  ProtocolSpec s;
+  s.ideal = false;
+  s.overhead_s = non_negative(*t, file, "mpi", "overhead_s");
+  const toml::node* e = t->get("eager_threshold_bytes");
+  if (!e || !e->is_integer() || *e->value<std::int64_t>() < 0)
+    throw std::runtime_error(fmt::format("{}:{}: mpi.eager_threshold_bytes: {}", file,
+                                         (e ? e->source() : t->source()).begin.line,
+                                         e ? "expected an integer >= 0" : "missing (bytes)"));
+  s.eager_threshold_bytes = static_cast<std::uint64_t>(*e->value<std::int64_t>());
+  s.control_bytes = static_cast<std::uint64_t>(non_negative(*t, file, "mpi", "control_bytes"));
+  return s;
+}
 } // namespace
 
 const std::string& check_network_model(const std::string& model) {
@@ -62,7 +110,7 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
                                          name_or_path, file, platform_dir, known));
   }
   const toml::table root = parse_toml_file(file, "platform file");
-  reject_unknown(root, file, "(top)", {"platform", "network"});
+  reject_unknown(root, file, "(top)", {"platform", "network", "noise", "mpi"});
   const toml::table* p = root["platform"].as_table();
   const toml::table* n = root["network"].as_table();
   if (!p || !n)
@@ -95,6 +143,8 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.loopback_latency_s = positive(*n, file, "network", "loopback_latency_s");
   s.smpi_bw_factor = (*n)["smpi_bw_factor"].value_or(std::string());
   s.smpi_lat_factor = (*n)["smpi_lat_factor"].value_or(std::string());
+  if (const toml::node* t = root.get("noise")) s.noise = read_noise(t, file);
+  if (const toml::node* t = root.get("mpi")) s.mpi = read_protocol(t, file);
   return s;
 }
 

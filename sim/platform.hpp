@@ -3,6 +3,8 @@
 // (a FATPIPE backbone models a full-bisection crossbar/Clos, SHARED a hub-like bottleneck),
 // and a loopback for traffic between the two processors of one node. Parameters come from a
 // data file (platforms/*.toml); see load_platform.
+#include "system_model.hpp"
+
 #include <string>
 
 namespace sortlast::sim {
@@ -22,6 +24,8 @@ struct PlatformSpec {
   std::string smpi_bw_factor; // for the SMPI network model (SimGrid syntax), may be empty
   std::string smpi_lat_factor;
   std::string calibration; // default compute-cost file, relative to the platform file
+  NoiseSpec noise;         // [noise]: applied only when a scenario turns noise on
+  ProtocolSpec mpi;        // [mpi]: absent means the ideal protocol
 };
 
 // `name_or_path`: a name under `platform_dir` (myrinet2000 -> platform_dir/myrinet2000.toml) or

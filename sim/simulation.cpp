@@ -71,19 +71,34 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
 Simulation::~Simulation() = default;
 
 std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
-                                           std::vector<std::unique_ptr<WorkSource>>& sources) {
+                                           std::vector<std::unique_ptr<WorkSource>>& sources,
+                                           std::uint64_t seed) {
   if (static_cast<int>(sources.size()) != processors_ || schedule.processors() != processors_)
     throw std::invalid_argument("simulation: sources, schedule and processor count disagree");
   std::vector<ActorTimeline> timelines(sources.size());
+  std::vector<HostNoise> noise(sources.size());
   const double origin = sg4::Engine::get_clock();
+  std::vector<sg4::ActorPtr> actors;
   for (int r = 0; r < processors_; ++r) {
+    const int node = r / config_.processors_per_node;
+    if (config_.noise)
+      noise[static_cast<std::size_t>(r)] = HostNoise(config_.platform.noise, seed, node);
     // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
-    sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", r / config_.processors_per_node));
-    sg4::Actor::create(fmt::format("p{}", r), host,
-                       CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)],
-                                        config_.costs, config_.platform.host_speed_flops, origin,
-                                        timelines[static_cast<std::size_t>(r)]));
+    sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", node));
+    actors.push_back(sg4::Actor::create(
+        fmt::format("p{}", r), host,
+        CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)], config_.costs,
+                         config_.platform.host_speed_flops, origin, config_.platform.mpi,
+                         noise[static_cast<std::size_t>(r)],
+                         timelines[static_cast<std::size_t>(r)])));
   }
+  // MPI-like protocol: messages to a processor flow as soon as they are posted (eager), so
+  // every mailbox it receives on has it as permanent receiver, before any actor runs
+  if (!config_.platform.mpi.ideal)
+    for (int r = 0; r < processors_; ++r)
+      for (int k = 1; k <= schedule.rounds(); ++k)
+        for (const char* kind : CompositingActor::kMailboxKinds)
+          CompositingActor::mailbox(kind, r, k)->set_receiver(actors[static_cast<std::size_t>(r)]);
   engine_->engine.run();
   return timelines;
 }

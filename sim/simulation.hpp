@@ -22,6 +22,7 @@ struct SimulationConfig {
   bool crosstraffic = true;    // SimGrid's network/crosstraffic (acknowledgement flows)
   int processors_per_node = 1; // 2: both CPUs of a node, sharing its NIC
   CostModel costs;
+  bool noise = false; // the platform's [noise] on (seeded per run) or off (deterministic)
 };
 
 class Simulation {
@@ -37,8 +38,10 @@ public:
   // measured from the clock at the call (its own origin). It may be called again on the same
   // engine (cases one after another); a later case's times then lose at most one ulp of the
   // engine's clock per clock reading (docs/numerics.md).
+  // `seed` draws the noise (when config.noise is on); it changes nothing otherwise.
   std::vector<ActorTimeline> run(const Schedule& schedule,
-                                 std::vector<std::unique_ptr<WorkSource>>& sources);
+                                 std::vector<std::unique_ptr<WorkSource>>& sources,
+                                 std::uint64_t seed = 1);
 
 private:
   SimulationConfig config_;

@@ -8,6 +8,7 @@ add_executable(sortlast-tests
   test_region.cpp
   test_bounding.cpp
   test_least_squares.cpp
+  test_system_model.cpp
   test_rle.cpp
   test_schedule.cpp
   test_schedules.cpp
@@ -29,7 +30,7 @@ target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
 add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp
   test_results_json.cpp
-  test_cli_small_runs.cpp test_sim_schedules.cpp)
+  test_cli_small_runs.cpp test_sim_schedules.cpp test_sim_system_model.cpp)
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")

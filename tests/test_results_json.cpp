@@ -1,5 +1,5 @@
-// The case file between `sortlast case` and `sortlast run` (schema 2: named breakdown fields,
-// bytes per round), its reader's errors, and the accuracy ladder's registry.
+// The case file between `sortlast case` and `sortlast run` (schema 3: named breakdown fields, noise
+// seeds, bytes per round), its reader's errors, and the accuracy ladder's registry.
 #include "app/accuracy.hpp"
 #include "app/case_runner.hpp"
 #include "app/scenario_run.hpp"
@@ -8,6 +8,7 @@
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,10 +19,14 @@ using sortlast::testing::TempDir;
 namespace app = sortlast::app;
 
 namespace {
-// A schema-2 case document of two processors and two rounds, every number distinct.
+// A schema-3 case document of two processors, two rounds and two noise seeds, every number
+// distinct.
 nlohmann::json two_processor_case() {
   return nlohmann::json::parse(R"({
-    "schema": 2, "method": "BS", "n": 2, "view": 0,
+    "schema": 3, "method": "BS", "n": 2, "view": 0, "seeds": 2,
+    "breakdown_ms_per_seed": [
+      {"cpy": 5, "syn": 11, "com": 16.5, "cal": 22, "fin": 2.5, "all": 57},
+      {"cpy": 6, "syn": 11, "com": 16.5, "cal": 22, "fin": 2.5, "all": 58}],
     "breakdown_ms_per_proc": [
       {"cpy": 1, "syn": 2, "com": 3, "cal": 4, "fin": 5, "all": 15},
       {"cpy": 10, "syn": 20, "com": 30, "cal": 40, "fin": 0, "all": 100}],
@@ -52,21 +57,31 @@ TEST_CASE("case file: another schema is rejected with a message naming the file"
   INFO(e);
   REQUIRE(e.rfind(old + ": ", 0) == 0);
   REQUIRE(e.find("schema 1") != std::string::npos);
-  REQUIRE(e.find("expected 2") != std::string::npos);
+  REQUIRE(e.find("expected 3") != std::string::npos);
 
   nlohmann::json j = two_processor_case();
-  j["schema"] = 3;
+  j["schema"] = 4;
   const std::string newer = dir.write("newer.json", j.dump());
   e = error_of(newer);
   INFO(e);
   REQUIRE(e.rfind(newer + ": ", 0) == 0);
-  REQUIRE(e.find("schema 3, expected 2") != std::string::npos);
+  REQUIRE(e.find("schema 4, expected 3") != std::string::npos);
+  // schema 2 had no noise seeds
+  j = two_processor_case();
+  j["schema"] = 2;
+  const std::string before_noise = dir.write("before_noise.json", j.dump());
+  REQUIRE(error_of(before_noise).find("schema 2, expected 3") != std::string::npos);
+  j = two_processor_case();
+  j.erase("breakdown_ms_per_seed");
+  const std::string no_seeds = dir.write("no_seeds.json", j.dump());
+  REQUIRE(error_of(no_seeds).find("\"breakdown_ms_per_seed\"") != std::string::npos);
 
-  j["schema"] = "2"; // a string is not the schema number
+  j = two_processor_case();
+  j["schema"] = "3"; // a string is not the schema number
   const std::string text = dir.write("text.json", j.dump());
   REQUIRE(error_of(text).rfind(text + ": ", 0) == 0);
 
-  // schema 2 but a part missing, or rounds not of n processors: named, with the file
+  // schema 3 but a part missing, or rounds not of n processors: named, with the file
   j = two_processor_case();
   j["breakdown_ms_per_proc"][1].erase("cal");
   const std::string no_cal = dir.write("no_cal.json", j.dump());
@@ -81,7 +96,7 @@ TEST_CASE("case file: another schema is rejected with a message naming the file"
   INFO(e);
   REQUIRE(e.find("bytes_per_round_per_proc[1]") != std::string::npos);
 
-  const std::string broken = dir.write("broken.json", "{\"schema\": 2,");
+  const std::string broken = dir.write("broken.json", "{\"schema\": 3,");
   REQUIRE(error_of(broken).rfind(broken + ": case file is not valid JSON", 0) == 0);
   REQUIRE(error_of(dir.file("absent.json")).rfind(dir.file("absent.json") + ": ", 0) == 0);
 
@@ -101,6 +116,8 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   second_view["breakdown_ms_per_proc"][0]["cpy"] = 3; // view means 2 and 6.5: mean 4.25
   second_view["breakdown_ms_per_proc"][0]["all"] = 17;
   second_view["bytes_per_round_per_proc"] = {{300, 100}, {150, 50}};
+  second_view["breakdown_ms_per_seed"][0]["cpy"] = 6; // per seed over views: 5.5 and 6.5
+  second_view["breakdown_ms_per_seed"][1]["cpy"] = 7;
   const nlohmann::json c = app::aggregate_case(sc, machine, {two_processor_case(), second_view});
   INFO(c.dump(1));
   const auto& b = c["breakdown_ms"];
@@ -123,6 +140,11 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   REQUIRE(c["bytes_match_counters"].get<bool>());
   REQUIRE(c["image_max_abs_error"].get<double>() == Approx(0.001));
   REQUIRE(c["wall_s"].get<double>() == Approx(1.0));
+  // the spread over seeds: sample standard deviation of the per-seed means (same keys)
+  REQUIRE(c["seeds"] == 2);
+  REQUIRE(c["breakdown_ms_std"]["cpy"].get<double>() == Approx(std::sqrt(0.5)));
+  REQUIRE(c["breakdown_ms_std"]["syn"].get<double>() == Approx(0.0).margin(1e-12));
+  REQUIRE(c["breakdown_ms_std"]["all"].get<double>() == Approx(std::sqrt(0.5)));
 }
 
 TEST_CASE("case file: what sortlast case writes reads back with named fields", "[sim]") {

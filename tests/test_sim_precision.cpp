@@ -27,6 +27,7 @@ SimulationConfig shipped(double rate_Bps, double clock_s) {
   cfg.platform = load_platform("myrinet2000", SORTLAST_SOURCE_DIR "/platforms");
   cfg.costs = load_calibration(cfg.platform.calibration).costs; // (a resolved path)
   cfg.platform.bandwidth_Bps = cfg.platform.backbone_bandwidth_Bps = rate_Bps;
+  cfg.platform.mpi = ProtocolSpec{}; // the dag models the ideal protocol only (dag_model.hpp)
   cfg.model = "CM02";
   cfg.crosstraffic = false;
   cfg.precision.clock_s = clock_s;

@@ -185,7 +185,9 @@ const std::vector<LadderModel>& ladder() {
        [](const LadderContext& c) { return analytic_rung(c, false); }},
       {"analytic", "Takeuchi's closed form, P0 measured in the traces",
        [](const LadderContext& c) { return analytic_rung(c, true); }},
-      {"dag", "the work traces on a contention-free dependency graph (with its critical path)",
+      {"dag",
+       "the work traces on a contention-free dependency graph (with its critical path); ideal "
+       "MPI protocol and no noise: it does not model the platform's [mpi] or [noise]",
        [](const LadderContext& c) { return dag_rung(c); }},
       {"simgrid-CM02", "the work traces replayed in SimGrid, CM02 flow model",
        [](const LadderContext& c) { return simgrid_rung(c, "CM02"); }},

@@ -31,6 +31,14 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
     m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
   }
   m.model = sim::check_network_model(ov.model.empty() ? sc.run.model : ov.model);
+  if (!ov.noise.empty() && ov.noise != "on" && ov.noise != "off")
+    throw std::invalid_argument(fmt::format("--noise {}: expected on or off", ov.noise));
+  m.noise = ov.noise.empty() ? sc.run.noise : ov.noise == "on";
+  m.seeds = ov.seeds > 0 ? ov.seeds : sc.run.seeds;
+  if (m.noise && !m.platform.noise.any())
+    throw std::invalid_argument(fmt::format(
+        "noise = \"on\" but {} has no [noise] parameters (detours or jitter)", m.platform.file));
+  if (!m.noise) m.seeds = 1;
   return m;
 }
 
@@ -86,6 +94,7 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   config.precision = sc.run.precision;
   config.processors_per_node = sc.run.processors_per_node;
   config.costs = machine.calibration.costs;
+  config.noise = machine.noise;
   sim::Simulation simulation(config, spec.n); // validates before any pixel work
 
   CaseTrace trace;
@@ -100,7 +109,7 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   }
   std::vector<sim::ActorTimeline> timelines;
   if (replayed) {
-    timelines = sim::run_replay(simulation, *schedule, trace.processors);
+    timelines = sim::run_replay(simulation, *schedule, trace.processors, 1);
   } else {
     const RenderedView rv = renderer.render(schedule->tree(), spec.view);
     // the reference first, streaming over the sparse subimages: no dense copies are kept
@@ -108,7 +117,7 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
     double p0 = 0;
     for (const SparseSubimage& s : rv.subimages)
       p0 += double(s.nonblank());
-    sim::LiveRun live = sim::run_live(simulation, method, *schedule, rv.subimages);
+    sim::LiveRun live = sim::run_live(simulation, method, *schedule, rv.subimages, 1);
     timelines = std::move(live.timelines);
     trace.key = key;
     trace.processors = std::move(live.trace);
@@ -117,7 +126,12 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
     trace.nonblank_p0_mean = p0 / double(rv.subimages.size());
     if (cache.enabled) write_trace(trace_path, trace);
   }
-  return {std::move(timelines), std::move(trace), replayed, schedule->rounds()};
+  // more noise draws: the same work, replayed (the engine runs one case after another)
+  std::vector<std::vector<sim::ActorTimeline>> others;
+  for (int seed = 2; seed <= machine.seeds; ++seed)
+    others.push_back(
+        sim::run_replay(simulation, *schedule, trace.processors, static_cast<std::uint64_t>(seed)));
+  return {std::move(timelines), std::move(others), std::move(trace), replayed, schedule->rounds()};
 }
 
 nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
@@ -132,14 +146,45 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   j["method"] = spec.method;
   j["n"] = spec.n;
   j["view"] = spec.view;
+  // per processor: the mean over the seeds; per seed: the mean over the processors
+  std::vector<std::vector<sim::Breakdown>> seeds{sim::breakdowns(timelines)};
+  for (const auto& other : run.other_seeds)
+    seeds.push_back(sim::breakdowns(other));
+  auto to_json = [](const double(&ms)[6]) {
+    nlohmann::json o;
+    for (int i = 0; i < 6; ++i)
+      o[kBreakdownParts[i]] = ms[i];
+    return o;
+  };
+  auto parts_ms = [](const sim::Breakdown& b, double(&ms)[6]) {
+    const double v[6] = {b.cpy, b.syn, b.com, b.cal, b.fin, b.all()};
+    for (int i = 0; i < 6; ++i)
+      ms[i] = v[i] * 1e3;
+  };
   nlohmann::json per_proc = nlohmann::json::array();
-  for (const sim::Breakdown& b : sim::breakdowns(timelines))
-    per_proc.push_back({{"cpy", b.cpy * 1e3},
-                        {"syn", b.syn * 1e3},
-                        {"com", b.com * 1e3},
-                        {"cal", b.cal * 1e3},
-                        {"fin", b.fin * 1e3},
-                        {"all", b.all() * 1e3}});
+  for (std::size_t r = 0; r < timelines.size(); ++r) {
+    double mean[6] = {0, 0, 0, 0, 0, 0};
+    for (const auto& seed : seeds) {
+      double ms[6];
+      parts_ms(seed[r], ms);
+      for (int i = 0; i < 6; ++i)
+        mean[i] += seeds.size() == 1 ? ms[i] : ms[i] / double(seeds.size());
+    }
+    per_proc.push_back(to_json(mean));
+  }
+  nlohmann::json per_seed = nlohmann::json::array();
+  for (const auto& seed : seeds) {
+    double mean[6] = {0, 0, 0, 0, 0, 0};
+    for (const sim::Breakdown& b : seed) {
+      double ms[6];
+      parts_ms(b, ms);
+      for (int i = 0; i < 6; ++i)
+        mean[i] += ms[i] / double(seed.size());
+    }
+    per_seed.push_back(to_json(mean));
+  }
+  j["seeds"] = seeds.size();
+  j["breakdown_ms_per_seed"] = per_seed;
   j["breakdown_ms_per_proc"] = per_proc;
   nlohmann::json bytes = nlohmann::json::array();
   for (int k = 0; k < run.rounds; ++k) {
@@ -176,9 +221,10 @@ void check_case_result(const nlohmann::json& j, const std::string& where) {
                      "run the case again)",
                      !schema ? std::string("1 (no \"schema\" field)") : schema->dump(),
                      kCaseSchema));
-  for (const char* key : {"method", "n", "view", "breakdown_ms_per_proc",
-                          "bytes_per_round_per_proc", "bytes_sent_total", "bytes_counted_total",
-                          "image_max_abs_error", "nonblank_final", "nonblank_p0_mean", "wall_s"})
+  for (const char* key :
+       {"method", "n", "view", "breakdown_ms_per_proc", "seeds", "breakdown_ms_per_seed",
+        "bytes_per_round_per_proc", "bytes_sent_total", "bytes_counted_total",
+        "image_max_abs_error", "nonblank_final", "nonblank_p0_mean", "wall_s"})
     if (!j.contains(key)) fail(fmt::format("has no \"{}\"", key));
   const nlohmann::json& procs = j["breakdown_ms_per_proc"];
   if (!procs.is_array() || procs.empty()) fail("has no processors in \"breakdown_ms_per_proc\"");

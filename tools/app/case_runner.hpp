@@ -24,6 +24,8 @@ struct RunOverrides {
   std::string model;    // empty: the scenario's
   std::string platform; // empty: the scenario's
   std::string costs;    // empty: the scenario's, else the platform's calibration
+  std::string noise;    // empty: the scenario's; "on" | "off"
+  int seeds = 0;        // 0: the scenario's
 };
 
 // The machine a case runs on, resolved from scenario and overrides.
@@ -31,6 +33,8 @@ struct MachineSpec {
   sim::PlatformSpec platform;
   sim::Calibration calibration;
   std::string model;
+  bool noise = false;
+  int seeds = 1; // noise draws per case (1 when noise is off: every draw would be the same)
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 
@@ -41,19 +45,22 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
 // The case file `sortlast case` writes and `sortlast run` reads back (a JSON object):
 //   "schema": kCaseSchema, "method", "n", "view",
 //   "breakdown_ms_per_proc": one {"cpy", "syn", "com", "cal", "fin", "all"} per processor (ms),
+//     the mean over the seeds,
+//   "seeds": S, "breakdown_ms_per_seed": S such objects, each the mean over processors,
 //   "bytes_per_round_per_proc": one list per round of the schedule, holding per processor the
 //     bytes it sent in that round (all its messages of the round),
 //   "bytes_sent_total", "bytes_counted_total", "image_max_abs_error", "nonblank_final",
 //   "nonblank_p0_mean", "trace_replayed", and "wall_s" (the only wall-clock field).
-// Schema 1 (no "schema" key) had positional [cpy, syn, com, cal, fin, all] arrays and
+// Schema 2 had no "seeds" or "breakdown_ms_per_seed" (no noise). Schema 1 (no "schema" key) had positional [cpy, syn, com, cal, fin, all] arrays and
 // "bytes_per_stage_per_proc".
-inline constexpr int kCaseSchema = 2;
+inline constexpr int kCaseSchema = 3;
 inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
 
 // Simulates one case (SimGrid: once per process) and returns its case document.
 // One case simulated (live, or replaying its cached trace): every processor's timeline.
 struct SimulatedCase {
-  std::vector<sim::ActorTimeline> timelines;
+  std::vector<sim::ActorTimeline> timelines;                // seed 1
+  std::vector<std::vector<sim::ActorTimeline>> other_seeds; // seeds 2.. (noise on)
   CaseTrace trace;
   bool replayed = false;
   int rounds = 0;

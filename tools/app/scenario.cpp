@@ -354,6 +354,14 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     if (!ct->is_boolean()) r.fail(ct, "crosstraffic", "expected true or false");
     run.crosstraffic = *ct->value<bool>();
   }
+  if (auto nz = r.get<std::string>("noise", "\"on\" or \"off\"")) {
+    require(r, "noise", *nz == "on" || *nz == "off", "expected \"on\" or \"off\"");
+    run.noise = *nz == "on";
+  }
+  if (auto sd = r.get<int>("seeds", "an integer in [1, 1000]")) {
+    require(r, "seeds", *sd >= 1 && *sd <= 1000, "expected an integer in [1, 1000]");
+    run.seeds = *sd;
+  }
   if (auto p = r.get<double>("surf_precision_s", "a number of seconds")) {
     require(r, "surf_precision_s", *p > 0 && *p <= 1e-6,
             "expected SimGrid's clock precision in (0, 1e-6] seconds (default 1e-15)");

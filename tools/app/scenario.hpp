@@ -47,6 +47,8 @@ struct RunSpec {
   std::string costs;                    // calibration file (default: the platform's)
   int processors_per_node = 1;
   bool crosstraffic = true;
+  bool noise = false;             // the platform's [noise]: "on" | "off" (default until calibrated)
+  int seeds = 1;                  // noise draws per case: results give their mean and spread
   sim::EnginePrecision precision; // SimGrid's surf/precision and maxmin/precision (expert)
   std::string output;             // results file (default: none; --out overrides)
   std::string reference;          // published values to compare with (e.g. the study's Table 2)

@@ -6,6 +6,7 @@
 #include "process_pool.hpp"
 #include "schedules/registry.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -86,6 +87,32 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   for (int i = 0; i < 6; ++i)
     b[kBreakdownParts[i]] = parts[i];
   c["breakdown_ms"] = b;
+  // spread over the noise draws: per seed the mean over views (and processors); the sample
+  // standard deviation of those (0 for one seed)
+  const std::size_t seeds = first.value("seeds", std::size_t{1});
+  std::vector<std::array<double, 6>> per_seed(seeds, std::array<double, 6>{});
+  for (const nlohmann::json& v : views) {
+    const auto& draws = v.at("breakdown_ms_per_seed");
+    if (draws.size() != seeds)
+      throw std::runtime_error(fmt::format("{} n = {}: views disagree on the number of seeds",
+                                           first["method"].get<std::string>(), first["n"].dump()));
+    for (std::size_t k = 0; k < seeds; ++k)
+      for (int i = 0; i < 6; ++i)
+        per_seed[k][static_cast<std::size_t>(i)] +=
+            draws[k].at(kBreakdownParts[i]).get<double>() / double(views.size());
+  }
+  nlohmann::json bstd_ms;
+  for (int i = 0; i < 6; ++i) {
+    double m = 0, var = 0;
+    for (const auto& x : per_seed)
+      m += x[static_cast<std::size_t>(i)] / double(seeds);
+    for (const auto& x : per_seed)
+      var += (x[static_cast<std::size_t>(i)] - m) * (x[static_cast<std::size_t>(i)] - m);
+    bstd_ms[kBreakdownParts[i]] = seeds > 1 ? std::sqrt(var / double(seeds - 1)) : 0.0;
+  }
+  c["breakdown_ms_std"] = bstd_ms;
+  c["seeds"] = seeds;
+  c["noise"] = machine.noise ? "on" : "off";
   c["breakdown_ms_per_view"] = per_view;
   c["t_all_spread_ms"] = all_spread; // max over views of (max - min) T_all across processors
   nlohmann::json st = nlohmann::json::array(); // per round (named "stages" in results files)
@@ -151,6 +178,9 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
         if (!o.overrides.platform.empty())
           c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
         if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+        if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
+        if (o.overrides.seeds > 0)
+          c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
         jobs.push_back(j);
         children.push_back(c);
       }
@@ -190,7 +220,21 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
                   {"processors_per_node", sc.run.processors_per_node},
                   {"calibration_file", machine.calibration.file},
                   {"calibration_rows", machine.calibration.rows},
-                  {"calibration_command", machine.calibration.command}};
+                  {"calibration_command", machine.calibration.command},
+                  {"noise", machine.noise ? "on" : "off"},
+                  {"seeds", machine.seeds}};
+  const sim::NoiseSpec& nz = machine.platform.noise;
+  r["machine"]["noise_parameters"] = {{"detour_period_s", nz.detour_period_s},
+                                      {"detour_duration_s", nz.detour_duration_s},
+                                      {"compute_jitter", nz.compute_jitter},
+                                      {"message_jitter_s", nz.message_jitter_s}};
+  const sim::ProtocolSpec& mpi = machine.platform.mpi;
+  if (mpi.ideal)
+    r["machine"]["mpi"] = "ideal";
+  else
+    r["machine"]["mpi"] = {{"overhead_s", mpi.overhead_s},
+                           {"eager_threshold_bytes", mpi.eager_threshold_bytes},
+                           {"control_bytes", mpi.control_bytes}};
   nlohmann::json costs;
   for (const std::string& name : sim::cost_parameter_names()) {
     sim::CostModel copy = machine.calibration.costs;

@@ -14,6 +14,12 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
   cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
   cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--noise", o.noise,
+                  "the platform's system noise: on or off (overrides the scenario's run.noise)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--seeds", o.seeds,
+                  "noise draws per case (overrides run.seeds; results give mean and spread)")
+      ->check(CLI::Range(1, 1000));
 }
 
 inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {

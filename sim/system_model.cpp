@@ -1,0 +1,73 @@
+#include "system_model.hpp"
+
+#include <cmath>
+
+namespace sortlast::sim {
+
+namespace {
+std::uint64_t splitmix64(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+} // namespace
+
+HostNoise::HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host)
+    : on_(spec.any()), spec_(spec) {
+  // one stream per (seed, host): mix both into the starting state
+  std::uint64_t s = seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(host) + 1);
+  state_ = splitmix64(s);
+  const double u = double(next() >> 11) * 0x1.0p-53; // [0, 1)
+  phase_ = u * spec_.detour_period_s;
+}
+
+std::uint64_t HostNoise::next() {
+  return splitmix64(state_);
+}
+
+double HostNoise::exponential() {
+  const double u = double(next() >> 11) * 0x1.0p-53; // [0, 1)
+  return -std::log1p(-u);
+}
+
+double HostNoise::compute_span(double start, double seconds) {
+  if (!on_ || seconds <= 0) return seconds;
+  double work = seconds;
+  if (spec_.compute_jitter > 0) work *= 1.0 + spec_.compute_jitter * exponential();
+  if (spec_.detour_period_s > 0 && spec_.detour_duration_s > 0)
+    return finish_with_detours(start, work, spec_.detour_period_s, spec_.detour_duration_s,
+                               phase_) -
+           start;
+  return work;
+}
+
+double HostNoise::message_delay() {
+  if (!on_ || !(spec_.message_jitter_s > 0)) return 0;
+  return spec_.message_jitter_s * exponential();
+}
+
+double finish_with_detours(double start, double work, double period, double duration,
+                           double phase) {
+  if (!(period > 0) || !(duration > 0) || work <= 0) return start + work;
+  const double busy = period - duration; // CPU time available per period
+  // the detour period containing `start`: [p0, p0 + period), detour at its beginning
+  const double j = std::floor((start - phase) / period);
+  double t = phase + j * period; // beginning of the detour of this period
+  double done = 0;
+  // the part of this period after `start`
+  const double avail_from = std::max(start, t + duration);
+  const double first = t + period - avail_from; // available CPU left in this period
+  if (work <= first) return avail_from + work;
+  done = first;
+  t += period;
+  // whole periods, then the rest after one more detour
+  const double whole = std::floor((work - done) / busy);
+  t += whole * period;
+  done += whole * busy;
+  const double rest = work - done;
+  if (rest <= 0) return t; // done exactly as the next detour begins
+  return t + duration + rest;
+}
+
+} // namespace sortlast::sim
