@@ -31,7 +31,8 @@ Calibration load_calibration(const std::string& file) {
   Calibration c;
   c.file = file;
   for (auto&& [k, v] : root)
-    if (k != "costs" && k != "calibration" && k != "network_override" && k != "fit")
+    if (k != "costs" && k != "calibration" && k != "network_override" && k != "fit" &&
+        k != "identifiability" && k != "uncertainty" && k != "held_out" && k != "leave_one_out")
       throw std::runtime_error(
           fmt::format("{}:{}: {}: unknown table", file, v.source().begin.line, k.str()));
   const toml::table* costs = root["costs"].as_table();
@@ -58,6 +59,16 @@ Calibration load_calibration(const std::string& file) {
       for (const toml::node& r : *rows)
         c.rows.push_back(r.value_or(std::string()));
   }
+  if (const toml::table* loo = root["leave_one_out"].as_table())
+    for (auto&& [row, v] : *loo) {
+      const toml::array* a = v.as_array();
+      if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+        throw std::runtime_error(
+            fmt::format("{}:{}: leave_one_out.{}: expected [paper ms, predicted ms]", file,
+                        v.source().begin.line, row.str()));
+      c.leave_one_out.push_back(
+          {std::string(row.str()), *(*a)[0].value<double>(), *(*a)[1].value<double>()});
+    }
   if (const toml::table* net = root["network_override"].as_table()) {
     NetworkOverride o;
     o.platform = (*net)["platform"].value_or(std::string());

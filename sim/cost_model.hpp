@@ -42,6 +42,12 @@ struct Calibration {
   std::optional<NetworkOverride> network;
   std::vector<std::string> rows; // reference rows the values were fitted to (empty: not fitted)
   std::string command;           // the command that produced the file
+  // T_all of each reference row predicted by a fit on every other row: (row, paper, predicted)
+  struct Prediction {
+    std::string row;
+    double paper_ms, predicted_ms;
+  };
+  std::vector<Prediction> leave_one_out;
 };
 
 // Throws std::runtime_error naming the file, line and key.

@@ -13,6 +13,7 @@ add_library(sortlast_app STATIC
   app/atomic_file.cpp
   app/calibration_fit.cpp
   app/case_runner.cpp
+  app/engine_cells.cpp
   app/identifiability.cpp
   app/least_squares.cpp
   app/png_writer.cpp

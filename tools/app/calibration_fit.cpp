@@ -2,129 +2,428 @@
 #include "app/code_version.hpp"
 
 #include "atomic_file.hpp"
-#include "inprocess.hpp"
 #include "least_squares.hpp"
 #include "network_bound.hpp"
-#include "schedules/registry.hpp"
+#include "scenario_run.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fmt/format.h>
+#include <numeric>
 #include <sstream>
 #include <toml++/toml.h>
 
 namespace sortlast::app {
 
 namespace {
-// Mean per processor (over processors and views) of what the cost model and the network see.
-struct RowFeatures {
-  double scanned = 0, copied = 0, runs_encoded = 0;          // send side
-  double composited = 0, runs_decoded = 0, rows_updated = 0; // receive side
-  double latencies = 0, bytes = 0; // contention-free exchange: messages on the critical side, bytes
-};
+constexpr int kCostParameters = 6;
+constexpr int kAllParameters = 8; // + latency_s, inv_bandwidth_s_per_B
+constexpr const char* kCellParts[] = {"cpy", "cal", "com"};
 
-RowFeatures features(const Scenario& sc, SceneRenderer& renderer, const Method& m, int n) {
-  RowFeatures f;
-  const int views = sc.scene.sweep.views;
-  for (int v = 0; v < views; ++v) {
-    const RenderedView rv = renderer.render(schedule_tree(m.schedule, n), v);
-    std::vector<Image> subimages;
-    for (const SparseSubimage& s : rv.subimages)
-      subimages.push_back(s.to_dense());
-    const InProcessResult r = run_in_process(m, std::move(subimages), rv.order);
-    const auto traffic = sim::round_traffic(r.processors);
-    const double w = 1.0 / (double(views) * n);
-    for (std::size_t p = 0; p < r.processors.size(); ++p)
-      for (std::size_t k = 0; k < r.processors[p].stages.size(); ++k) {
-        const StageRecord& s = r.processors[p].stages[k];
-        f.scanned += w * double(s.pack.scanned);
-        f.copied += w * double(s.pack.copied);
-        f.runs_encoded += w * double(s.pack.runs_encoded);
-        f.composited += w * double(s.absorb.composited);
-        f.runs_decoded += w * double(s.absorb.runs_decoded);
-        f.rows_updated += w * double(s.absorb.rows_updated);
-        // the terms of sim::exchange_seconds: latencies, and the larger direction's bytes
-        const sim::RoundTraffic& t = traffic[p][k];
-        if (t.peers.empty()) continue;
-        f.latencies += w * sim::exchange_latencies(t.payload_out, t.payload_in);
-        f.bytes +=
-            w * (std::max(t.header_out, t.header_in) + std::max(t.payload_out, t.payload_in));
-      }
-  }
+// Per view, the mean per processor of what the cost model and the network see: the columns of
+// the surrogate, in the parameters' order.
+using Features = std::array<double, kAllParameters>;
+
+Features view_features(const CaseTrace& trace) {
+  Features f{};
+  const auto& procs = trace.processors;
+  const auto traffic = sim::round_traffic(procs);
+  const double w = 1.0 / double(procs.size());
+  for (std::size_t p = 0; p < procs.size(); ++p)
+    for (std::size_t k = 0; k < procs[p].stages.size(); ++k) {
+      const StageRecord& s = procs[p].stages[k];
+      f[0] += w * double(s.pack.scanned);
+      f[1] += w * double(s.pack.copied);
+      f[2] += w * double(s.pack.runs_encoded);
+      f[3] += w * double(s.absorb.composited);
+      f[4] += w * double(s.absorb.runs_decoded);
+      f[5] += w * double(s.absorb.rows_updated);
+      // the terms of sim::exchange_seconds: latencies, and the larger direction's bytes
+      const sim::RoundTraffic& t = traffic[p][k];
+      if (t.peers.empty()) continue;
+      f[6] += w * sim::exchange_latencies(t.payload_out, t.payload_in);
+      f[7] += w * (std::max(t.header_out, t.header_in) + std::max(t.payload_out, t.payload_in));
+    }
   return f;
 }
+
+// The parameters a cell's surrogate depends on: [first, last).
+std::pair<int, int> cell_columns(int part) {
+  return part == 0 ? std::pair{0, 3} : part == 1 ? std::pair{3, 6} : std::pair{6, 8};
+}
+
+double breakdown_part(const sim::Breakdown& b, int part) {
+  return part == 0 ? b.cpy : part == 1 ? b.cal : b.com;
+}
+
+struct Cell {
+  std::size_t row; // index into the engine's methods
+  int part;        // 0 cpy, 1 cal, 2 com
+  double target;   // seconds
+};
+
+// Everything one fit needs: the cells, each row's per-view features, the priors.
+struct Problem {
+  std::vector<Cell> cells;
+  std::vector<std::vector<Features>> features; // [engine row][view]
+  std::vector<double> prior;                   // kAllParameters (network ones unused without)
+  int parameters = kCostParameters;
+};
+
+Features mean_features(const std::vector<Features>& views, const std::vector<int>& sample) {
+  Features f{};
+  for (int v : sample)
+    for (int j = 0; j < kAllParameters; ++j)
+      f[static_cast<std::size_t>(j)] +=
+          views[static_cast<std::size_t>(v)][static_cast<std::size_t>(j)] / double(sample.size());
+  return f;
+}
+
+double surrogate(const Features& f, int part, const std::vector<double>& theta) {
+  const auto [a, b] = cell_columns(part);
+  double s = 0;
+  for (int j = a; j < b; ++j)
+    s += f[static_cast<std::size_t>(j)] * theta[static_cast<std::size_t>(j)];
+  return s;
+}
+
+// d relative residual / d log(parameter): rho * feature * value / target.
+Eigen::MatrixXd jacobian(const Problem& p, const std::vector<Features>& rows,
+                         const std::vector<double>& rho, const std::vector<double>& theta) {
+  Eigen::MatrixXd J =
+      Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p.cells.size()), p.parameters);
+  for (std::size_t i = 0; i < p.cells.size(); ++i) {
+    const Cell& c = p.cells[i];
+    const auto [a, b] = cell_columns(c.part);
+    for (int j = a; j < b && j < p.parameters; ++j)
+      J(static_cast<Eigen::Index>(i), j) = rho[i] * rows[c.row][static_cast<std::size_t>(j)] *
+                                           theta[static_cast<std::size_t>(j)] / c.target;
+  }
+  return J;
+}
+
+// Non-negative least squares of the relative residuals over the fitted parameters, the others
+// held at theta's values.
+std::vector<double> solve(const Problem& p, const std::vector<Features>& rows,
+                          const std::vector<double>& rho, const std::vector<int>& fitted,
+                          std::vector<double> theta) {
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p.cells.size()),
+                                            static_cast<Eigen::Index>(fitted.size()));
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(static_cast<Eigen::Index>(p.cells.size()));
+  for (std::size_t i = 0; i < p.cells.size(); ++i) {
+    const Cell& c = p.cells[i];
+    const auto [lo, hi] = cell_columns(c.part);
+    for (int j = lo; j < hi; ++j) {
+      const double a = rho[i] * rows[c.row][static_cast<std::size_t>(j)] / c.target;
+      const auto k = std::find(fitted.begin(), fitted.end(), j);
+      if (k != fitted.end()) // scaled by the prior: the unknowns are of order 1
+        A(static_cast<Eigen::Index>(i), k - fitted.begin()) =
+            a * p.prior[static_cast<std::size_t>(j)];
+      else
+        b(static_cast<Eigen::Index>(i)) -= a * theta[static_cast<std::size_t>(j)];
+    }
+  }
+  const Eigen::VectorXd x = nnls(A, b);
+  for (std::size_t k = 0; k < fitted.size(); ++k)
+    theta[static_cast<std::size_t>(fitted[k])] =
+        x(static_cast<Eigen::Index>(k)) * p.prior[static_cast<std::size_t>(fitted[k])];
+  return theta;
+}
+
+MachineSpec machine_for(const MachineSpec& base, const std::vector<double>& theta, bool network) {
+  MachineSpec m = base;
+  const auto& names = sim::cost_parameter_names();
+  for (int j = 0; j < kCostParameters; ++j)
+    sim::cost_parameter(m.calibration.costs, names[static_cast<std::size_t>(j)]) =
+        theta[static_cast<std::size_t>(j)];
+  if (network) {
+    m.platform.latency_s = theta[6];
+    m.platform.bandwidth_Bps = 1.0 / theta[7];
+  }
+  return m;
+}
+
+std::vector<int> all_views(int views) {
+  std::vector<int> v(static_cast<std::size_t>(views));
+  std::iota(v.begin(), v.end(), 0);
+  return v;
+}
+
+// One fit through the engine: surrogate NNLS, engine replay, per-cell correction, until the
+// surrogate equals the engine on every cell to the tolerance.
+struct Solution {
+  std::vector<double> theta, rho;
+  std::vector<int> fitted;
+  int iterations = 0;
+  double discrepancy = 0;
+  std::vector<std::vector<sim::Breakdown>> engine; // [engine row][view], rows of `evaluated`
+};
+
+Solution fit_through_engine(const Problem& p, const EngineCells& engine, const MachineSpec& base,
+                            const FitOptions& o, const std::vector<std::string>& names,
+                            const std::vector<std::size_t>& evaluated) {
+  const int views = engine.views();
+  std::vector<Features> rows;
+  for (const auto& per_view : p.features)
+    rows.push_back(mean_features(per_view, all_views(views)));
+  Solution s;
+  s.theta = p.prior;
+  s.rho.assign(p.cells.size(), 1.0);
+  // identifiability at the priors
+  const Eigen::MatrixXd J = jacobian(p, rows, s.rho, p.prior);
+  if (o.fit.empty()) {
+    s.fitted = identifiable_subset(J, o.max_condition);
+    if (s.fitted.empty())
+      throw std::invalid_argument("calibrate: the rows determine no parameter (all-zero Jacobian)");
+  } else {
+    for (const std::string& name : o.fit) {
+      const auto it = std::find(names.begin(), names.end(), name);
+      if (it == names.end())
+        throw std::invalid_argument(fmt::format("calibrate --fit {}: not a parameter (one of {})",
+                                                name, fmt::join(names, ", ")));
+      s.fitted.push_back(static_cast<int>(it - names.begin()));
+    }
+    std::sort(s.fitted.begin(), s.fitted.end());
+    Eigen::MatrixXd sub(J.rows(), static_cast<Eigen::Index>(s.fitted.size()));
+    std::vector<std::string> sub_names;
+    for (std::size_t k = 0; k < s.fitted.size(); ++k) {
+      sub.col(static_cast<Eigen::Index>(k)) = J.col(s.fitted[k]);
+      sub_names.push_back(names[static_cast<std::size_t>(s.fitted[k])]);
+    }
+    require_identifiable(sub, sub_names, o.max_condition);
+  }
+  for (s.iterations = 1; s.iterations <= o.max_iterations; ++s.iterations) {
+    s.theta = solve(p, rows, s.rho, s.fitted, p.prior);
+    s.engine = engine.evaluate(machine_for(base, s.theta, o.network), evaluated);
+    s.discrepancy = 0;
+    std::vector<double> next = s.rho;
+    for (std::size_t i = 0; i < p.cells.size(); ++i) {
+      const Cell& c = p.cells[i];
+      const double e = breakdown_part(mean_breakdown(s.engine[c.row]), c.part);
+      const double sur = surrogate(rows[c.row], c.part, s.theta);
+      s.discrepancy = std::max(s.discrepancy, std::fabs(s.rho[i] * sur / e - 1.0));
+      if (sur > 0) next[i] = e / sur;
+    }
+    if (s.discrepancy <= o.engine_tolerance) return s;
+    s.rho = next;
+  }
+  throw std::runtime_error(fmt::format(
+      "calibrate: the surrogate did not reach the engine within {} % after {} iterations "
+      "(last difference {:.2f} %)",
+      100 * o.engine_tolerance, o.max_iterations, 100 * s.discrepancy));
+}
+
+double t_all(const std::vector<sim::Breakdown>& views) {
+  return mean_breakdown(views).all();
+}
+
+std::uint64_t splitmix(std::uint64_t& x) {
+  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+double quantile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const double pos = q * double(v.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(pos));
+  const double f = pos - double(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+Problem make_problem(const ReferenceTable& ref, const EngineCells& engine,
+                     const std::vector<std::string>& rows, const std::vector<double>& prior,
+                     bool network) {
+  Problem p;
+  p.prior = prior;
+  p.parameters = network ? kAllParameters : kCostParameters;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const ReferenceRow& target = ref.rows.at(rows[r]);
+    for (int part = 0; part < (network ? 3 : 2); ++part)
+      p.cells.push_back({r, part, 1e-3 * target.part(kCellParts[part])});
+    const auto m = static_cast<std::size_t>(
+        std::find(engine.methods().begin(), engine.methods().end(), rows[r]) -
+        engine.methods().begin());
+    std::vector<Features> views;
+    for (int v = 0; v < engine.views(); ++v)
+      views.push_back(view_features(engine.trace(m, v)));
+    p.features.push_back(views);
+  }
+  for (const Cell& c : p.cells)
+    if (!(c.target > 0))
+      throw std::invalid_argument(fmt::format("calibrate: {} has no positive T_{} to fit",
+                                              rows[c.row], kCellParts[c.part]));
+  return p;
+}
+
+// The engine's indices of the named rows (the problem's rows come first in every evaluation, so
+// that cell.row indexes the engine's answer too).
+std::vector<std::size_t> engine_rows(const EngineCells& engine,
+                                     const std::vector<std::string>& rows) {
+  std::vector<std::size_t> out;
+  for (const std::string& r : rows)
+    out.push_back(static_cast<std::size_t>(
+        std::find(engine.methods().begin(), engine.methods().end(), r) - engine.methods().begin()));
+  return out;
+}
 } // namespace
+
+std::vector<std::string> fit_parameter_names(bool network) {
+  std::vector<std::string> names = sim::cost_parameter_names();
+  if (network) {
+    names.emplace_back("latency_s");
+    names.emplace_back("inv_bandwidth_s_per_B");
+  }
+  return names;
+}
 
 FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
                           const sim::PlatformSpec& platform, const FitOptions& o) {
   if (o.rows.empty()) throw std::invalid_argument("calibrate: --rows names no reference row");
-  const sim::Calibration priors = sim::load_calibration(o.priors);
-  SceneRenderer renderer(sc.scene, o.cache);
-  const auto& names = sim::cost_parameter_names();
-  LeastSquaresProblem costs_problem, net_problem;
-  for (const std::string& name : names) {
-    sim::CostModel copy = priors.costs;
-    costs_problem.prior.push_back(sim::cost_parameter(copy, name));
-    costs_problem.scale.push_back(std::max(1e-12, sim::cost_parameter(copy, name)));
-  }
-  costs_problem.lambda = 1e-4;
-  net_problem.prior = {platform.latency_s, 1.0 / platform.bandwidth_Bps};
-  net_problem.scale = net_problem.prior;
-  net_problem.lambda = 1e-4;
-  std::vector<std::pair<std::string, RowFeatures>> rows;
-  for (const std::string& row : o.rows) {
-    const auto it = ref.rows.find(row);
-    if (it == ref.rows.end())
+  for (const std::string& row : o.rows)
+    if (!ref.rows.count(row))
       throw std::invalid_argument(fmt::format("calibrate: {} has no row {}", ref.file, row));
-    const RowFeatures f = features(sc, renderer, method_by_name(row), ref.n);
-    rows.emplace_back(row, f);
-    const ReferenceRow& target = it->second;
-    // relative residuals: every cell counts the same, whatever its size
-    const double cpy = target.cpy * 1e-3, cal = target.cal * 1e-3, com = target.com * 1e-3;
-    costs_problem.A.push_back({f.scanned / cpy, f.copied / cpy, f.runs_encoded / cpy, 0, 0, 0});
-    costs_problem.b.push_back(1.0);
-    costs_problem.A.push_back(
-        {0, 0, 0, f.composited / cal, f.runs_decoded / cal, f.rows_updated / cal});
-    costs_problem.b.push_back(1.0);
-    net_problem.A.push_back({f.latencies / com, f.bytes / com});
-    net_problem.b.push_back(1.0);
+  const sim::Calibration priors = sim::load_calibration(o.priors);
+  const std::vector<std::string> names = fit_parameter_names(o.network);
+
+  // the work traces of every reference row (recorded now if the cache lacks them)
+  {
+    RunOptions run;
+    run.cache = o.cache;
+    run.quiet = true;
+    run.jobs = o.jobs;
+    run.methods = ref.order;
+    run.overrides.costs = o.priors; // traces are work, not time: any costs record them
+    Scenario at_n = sc;
+    at_n.run.n = {ref.n};
+    run_scenario(at_n, run);
   }
+  const EngineCells engine(sc, ref.order, ref.n, o.cache);
+  MachineSpec base;
+  base.platform = platform; // the platform file's network: the priors
+  base.calibration = priors;
+  base.calibration.network.reset();
+  base.model = sim::check_network_model(sc.run.model);
+
+  std::vector<double> prior(kAllParameters, 0.0);
+  for (int j = 0; j < kCostParameters; ++j) {
+    sim::CostModel c = priors.costs;
+    prior[static_cast<std::size_t>(j)] = sim::cost_parameter(c, names[static_cast<std::size_t>(j)]);
+  }
+  prior[6] = platform.latency_s;
+  prior[7] = 1.0 / platform.bandwidth_Bps;
+  for (int j = 0; j < (o.network ? kAllParameters : kCostParameters); ++j)
+    if (!(prior[static_cast<std::size_t>(j)] > 0))
+      throw std::invalid_argument(fmt::format("calibrate: the prior of {} in {} must be > 0",
+                                              names[static_cast<std::size_t>(j)], o.priors));
+
+  // held-out rows follow the fitted ones in the engine's evaluations
+  std::vector<std::string> held;
+  for (const std::string& r : ref.order)
+    if (std::find(o.rows.begin(), o.rows.end(), r) == o.rows.end()) held.push_back(r);
+  std::vector<std::string> evaluated_rows = o.rows;
+  evaluated_rows.insert(evaluated_rows.end(), held.begin(), held.end());
+
+  const Problem problem = make_problem(ref, engine, o.rows, prior, o.network);
+  const Solution main =
+      fit_through_engine(problem, engine, base, o, names, engine_rows(engine, evaluated_rows));
+
   FitResult out;
-  const std::vector<double> x = solve_nonnegative(costs_problem);
-  for (std::size_t j = 0; j < names.size(); ++j)
-    sim::cost_parameter(out.costs, names[j]) = x[j];
-  if (o.network) {
-    std::vector<double> y = solve_nonnegative(net_problem);
-    if (!(y[0] > 0)) {
-      // The rows cannot separate latency from bandwidth (the fit wants latency <= 0): keep the
-      // prior latency and fit the bandwidth alone, saying so.
-      fmt::print(
-          stderr,
-          "calibrate --network: latency not identifiable from these rows; keeping the prior {} s\n",
-          platform.latency_s);
-      LeastSquaresProblem bw = net_problem;
-      for (std::size_t i = 0; i < bw.A.size(); ++i) {
-        bw.b[i] -= bw.A[i][0] * platform.latency_s;
-        bw.A[i] = {bw.A[i][1]};
-      }
-      bw.prior = {net_problem.prior[1]};
-      bw.scale = {net_problem.scale[1]};
-      y = {platform.latency_s, solve_nonnegative(bw)[0]};
+  out.iterations = main.iterations;
+  out.engine_discrepancy = main.discrepancy;
+  {
+    std::vector<Features> rows;
+    for (const auto& per_view : problem.features)
+      rows.push_back(mean_features(per_view, all_views(engine.views())));
+    std::vector<double> ones(problem.cells.size(), 1.0);
+    auto columns = [&](const Eigen::MatrixXd& J) {
+      Eigen::MatrixXd sub(J.rows(), static_cast<Eigen::Index>(main.fitted.size()));
+      for (std::size_t k = 0; k < main.fitted.size(); ++k)
+        sub.col(static_cast<Eigen::Index>(k)) = J.col(main.fitted[k]);
+      return sub;
+    };
+    const Eigen::MatrixXd at_prior = jacobian(problem, rows, ones, prior);
+    out.at_prior = analyse_jacobian(at_prior);
+    out.fitted_at_prior = analyse_jacobian(columns(at_prior));
+    out.fitted_set = analyse_jacobian(columns(jacobian(problem, rows, main.rho, main.theta)));
+  }
+  const MachineSpec fitted = machine_for(base, main.theta, o.network);
+  out.costs = fitted.calibration.costs;
+  if (o.network)
+    out.network = sim::NetworkOverride{platform.name, main.theta[6], 1.0 / main.theta[7]};
+  for (std::size_t i = 0; i < problem.cells.size(); ++i) {
+    const Cell& c = problem.cells[i];
+    out.cells.push_back({o.rows[c.row], kCellParts[c.part], 1e3 * c.target,
+                         1e3 * breakdown_part(mean_breakdown(main.engine[c.row]), c.part)});
+  }
+
+  // bootstrap over views: parameter spread, and the held-out rows' T_all interval
+  std::vector<std::vector<double>> thetas;
+  std::vector<std::vector<double>> held_all(held.size());
+  std::uint64_t state = 0x5eed;
+  for (int b = 0; b < o.bootstrap; ++b) {
+    std::vector<int> sample;
+    for (int v = 0; v < engine.views(); ++v)
+      sample.push_back(
+          static_cast<int>(splitmix(state) % static_cast<std::uint64_t>(engine.views())));
+    std::vector<Features> rows;
+    for (const auto& per_view : problem.features)
+      rows.push_back(mean_features(per_view, sample));
+    const std::vector<double> theta = solve(problem, rows, main.rho, main.fitted, prior);
+    thetas.push_back(theta);
+    if (!held.empty()) {
+      const auto e =
+          engine.evaluate(machine_for(base, theta, o.network), engine_rows(engine, held));
+      for (std::size_t h = 0; h < held.size(); ++h)
+        held_all[h].push_back(1e3 * t_all(e[h]));
     }
-    if (!(y[1] > 0))
-      throw std::runtime_error("calibrate --network: the fit gave a non-positive bandwidth");
-    out.network = sim::NetworkOverride{platform.name, y[0], 1.0 / y[1]};
   }
-  for (const auto& [row, f] : rows) {
-    const ReferenceRow& t = ref.rows.at(row);
-    out.cells.push_back(
-        {row, "cpy", t.cpy, 1e3 * (x[0] * f.scanned + x[1] * f.copied + x[2] * f.runs_encoded)});
-    out.cells.push_back(
-        {row, "cal", t.cal,
-         1e3 * (x[3] * f.composited + x[4] * f.runs_decoded + x[5] * f.rows_updated)});
-    if (out.network)
-      out.cells.push_back(
-          {row, "com", t.com,
-           1e3 * (out.network->latency_s * f.latencies + f.bytes / out.network->bandwidth_Bps)});
+  out.bootstrap = o.bootstrap;
+  for (int j = 0; j < static_cast<int>(names.size()); ++j) {
+    FitResult::Parameter par;
+    par.name = names[static_cast<std::size_t>(j)];
+    par.prior = prior[static_cast<std::size_t>(j)];
+    par.value = main.theta[static_cast<std::size_t>(j)];
+    par.fitted = std::find(main.fitted.begin(), main.fitted.end(), j) != main.fitted.end();
+    if (par.fitted && thetas.size() > 1) {
+      double m = 0, var = 0;
+      for (const auto& t : thetas)
+        m += t[static_cast<std::size_t>(j)] / double(thetas.size());
+      for (const auto& t : thetas)
+        var += (t[static_cast<std::size_t>(j)] - m) * (t[static_cast<std::size_t>(j)] - m);
+      par.spread = std::sqrt(var / double(thetas.size() - 1));
+    }
+    out.parameters.push_back(par);
   }
+  for (std::size_t h = 0; h < held.size(); ++h) {
+    FitResult::Prediction pr;
+    pr.row = held[h];
+    pr.paper_ms = ref.rows.at(held[h]).all;
+    pr.predicted_ms = 1e3 * t_all(main.engine[o.rows.size() + h]);
+    if (!held_all[h].empty()) {
+      pr.low_ms = quantile(held_all[h], 0.05);
+      pr.high_ms = quantile(held_all[h], 0.95);
+    }
+    out.held_out.push_back(pr);
+  }
+
+  // leave one row out: fit on every other reference row, predict the one left out
+  if (o.cross_validation && ref.order.size() > 1)
+    for (const std::string& left : ref.order) {
+      std::vector<std::string> train;
+      for (const std::string& r : ref.order)
+        if (r != left) train.push_back(r);
+      const Problem p = make_problem(ref, engine, train, prior, o.network);
+      std::vector<std::string> evaluated = train;
+      evaluated.push_back(left);
+      FitOptions auto_set = o;
+      auto_set.fit.clear(); // the identifiable set of these rows
+      const Solution s =
+          fit_through_engine(p, engine, base, auto_set, names, engine_rows(engine, evaluated));
+      out.leave_one_out.push_back(
+          {left, ref.rows.at(left).all, 1e3 * t_all(s.engine[train.size()]), 0, 0});
+    }
   return out;
 }
 
@@ -138,16 +437,44 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   meta.insert("rows", rows);
   meta.insert("priors", o.priors);
   meta.insert("code_version", std::string(code_version()));
+  toml::array fitted, fixed;
+  for (const auto& p : fit.parameters)
+    (p.fitted ? fitted : fixed).push_back(p.name);
+  meta.insert("fitted", fitted);
+  meta.insert("fixed_at_prior", fixed);
+  meta.insert("iterations", fit.iterations);
+  meta.insert("engine_discrepancy", fit.engine_discrepancy);
+  meta.insert("engine_tolerance", o.engine_tolerance);
+  toml::table ident;
+  ident.insert("max_condition", o.max_condition);
+  ident.insert("cells", static_cast<std::int64_t>(fit.cells.size()));
+  ident.insert("parameters", static_cast<std::int64_t>(fit.parameters.size()));
+  ident.insert("rank_at_prior", fit.at_prior.rank);
+  ident.insert("condition_at_prior",
+               std::isfinite(fit.at_prior.condition) ? fit.at_prior.condition : -1.0);
+  ident.insert("fitted_rank", fit.fitted_set.rank);
+  ident.insert("fitted_condition_at_prior", fit.fitted_at_prior.condition);
+  ident.insert("fitted_condition", fit.fitted_set.condition);
   toml::table costs;
   for (const std::string& name : sim::cost_parameter_names()) {
     sim::CostModel copy = fit.costs;
     costs.insert(name, sim::cost_parameter(copy, name));
   }
-  toml::table fitted;
+  toml::table spread;
+  for (const auto& p : fit.parameters)
+    if (p.fitted) spread.insert(p.name, toml::array{p.prior, p.value, p.spread});
+  toml::table cells;
   for (const auto& c : fit.cells)
-    fitted.insert(c.row + "_" + c.part, toml::array{c.target_ms, c.fitted_ms});
+    cells.insert(c.row + "_" + c.part, toml::array{c.target_ms, c.fitted_ms});
+  toml::table held;
+  for (const auto& h : fit.held_out)
+    held.insert(h.row, toml::array{h.paper_ms, h.predicted_ms, h.low_ms, h.high_ms});
+  toml::table loo;
+  for (const auto& h : fit.leave_one_out)
+    loo.insert(h.row, toml::array{h.paper_ms, h.predicted_ms});
   toml::table root;
   root.insert("calibration", meta);
+  root.insert("identifiability", ident);
   root.insert("costs", costs);
   if (fit.network) {
     toml::table net;
@@ -156,22 +483,31 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
     net.insert("bandwidth_Bps", fit.network->bandwidth_Bps);
     root.insert("network_override", net);
   }
-  root.insert("fit", fitted);
+  root.insert("fit", cells);
+  if (!spread.empty()) root.insert("uncertainty", spread);
+  if (!held.empty()) root.insert("held_out", held);
+  if (!loo.empty()) root.insert("leave_one_out", loo);
   std::ostringstream body;
   body << root;
   write_atomically(path, [&](std::ostream& os) {
     os << "# Per-operation compute costs on one Pentium III 1 GHz CPU, in seconds: FITTED, not "
           "measured.\n"
        << "# Written by: " << command << "\n"
-       << "# Method: least squares (relative residuals, weak pull towards the priors in "
-       << o.priors << ",\n"
-       << "# costs >= 0) of the named reference rows' T_cpy and T_cal against the kernels' work "
-          "counters\n"
-       << "# (mean per processor over the scenario's views); with --network also T_com against a\n"
-       << "# contention-free exchange model (latency per message, bytes / bandwidth).\n"
-       << "# Only the rows listed in [calibration] were used; every other row is a held-out "
-          "prediction.\n"
-       << "# [fit] gives, per fitted cell, [paper ms, fitted ms]. Regenerate with the command "
+       << "# Method (tools/app/calibration_fit.hpp): non-negative least squares (Lawson-Hanson) "
+          "of the\n"
+       << "# relative residuals of the rows' T_cpy, T_cal" << (o.network ? ", T_com" : "")
+       << " against the work traces' counters, corrected\n"
+       << "# cell by cell to the SimGrid engine's replay until both agree to engine_tolerance.\n"
+       << "# Only [calibration].fitted were fitted (the parameters the cells determine, "
+          "[identifiability]);\n"
+       << "# fixed_at_prior keep their priors from " << o.priors << ".\n"
+       << "# [fit]: per fitted cell [paper ms, engine ms]. [uncertainty]: per fitted parameter "
+          "[prior,\n"
+       << "# value, bootstrap standard deviation over views]. [held_out]: per row not fitted "
+          "[paper T_all,\n"
+       << "# predicted T_all, bootstrap 5 %, 95 %] in ms. [leave_one_out]: per reference row "
+          "[paper T_all,\n"
+       << "# T_all predicted by a fit on every other row] in ms. Regenerate with the command "
           "above.\n\n"
        << body.str() << '\n';
   });

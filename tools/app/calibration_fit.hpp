@@ -1,7 +1,29 @@
 #pragma once
-// Fits per-operation costs (and optionally network latency and bandwidth) to named rows of a
-// reference table, by least squares on the work the kernels do for those rows' methods on the
-// scenario's scene. Only the named rows are used: the others stay held out.
+// Fits per-operation costs (and, with `network`, MPI-level latency and bandwidth) to named rows
+// of a reference table, through the engine that predicts.
+//
+// The parameters are the six costs of sim::CostModel and, with `network`, the latency and the
+// inverse bandwidth. The fitted cells are each row's T_cpy and T_cal (and T_com): their mean per
+// processor over the scenario's views. A linear surrogate maps the parameters to the cells from
+// the work traces' counters (T_cpy and T_cal are exactly linear in the costs; T_com is
+// latencies x L + bytes / B, contention-free); a per-cell factor, measured by replaying the
+// traces in SimGrid with the candidate parameters, corrects it to what the engine predicts
+// (contention, cross-traffic, the MPI protocol). The fit alternates a non-negative least squares
+// on the surrogate (Lawson-Hanson, least_squares.hpp) and an engine replay, until the surrogate
+// equals the engine on every fitted cell to `engine_tolerance`.
+//
+// Identifiability first: the Jacobian of the relative residuals against log-parameters at the
+// priors says which parameters the cells determine. By default the fit takes the largest
+// leading set of the Jacobian's pivoted-QR order with condition number <= max_condition, and
+// holds the others at their priors; `fit` names the set instead, and a set the cells cannot
+// determine is refused (require_identifiable's message). Never more parameters than cells.
+//
+// Uncertainty: the fit is repeated on bootstrap resamples of the views (parameter spread; each
+// resample's held-out predictions replayed in the engine give their 5-95 % interval), and,
+// with `cross_validation`, once per reference row on all the other rows (leave-one-row-out:
+// the error of T_all predicted for the row left out).
+#include "engine_cells.hpp"
+#include "identifiability.hpp"
 #include "reference_table.hpp"
 #include "scenario.hpp"
 #include "scene.hpp"
@@ -9,6 +31,7 @@
 #include "cost_model.hpp"
 #include "platform.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,18 +42,47 @@ struct FitOptions {
   bool network = false;
   std::string priors;
   CacheOptions cache;
+  std::vector<std::string> fit; // parameters to fit (empty: the identifiable set)
+  double max_condition = 10;    // of the fitted parameters' Jacobian
+  int bootstrap = 30;           // resamples of the views (0: no spread, no intervals)
+  bool cross_validation = true; // leave-one-row-out over the reference's rows
+  double engine_tolerance = 0.005;
+  int max_iterations = 10;
+  int jobs = 2; // cases recorded in parallel when the cache lacks their traces
 };
 
 struct FitResult {
   sim::CostModel costs;
   std::optional<sim::NetworkOverride> network;
-  // per calibration row: (part, target ms, fitted ms) for the fitted parts
+  struct Parameter {
+    std::string name;
+    double prior = 0, value = 0;
+    bool fitted = false;
+    double spread = 0; // bootstrap standard deviation (fitted parameters)
+  };
+  std::vector<Parameter> parameters;
+  Identifiability at_prior;   // every parameter's Jacobian at the priors
+  Identifiability fitted_at_prior; // the fitted parameters' at the priors (what chose them)
+  Identifiability fitted_set;      // the fitted parameters' at the solution
+  int iterations = 0;
+  double engine_discrepancy = 0; // max |surrogate / engine - 1| over the fitted cells
   struct Cell {
     std::string row, part;
-    double target_ms, fitted_ms;
+    double target_ms, fitted_ms; // fitted: the engine's at the solution
   };
   std::vector<Cell> cells;
+  struct Prediction {
+    std::string row;
+    double paper_ms, predicted_ms, low_ms = 0, high_ms = 0; // T_all; interval: bootstrap 5-95 %
+  };
+  std::vector<Prediction> held_out;
+  std::vector<Prediction> leave_one_out; // predicted: fitted on every other row
+  int bootstrap = 0;
 };
+
+// The parameters' names in the fit's order: the six costs, then latency_s and
+// inv_bandwidth_s_per_B.
+std::vector<std::string> fit_parameter_names(bool network);
 
 FitResult fit_calibration(const ReferenceTable& ref, const Scenario& scenario,
                           const sim::PlatformSpec& platform, const FitOptions& options);

@@ -42,7 +42,6 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
   return m;
 }
 
-namespace {
 // The schedule of a case, for the view's order on the schedule's tree.
 std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& renderer,
                                         const Method& method, const CaseSpec& spec) {
@@ -56,7 +55,6 @@ std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& rende
         fmt::format("method {}, n = {}: {}", spec.method, spec.n, e.what()));
   }
 }
-} // namespace
 
 namespace {
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec, const CompositingTree& tree) {
@@ -78,6 +76,18 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
   return trace_file_for(cache, trace_key(renderer, spec));
 }
 
+sim::SimulationConfig simulation_config(const Scenario& sc, const MachineSpec& machine) {
+  sim::SimulationConfig config;
+  config.platform = machine.platform;
+  config.model = machine.model;
+  config.crosstraffic = sc.run.crosstraffic;
+  config.precision = sc.run.precision;
+  config.processors_per_node = sc.run.processors_per_node;
+  config.costs = machine.calibration.costs;
+  config.noise = machine.noise;
+  return config;
+}
+
 SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
                             const CacheOptions& cache) {
   const MachineSpec machine = resolve_machine(sc, overrides);
@@ -87,15 +97,7 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   const std::string key = trace_key(renderer, spec, schedule->tree());
   const std::string trace_path = trace_file_for(cache, key);
 
-  sim::SimulationConfig config;
-  config.platform = machine.platform;
-  config.model = machine.model;
-  config.crosstraffic = sc.run.crosstraffic;
-  config.precision = sc.run.precision;
-  config.processors_per_node = sc.run.processors_per_node;
-  config.costs = machine.calibration.costs;
-  config.noise = machine.noise;
-  sim::Simulation simulation(config, spec.n); // validates before any pixel work
+  sim::Simulation simulation(simulation_config(sc, machine), spec.n); // validates before pixels
 
   CaseTrace trace;
   bool replayed = false;

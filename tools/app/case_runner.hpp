@@ -2,12 +2,16 @@
 // One simulated case: one view of the scene, n processors, one method, on the scenario's
 // machine. Runs in a process of its own (SimGrid cannot reset its engine).
 #include "cost_model.hpp"
+#include "method.hpp"
 #include "platform.hpp"
 #include "scenario.hpp"
 #include "scene.hpp"
+#include "schedule.hpp"
+#include "simulation.hpp"
 #include "timeline.hpp"
 #include "trace_io.hpp"
 
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -38,6 +42,14 @@ struct MachineSpec {
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 
+// The engine's configuration for the scenario on a machine.
+sim::SimulationConfig simulation_config(const Scenario& scenario, const MachineSpec& machine);
+
+// The schedule of a case, for the view's order on the schedule's tree; an n the schedule does
+// not allow is a std::invalid_argument naming the method and n.
+std::unique_ptr<Schedule> case_schedule(const Scenario& scenario, SceneRenderer& renderer,
+                                        const Method& method, const CaseSpec& spec);
+
 // The work trace of a case: its key (subimage cache key + method) and file in the cache.
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec);
 std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec);
@@ -51,8 +63,8 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
 //     bytes it sent in that round (all its messages of the round),
 //   "bytes_sent_total", "bytes_counted_total", "image_max_abs_error", "nonblank_final",
 //   "nonblank_p0_mean", "trace_replayed", and "wall_s" (the only wall-clock field).
-// Schema 2 had no "seeds" or "breakdown_ms_per_seed" (no noise). Schema 1 (no "schema" key) had positional [cpy, syn, com, cal, fin, all] arrays and
-// "bytes_per_stage_per_proc".
+// Schema 2 had no "seeds" or "breakdown_ms_per_seed" (no noise). Schema 1 (no "schema" key) had
+// positional [cpy, syn, com, cal, fin, all] arrays and "bytes_per_stage_per_proc".
 inline constexpr int kCaseSchema = 3;
 inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
 

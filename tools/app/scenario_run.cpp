@@ -223,6 +223,10 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
                   {"calibration_command", machine.calibration.command},
                   {"noise", machine.noise ? "on" : "off"},
                   {"seeds", machine.seeds}};
+  nlohmann::json loo = nlohmann::json::array();
+  for (const auto& l : machine.calibration.leave_one_out)
+    loo.push_back({{"row", l.row}, {"paper_ms", l.paper_ms}, {"predicted_ms", l.predicted_ms}});
+  r["machine"]["calibration_leave_one_out"] = loo;
   const sim::NoiseSpec& nz = machine.platform.noise;
   r["machine"]["noise_parameters"] = {{"detour_period_s", nz.detour_period_s},
                                       {"detour_duration_s", nz.detour_duration_s},

@@ -68,6 +68,19 @@ nlohmann::json compare_with_reference(const nlohmann::json& results, const Refer
   c["rows"] = rows;
   c["held_out"] = error_summary(rows, false);
   c["calibration"] = error_summary(rows, true);
+  // the calibration's own cross-validation: each row's T_all from a fit on all the others
+  double loo_sum = 0, loo_worst = 0;
+  int loo_rows = 0;
+  for (const auto& l :
+       results["machine"].value("calibration_leave_one_out", nlohmann::json::array())) {
+    const double e = std::fabs(l["predicted_ms"].get<double>() / l["paper_ms"].get<double>() - 1.0);
+    loo_sum += e;
+    loo_worst = std::max(loo_worst, e);
+    ++loo_rows;
+  }
+  c["leave_one_out"] = {{"mean_abs", loo_rows ? loo_sum / loo_rows : 0.0},
+                        {"max_abs", loo_worst},
+                        {"rows", loo_rows}};
   auto order = [](const std::map<std::string, double>& t) {
     std::vector<std::string> names;
     for (const auto& [k, v] : t)
@@ -140,6 +153,12 @@ std::string format_comparison(const nlohmann::json& results, const nlohmann::jso
   };
   summary("held_out", "HELD-OUT");
   summary("calibration", "calibration");
+  if (c["leave_one_out"]["rows"].get<int>() > 0)
+    s += fmt::format("\nleave-one-row-out ({} rows, each predicted by a fit on all the others; "
+                     "from the calibration file): mean |error| of T_all {:.0f} %, worst {:.0f} %",
+                     c["leave_one_out"]["rows"].get<int>(),
+                     100 * c["leave_one_out"]["mean_abs"].get<double>(),
+                     100 * c["leave_one_out"]["max_abs"].get<double>());
   s += fmt::format("\n\nranking by T_all, slowest first: ours  {}\n",
                    fmt::join(c["ranking"]["ours"].get<std::vector<std::string>>(), " > "));
   s += fmt::format("                                 paper {}\n",

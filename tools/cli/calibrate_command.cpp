@@ -5,6 +5,7 @@
 #include "app/calibration_fit.hpp"
 #include "platform.hpp"
 
+#include <cmath>
 #include <fmt/format.h>
 
 namespace sortlast::cli {
@@ -29,17 +30,52 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
   const std::string out = o.out.empty() ? platform.calibration : o.out;
   const app::FitResult r = app::fit_calibration(ref, sc, platform, fit);
   app::write_calibration(out, r, fit, command);
-  fmt::print("fitted to {} rows of {}: {}\n", fit.rows.size(), ref.file, fmt::join(fit.rows, ", "));
-  for (const std::string& name : sim::cost_parameter_names()) {
-    sim::CostModel c = r.costs;
-    fmt::print("  {:<16} {:>9.2f} ns\n", name, 1e9 * sim::cost_parameter(c, name));
+  fmt::print("fitted to {} rows of {}: {} ({} cells)\n", fit.rows.size(), ref.file,
+             fmt::join(fit.rows, ", "), r.cells.size());
+  fmt::print(
+      "identifiability: all {} parameters at the priors: Jacobian rank {}, condition {:.3g}; "
+      "fitted {}: condition {:.3g} there (at most {:g}), {:.3g} at the solution\n",
+      r.parameters.size(), r.at_prior.rank, r.at_prior.condition,
+      r.fitted_set.singular_values.size(), r.fitted_at_prior.condition, fit.max_condition,
+      r.fitted_set.condition);
+  for (const auto& p : r.parameters) {
+    const bool time = p.name.find("inv_bandwidth") == std::string::npos;
+    const bool latency = p.name == "latency_s";
+    const double scale = latency ? 1e6 : 1e9;
+    if (!time)
+      fmt::print("  {:<22} {:>9.1f} MB/s  {}\n", "bandwidth", 1e-6 / p.value,
+                 p.fitted ? fmt::format("fitted (+- {:.0f} %, prior {:.1f} MB/s)",
+                                        100 * p.spread / p.value, 1e-6 / p.prior)
+                          : "fixed at the prior");
+    else
+      fmt::print("  {:<22} {:>9.2f} {}    {}\n", p.name, scale * p.value, latency ? "us" : "ns",
+                 p.fitted ? fmt::format("fitted (+- {:.2f}, prior {:.2f})", scale * p.spread,
+                                        scale * p.prior)
+                          : fmt::format("fixed at the prior"));
   }
-  if (r.network)
-    fmt::print("  latency {:.2f} us, bandwidth {:.1f} MB/s\n", 1e6 * r.network->latency_s,
-               r.network->bandwidth_Bps / 1e6);
+  fmt::print(
+      "through the engine: {} iterations, surrogate = engine to {:.2f} % on the fitted cells\n",
+      r.iterations, 100 * r.engine_discrepancy);
   for (const auto& c : r.cells)
-    fmt::print("  {:<8} T_{}: paper {:6.2f} ms, fitted {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
+    fmt::print("  {:<8} T_{}: paper {:6.2f} ms, engine {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
                c.target_ms, c.fitted_ms, 100.0 * (c.fitted_ms / c.target_ms - 1.0));
+  double held = 0, loo = 0;
+  for (const auto& h : r.held_out) {
+    held += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.held_out.size());
+    fmt::print("  held out {:<8} T_all: paper {:6.2f} ms, predicted {:6.2f} ms ({:+.0f} %), "
+               "bootstrap 5-95 %: {:.2f} - {:.2f} ms\n",
+               h.row, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1), h.low_ms,
+               h.high_ms);
+  }
+  for (const auto& h : r.leave_one_out) {
+    loo += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.leave_one_out.size());
+    fmt::print("  left out {:<8} T_all: paper {:6.2f} ms, predicted from the other rows {:6.2f} ms "
+               "({:+.0f} %)\n",
+               h.row, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1));
+  }
+  if (!r.held_out.empty()) fmt::print("held-out mean |T_all error| {:.0f} %\n", 100 * held);
+  if (!r.leave_one_out.empty())
+    fmt::print("leave-one-row-out mean |T_all error| {:.0f} %\n", 100 * loo);
   fmt::print("wrote {}\n", out);
 }
 } // namespace
@@ -61,10 +97,27 @@ void register_calibrate(CLI::App& app) {
   cmd->add_option("--out", o->out,
                   "calibration file to write (default: the platform's calibration file)");
   cmd->add_option("--cache-dir", o->fit.cache.directory, "subimage cache")->capture_default_str();
+  cmd->add_option("--fit", o->fit.fit,
+                  "parameters to fit (default: those the rows determine, by the Jacobian's "
+                  "pivoted QR); the others keep their priors")
+      ->delimiter(',');
+  cmd->add_option("--max-condition", o->fit.max_condition,
+                  "largest condition number of the fitted parameters' Jacobian")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--bootstrap", o->fit.bootstrap, "resamples of the views for the spread")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_flag("!--no-cross-validation", o->fit.cross_validation,
+                "skip the leave-one-row-out fits");
+  cmd->add_option("--jobs", o->fit.jobs, "cases recorded in parallel when traces are missing")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
   cmd->callback([o, cmd] {
     std::string command = "sortlast calibrate " + o->reference + " --rows " +
                           fmt::format("{}", fmt::join(o->fit.rows, ","));
     if (o->fit.network) command += " --network";
+    if (!o->fit.fit.empty()) command += fmt::format(" --fit {}", fmt::join(o->fit.fit, ","));
     (void)cmd;
     run_calibrate(*o, command);
   });

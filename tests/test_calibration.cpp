@@ -1,0 +1,144 @@
+// `sortlast calibrate` end to end: on breakdowns the model itself generated from known
+// parameters it must recover them, through the engine, and it must refuse a parameter set the
+// rows cannot determine.
+#include "temp_dir.hpp"
+
+#include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <toml++/toml.h>
+
+using sortlast::testing::TempDir;
+
+namespace {
+const char* kMethods[] = {"BS", "BSBRC", "BSLC", "BSLBR", "BSLBRC", "BSLMBR", "BSLMBRC"};
+const std::string kPriors = SORTLAST_SOURCE_DIR "/platforms/piii-1ghz-priors.toml";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A tiny scene, every study method at n = 8; the "paper" is the model at known parameters:
+// the priors with copy x 3, over x 2.5, and half the Myrinet bandwidth.
+struct Synthetic {
+  TempDir dir{"calibration-synthetic"};
+  std::string reference;
+  double copy = 0, over = 0, bandwidth = 120e6;
+  Synthetic() {
+    const toml::table priors = toml::parse_file(kPriors);
+    copy = 3.0 * priors["costs"]["copy_per_pixel"].value_or(0.0);
+    over = 2.5 * priors["costs"]["over_per_pixel"].value_or(0.0);
+    std::string costs;
+    for (auto&& [k, v] : *priors["costs"].as_table()) {
+      const std::string name(k.str());
+      const double x = name == "copy_per_pixel"   ? copy
+                       : name == "over_per_pixel" ? over
+                                                  : *v.value<double>();
+      costs += fmt::format("{} = {:.17g}\n", name, x);
+    }
+    const std::string truth =
+        dir.write("truth.toml", "[costs]\n" + costs +
+                                    fmt::format("[network_override]\nplatform = \"myrinet2000\"\n"
+                                                "latency_s = 7.5e-6\nbandwidth_Bps = {:.17g}\n",
+                                                bandwidth));
+    std::string methods;
+    for (const char* m : kMethods)
+      methods += fmt::format("{}\"{}\"", methods.empty() ? "" : ", ", m);
+    const std::string scenario = dir.write(
+        "tiny.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [64, 64]\n"
+                     "views = 3\n[run]\nn = [8]\nmethods = [" +
+                         methods + "]\n");
+    const std::string out = dir.file("truth.json");
+    const std::string cmd =
+        fmt::format("{} run {} --costs {} --out {} --cache-dir {} > {} 2>&1", SORTLAST_PROGRAM,
+                    scenario, truth, out, dir.file("cache"), dir.file("run.log"));
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const nlohmann::json r = nlohmann::json::parse(slurp(out));
+    std::string rows;
+    for (const auto& c : r["cases"]) {
+      const auto& b = c["breakdown_ms"];
+      rows += fmt::format("{} = {{ cpy = {:.17g}, syn = {:.17g}, com = {:.17g}, cal = {:.17g}, "
+                          "fin = {:.17g}, all = {:.17g} }}\n",
+                          c["method"].get<std::string>(), b["cpy"].get<double>(),
+                          b["syn"].get<double>(), b["com"].get<double>(), b["cal"].get<double>(),
+                          b["fin"].get<double>(), b["all"].get<double>());
+    }
+    reference = dir.write("reference.toml", "scenario = \"tiny.toml\"\nn = 8\n[rows]\n" + rows);
+  }
+  // Runs calibrate with `args`; returns its exit code and fills `log`.
+  int calibrate(const std::string& args, const std::string& out, std::string& log) const {
+    const std::string cmd = fmt::format(
+        "{} calibrate {} --priors {} --out {} --cache-dir {} {} > {} 2>&1", SORTLAST_PROGRAM,
+        reference, kPriors, out, dir.file("cache"), args, dir.file("calibrate.log"));
+    const int status = std::system(cmd.c_str());
+    log = slurp(dir.file("calibrate.log"));
+    return WEXITSTATUS(status);
+  }
+};
+} // namespace
+
+TEST_CASE("calibrate recovers the parameters that generated its rows, through the engine",
+          "[calibration]") {
+  const Synthetic s;
+  const std::string out = s.dir.file("fit.toml");
+  std::string log;
+  REQUIRE(s.calibrate("--rows BS,BSLBR,BSLMBRC,BSLC --network --fit "
+                      "copy_per_pixel,over_per_pixel,inv_bandwidth_s_per_B --bootstrap 3 "
+                      "--no-cross-validation",
+                      out, log) == 0);
+  INFO(log);
+  const toml::table fit = toml::parse_file(out);
+  // the engine's T_com has contention and protocol costs the surrogate lacks: recovered anyway
+  CHECK(fit["costs"]["copy_per_pixel"].value_or(0.0) == Approx(s.copy).epsilon(0.01));
+  CHECK(fit["costs"]["over_per_pixel"].value_or(0.0) == Approx(s.over).epsilon(0.01));
+  CHECK(fit["network_override"]["bandwidth_Bps"].value_or(0.0) ==
+        Approx(s.bandwidth).epsilon(0.01));
+  // the parameters not fitted keep their priors exactly
+  const toml::table priors = toml::parse_file(kPriors);
+  CHECK(fit["costs"]["scan_per_pixel"].value_or(-1.0) ==
+        priors["costs"]["scan_per_pixel"].value_or(-2.0));
+  CHECK(fit["network_override"]["latency_s"].value_or(0.0) == 7.5e-6);
+  // and the file says how far the surrogate was from the engine, and where the cells landed
+  CHECK(fit["calibration"]["engine_discrepancy"].value_or(1.0) <= 0.005);
+  const toml::array* bs = fit["fit"]["BS_com"].as_array();
+  REQUIRE(bs);
+  CHECK((*bs)[1].value_or(0.0) == Approx((*bs)[0].value_or(-1.0)).epsilon(0.01));
+  CHECK(fit["uncertainty"]["copy_per_pixel"].as_array());
+  CHECK(fit["held_out"]["BSBRC"].as_array());
+}
+
+TEST_CASE("calibrate chooses the identifiable parameters itself, and refuses a set it cannot fit",
+          "[calibration][bad-input]") {
+  const Synthetic s;
+  std::string log;
+  // every parameter from one row's three cells: refused, naming the least determined
+  CHECK(s.calibrate("--rows BS --network --fit scan_per_pixel,copy_per_pixel,run_encode,"
+                    "over_per_pixel,run_decode,row_update,latency_s,inv_bandwidth_s_per_B",
+                    s.dir.file("never.toml"), log) == 1);
+  CHECK_THAT(log,
+             Catch::Matchers::Contains("8 parameters cannot be determined from 3 target cells"));
+  CHECK_THAT(log, Catch::Matchers::Contains("fix or tie"));
+  CHECK_FALSE(std::ifstream(s.dir.file("never.toml")).good()); // nothing written
+  CHECK(s.calibrate("--rows BS --fit no_such_cost", s.dir.file("never.toml"), log) == 1);
+  CHECK_THAT(log, Catch::Matchers::Contains("--fit no_such_cost: not a parameter"));
+  // left to choose, it fits only what the rows determine, within the condition bound
+  const std::string out = s.dir.file("auto.toml");
+  REQUIRE(s.calibrate("--rows BS,BSLMBRC --network --bootstrap 0 --no-cross-validation", out,
+                      log) == 0);
+  INFO(log);
+  const toml::table fit = toml::parse_file(out);
+  const auto* fitted = fit["calibration"]["fitted"].as_array();
+  const auto* fixed = fit["calibration"]["fixed_at_prior"].as_array();
+  REQUIRE(fitted);
+  REQUIRE(fixed);
+  CHECK(fitted->size() + fixed->size() == 8);
+  CHECK(fitted->size() <= 6); // never more parameters than the six cells
+  CHECK(fit["identifiability"]["fitted_condition_at_prior"].value_or(1e9) <=
+        fit["identifiability"]["max_condition"].value_or(0.0));
+}
