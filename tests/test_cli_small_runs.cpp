@@ -154,3 +154,41 @@ TEST_CASE("timeline: an n the method's schedule does not allow is one line namin
   REQUIRE(std::count(text.begin(), text.end(), '\n') == 1);
   REQUIRE_FALSE(std::ifstream(dir.file("t.json")).good()); // nothing written
 }
+
+TEST_CASE("noise seeds through sortlast run: mean and spread per case, and off by default",
+          "[sim][noise]") {
+  const TempDir dir("seeds-cli");
+  // the shipped Myrinet platform with jitter added, so that every seed draws differently
+  std::ifstream shipped(SORTLAST_SOURCE_DIR "/platforms/myrinet2000.toml");
+  std::string platform((std::istreambuf_iterator<char>(shipped)), std::istreambuf_iterator<char>());
+  platform.replace(platform.find("compute_jitter = 0.0"), 20, "compute_jitter = 0.2");
+  platform.replace(platform.find("calibration = \"piii-1ghz.toml\""), 30,
+                   "calibration = \"" SORTLAST_SOURCE_DIR "/platforms/piii-1ghz.toml\"");
+  const std::string file = dir.write("noisy.toml", platform);
+  auto run = [&](const std::string& name, const std::string& run_table) {
+    const std::string toml = dir.write(
+        name + ".toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
+                        "views = 2\n[run]\nn = [4]\nmethods = [\"BSLMBRC\"]\nplatform = \"" +
+                            file + "\"\n" + run_table);
+    const std::string cmd =
+        fmt::format("{} run {} --out {} --cache-dir {} > {} 2>&1", SORTLAST_PROGRAM, toml,
+                    dir.file(name + ".json"), dir.file("cache"), dir.file(name + ".log"));
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(dir.file(name + ".json"));
+    return nlohmann::json::parse(in)["cases"][0];
+  };
+  const auto off = run("off", "seeds = 3\n"); // noise off: one draw is all there is
+  CHECK(off["seeds"] == 1);
+  CHECK(off["noise"] == "off");
+  CHECK(off["breakdown_ms_std"]["all"].get<double>() == 0.0);
+  const auto on = run("on", "noise = \"on\"\nseeds = 3\n");
+  INFO(on.dump());
+  CHECK(on["seeds"] == 3);
+  CHECK(on["breakdown_ms_std"]["cpy"].get<double>() > 0.0);
+  CHECK(on["breakdown_ms_std"]["all"].get<double>() > 0.0);
+  // jitter only delays: the mean over seeds is slower than the noise-free run
+  CHECK(on["breakdown_ms"]["all"].get<double>() > off["breakdown_ms"]["all"].get<double>());
+  const auto again = run("again", "noise = \"on\"\nseeds = 3\n");
+  CHECK(again["breakdown_ms"] == on["breakdown_ms"]);
+  CHECK(again["breakdown_ms_std"] == on["breakdown_ms_std"]);
+}

@@ -46,6 +46,34 @@ TEST_CASE("broken platform and calibration files are named precisely", "[platfor
   REQUIRE_THROWS_WITH(load_platform(dir.write("c.toml", no_bw), kPlatforms),
                       Contains("c.toml:6: network.bandwidth_Bps: expected a positive number"));
   REQUIRE_THROWS_WITH(check_network_model("ns3"), Contains("expected one of CM02, LV08, SMPI"));
+  // the MPI protocol and the noise: every key checked, named with its line
+  const PlatformSpec ideal = load_platform(dir.file("ok.toml"), kPlatforms);
+  REQUIRE(ideal.mpi.ideal);
+  REQUIRE_FALSE(ideal.noise.any());
+  const PlatformSpec mpi = load_platform(
+      dir.write("m.toml", base + "[mpi]\noverhead_s = 3e-6\neager_threshold_bytes = 16384\n"),
+      kPlatforms);
+  REQUIRE_FALSE(mpi.mpi.ideal);
+  REQUIRE(mpi.mpi.eager(16384));
+  REQUIRE_FALSE(mpi.mpi.eager(16385));
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("m1.toml", base + "[mpi]\noverhead_s = 3e-6\n"), kPlatforms),
+      Contains("m1.toml:10: mpi.eager_threshold_bytes: missing (bytes)"));
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("m2.toml", base + "[mpi]\neager_threshold_bytes = 1.5\n"),
+                    kPlatforms),
+      Contains("m2.toml:11: mpi.eager_threshold_bytes: expected an integer >= 0"));
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("m3.toml", base + "[mpi]\neager_threshold_bytes = 1\nrdv = 2\n"),
+                    kPlatforms),
+      Contains("m3.toml:12: mpi.rdv: unknown key"));
+  REQUIRE_THROWS_WITH(load_platform(dir.write("n1.toml", base + "[noise]\ndetour_period_s = 1e-3\n"
+                                                                "detour_duration_s = 2e-3\n"),
+                                    kPlatforms),
+                      Contains("noise.detour_duration_s: expected less than detour_period_s"));
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("n2.toml", base + "[noise]\ncompute_jitter = -0.1\n"), kPlatforms),
+      Contains("n2.toml:11: noise.compute_jitter: expected a number >= 0"));
   REQUIRE_THROWS_WITH(load_calibration(dir.write("k.toml", "[costs]\nscan_per_pixel = 1e-9\n")),
                       Contains("costs.copy_per_pixel: missing"));
   REQUIRE_THROWS_WITH(load_calibration(dir.write("l.toml", "[costs]\nwarp = 1\n")),

@@ -88,6 +88,11 @@ TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") 
       {"[scene]\nvolume = \"belly\"\n[run]\nn = 64\n",
        "run.n: expected a list of processor counts"},
       {"[scene]\nvolume = \"belly\"\n[extra]\nx = 1\n", "a.toml:3: extra: unknown key"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nnoise = \"loud\"\n",
+       "a.toml:4: run.noise: expected \"on\" or \"off\""},
+      {"[scene]\nvolume = \"belly\"\n[run]\nnoise = true\n", "a.toml:4: run.noise: expected"},
+      {"[scene]\nvolume = \"belly\"\n[run]\nseeds = 0\n",
+       "a.toml:4: run.seeds: expected an integer in [1, 1000]"},
       {"[scene]\nviews = 3\n", "scene.volume: missing"},
       {"volume = \"belly\"\n", "unknown key"},
       {"[scene]\nvolume = \"belly\"\nviews = 3\nviews = 4\n", "a.toml:4:"}, // TOML syntax error
