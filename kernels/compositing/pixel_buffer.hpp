@@ -8,11 +8,11 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <limits>
 #include <memory>
 #include <new>
-#include <cstdint>
 #include <sys/mman.h>
 #include <unistd.h>
 
@@ -63,7 +63,11 @@ public:
     const auto hi = reinterpret_cast<std::uintptr_t>(data_.get() + std::min(last, size_));
     const std::uintptr_t a = (lo + page - 1) / page * page, b = hi / page * page;
     if (b < a + kMinDiscardBytes) return 0; // a system call per small gap costs more than it saves
-    ::madvise(reinterpret_cast<void*>(a), b - a, MADV_DONTNEED);
+    // the page-aligned address inside the buffer: an offset from its own pointer, not a cast
+    // from an integer
+    ::madvise(reinterpret_cast<char*>(data_.get()) +
+                  (a - reinterpret_cast<std::uintptr_t>(data_.get())),
+              b - a, MADV_DONTNEED);
     return b - a;
   }
 
@@ -74,7 +78,7 @@ public:
 private:
   static constexpr std::size_t kMapBytes = std::size_t{1} << 20; // mmap from 1 MiB up
   using Free = detail::PixelFree;
-  static constexpr std::uintptr_t kMinDiscardBytes = 64 * 1024;
+  static constexpr std::uintptr_t kMinDiscardBytes = std::uintptr_t{64} * 1024;
   static std::unique_ptr<Pixel[], Free> allocate(std::size_t size) {
     if (size == 0) return std::unique_ptr<Pixel[], Free>(nullptr, Free{0});
     if (size > std::numeric_limits<std::size_t>::max() / sizeof(Pixel)) throw std::bad_alloc();

@@ -246,6 +246,7 @@ Problem make_problem(const ReferenceTable& ref, const EngineCells& engine,
         std::find(engine.methods().begin(), engine.methods().end(), rows[r]) -
         engine.methods().begin());
     std::vector<Features> views;
+    views.reserve(static_cast<std::size_t>(engine.views()));
     for (int v = 0; v < engine.views(); ++v)
       views.push_back(view_features(engine.trace(m, v)));
     p.features.push_back(views);
@@ -262,6 +263,7 @@ Problem make_problem(const ReferenceTable& ref, const EngineCells& engine,
 std::vector<std::size_t> engine_rows(const EngineCells& engine,
                                      const std::vector<std::string>& rows) {
   std::vector<std::size_t> out;
+  out.reserve(rows.size());
   for (const std::string& r : rows)
     out.push_back(static_cast<std::size_t>(
         std::find(engine.methods().begin(), engine.methods().end(), r) - engine.methods().begin()));
@@ -364,6 +366,7 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
   std::uint64_t state = 0x5eed;
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<int> sample;
+    sample.reserve(static_cast<std::size_t>(engine.views()));
     for (int v = 0; v < engine.views(); ++v)
       sample.push_back(
           static_cast<int>(splitmix(state) % static_cast<std::uint64_t>(engine.views())));
