@@ -39,10 +39,10 @@ double CompositingActor::compute(double seconds) const {
 }
 
 double CompositingActor::post_overhead() const {
-  const double t0 = sg4::Engine::get_clock();
+  // the post is late by the message jitter (the processor is held up, not computing: it counts
+  // as waiting), then the library spends its CPU overhead (counted as transfer)
   if (const double d = noise_.message_delay(); d > 0) sg4::this_actor::sleep_for(d);
-  compute(protocol_.overhead_s);
-  return sg4::Engine::get_clock() - t0;
+  return compute(protocol_.overhead_s);
 }
 
 void CompositingActor::close_phase(StageTiming& t, double begin, double start, double finish,
@@ -50,8 +50,10 @@ void CompositingActor::close_phase(StageTiming& t, double begin, double start, d
   const double end = sg4::Engine::get_clock();
   double syn = start - begin, com = finish - start;
   if (overhead > 0 || end != finish) {
-    // the CPU time of posting and receiving counts as transfer; the rest of the phase the
-    // processor waited (for a partner, a clear-to-send, or data still in flight)
+    // the CPU time of posting and receiving counts as transfer, on top of the span of the
+    // transfers themselves (overhead spent while other messages of the phase are in flight is
+    // counted in both, capped by the phase); the rest of the phase the processor waited (for a
+    // partner, a clear-to-send, data still in flight, or a post held up by jitter)
     com = std::min(end - begin, (finish - start) + overhead);
     syn = (end - begin) - com;
   }
@@ -94,9 +96,15 @@ void CompositingActor::exchange_data(int k, const std::vector<std::pair<int, std
   }
   if (waiting_for_cts > 0) {
     // each rendezvous message leaves when its receiver's clear-to-send arrives
+    // a clear-to-send names its receiver: at most one message per peer and round (as every
+    // schedule's rule gives), so the receiver identifies the message
     std::vector<std::uint64_t> bytes_to(static_cast<std::size_t>(schedule_.processors()), 0);
-    for (const auto& [to, bytes] : out)
+    for (const auto& [to, bytes] : out) {
+      if (bytes_to[static_cast<std::size_t>(to)] != 0)
+        throw std::logic_error(
+            fmt::format("processor {} round {}: two messages to {}", rank_, k, to));
       bytes_to[static_cast<std::size_t>(to)] = bytes;
+    }
     std::vector<int*> from(waiting_for_cts, nullptr);
     std::vector<sg4::CommPtr> pending;
     std::vector<std::size_t> index;

@@ -61,7 +61,7 @@ NoiseSpec read_noise(const toml::node* node, const std::string& file) {
   if (s.detour_duration_s > 0 && !(s.detour_duration_s < s.detour_period_s))
     throw std::runtime_error(
         fmt::format("{}:{}: noise.detour_duration_s: expected less than detour_period_s ({} s)",
-                    file, t->source().begin.line, s.detour_period_s));
+                    file, t->get("detour_duration_s")->source().begin.line, s.detour_period_s));
   return s;
 }
 
@@ -74,13 +74,17 @@ ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
   ProtocolSpec s;
   s.ideal = false;
   s.overhead_s = non_negative(*t, file, "mpi", "overhead_s");
-  const toml::node* e = t->get("eager_threshold_bytes");
-  if (!e || !e->is_integer() || *e->value<std::int64_t>() < 0)
-    throw std::runtime_error(fmt::format("{}:{}: mpi.eager_threshold_bytes: {}", file,
-                                         (e ? e->source() : t->source()).begin.line,
-                                         e ? "expected an integer >= 0" : "missing (bytes)"));
-  s.eager_threshold_bytes = static_cast<std::uint64_t>(*e->value<std::int64_t>());
-  s.control_bytes = static_cast<std::uint64_t>(non_negative(*t, file, "mpi", "control_bytes"));
+  auto bytes = [&](const char* key, bool required) -> std::uint64_t {
+    const toml::node* e = t->get(key);
+    if (!e && !required) return 0;
+    if (!e || !e->is_integer() || *e->value<std::int64_t>() < 0)
+      throw std::runtime_error(fmt::format("{}:{}: mpi.{}: {}", file,
+                                           (e ? e->source() : t->source()).begin.line, key,
+                                           e ? "expected an integer >= 0" : "missing (bytes)"));
+    return static_cast<std::uint64_t>(*e->value<std::int64_t>());
+  };
+  s.eager_threshold_bytes = bytes("eager_threshold_bytes", true);
+  s.control_bytes = bytes("control_bytes", false);
   return s;
 }
 } // namespace

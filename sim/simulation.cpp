@@ -82,7 +82,7 @@ std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
   for (int r = 0; r < processors_; ++r) {
     const int node = r / config_.processors_per_node;
     if (config_.noise)
-      noise[static_cast<std::size_t>(r)] = HostNoise(config_.platform.noise, seed, node);
+      noise[static_cast<std::size_t>(r)] = HostNoise(config_.platform.noise, seed, node, r);
     // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
     sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", node));
     actors.push_back(sg4::Actor::create(

@@ -13,13 +13,14 @@ std::uint64_t splitmix64(std::uint64_t& x) {
 }
 } // namespace
 
-HostNoise::HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host)
+HostNoise::HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host, int rank)
     : on_(spec.any()), spec_(spec) {
-  // one stream per (seed, host): mix both into the starting state
-  std::uint64_t s = seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(host) + 1);
-  state_ = splitmix64(s);
-  const double u = double(next() >> 11) * 0x1.0p-53; // [0, 1)
-  phase_ = u * spec_.detour_period_s;
+  // the detour phase from (seed, host), the jitter stream from (seed, processor)
+  std::uint64_t h = seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(host) + 1);
+  h = splitmix64(h);
+  phase_ = double(splitmix64(h) >> 11) * 0x1.0p-53 * spec_.detour_period_s; // [0, period)
+  std::uint64_t r = seed * 0x9e6c63d0676a9a99ULL ^ (static_cast<std::uint64_t>(rank) + 1);
+  state_ = splitmix64(r);
 }
 
 std::uint64_t HostNoise::next() {

@@ -10,6 +10,8 @@
 //   that much later;
 // - jitter: every computation takes (1 + compute_jitter * E) times its cost and every message
 //   is posted message_jitter_s * E later, E drawn from Exp(1) per operation (noise only delays).
+// A post held up by message jitter counts as waiting (T_syn); the protocol's CPU overhead as
+// transfer (T_com).
 // Deterministic per seed: the same seed gives the same draws on every machine (splitmix64 and
 // the C library's log1p; no std:: distributions, whose algorithms differ between libraries).
 //
@@ -52,7 +54,9 @@ struct ProtocolSpec {
 class HostNoise {
 public:
   HostNoise() = default; // no noise
-  HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host);
+  // `host`: the node (its detours hit both of its processors at the same phase); `rank`: the
+  // processor (its own jitter draws).
+  HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host, int rank);
 
   // Wall time a computation of `seconds` of CPU takes when it starts at `start`: its jitter,
   // then every detour it overlaps.

@@ -67,10 +67,15 @@ TEST_CASE("broken platform and calibration files are named precisely", "[platfor
       load_platform(dir.write("m3.toml", base + "[mpi]\neager_threshold_bytes = 1\nrdv = 2\n"),
                     kPlatforms),
       Contains("m3.toml:12: mpi.rdv: unknown key"));
-  REQUIRE_THROWS_WITH(load_platform(dir.write("n1.toml", base + "[noise]\ndetour_period_s = 1e-3\n"
-                                                                "detour_duration_s = 2e-3\n"),
+  REQUIRE_THROWS_WITH(
+      load_platform(dir.write("n1.toml", base + "[noise]\ndetour_period_s = 1e-3\n"
+                                                "detour_duration_s = 2e-3\n"),
+                    kPlatforms),
+      Contains("n1.toml:12: noise.detour_duration_s: expected less than detour_period_s"));
+  REQUIRE_THROWS_WITH(load_platform(dir.write("m4.toml", base + "[mpi]\neager_threshold_bytes = 1\n"
+                                                                "control_bytes = 6.5\n"),
                                     kPlatforms),
-                      Contains("noise.detour_duration_s: expected less than detour_period_s"));
+                      Contains("m4.toml:12: mpi.control_bytes: expected an integer >= 0"));
   REQUIRE_THROWS_WITH(
       load_platform(dir.write("n2.toml", base + "[noise]\ncompute_jitter = -0.1\n"), kPlatforms),
       Contains("n2.toml:11: noise.compute_jitter: expected a number >= 0"));

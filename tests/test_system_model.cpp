@@ -58,7 +58,7 @@ TEST_CASE("host noise: the same seed and host draw the same, others differ", "[n
   spec.detour_period_s = 1e-2;
   spec.detour_duration_s = 1e-4;
   auto draws = [&](std::uint64_t seed, int host) {
-    HostNoise h(spec, seed, host);
+    HostNoise h(spec, seed, host, host);
     std::vector<double> out;
     for (int i = 0; i < 50; ++i) {
       out.push_back(h.compute_span(0.001 * i, 1e-3));
@@ -69,9 +69,20 @@ TEST_CASE("host noise: the same seed and host draw the same, others differ", "[n
   CHECK(draws(3, 5) == draws(3, 5));
   CHECK(draws(3, 5) != draws(4, 5));
   CHECK(draws(3, 5) != draws(3, 6));
+  // two processors of one node: the same detours, their own jitter
+  {
+    NoiseSpec detours_only = spec;
+    detours_only.compute_jitter = 0;
+    detours_only.message_jitter_s = 0;
+    HostNoise a(detours_only, 3, 5, 10), b(detours_only, 3, 5, 11);
+    for (int i = 0; i < 20; ++i)
+      REQUIRE(a.compute_span(0.0013 * i, 1e-3) == b.compute_span(0.0013 * i, 1e-3));
+    HostNoise c(spec, 3, 5, 10), d(spec, 3, 5, 11);
+    CHECK(c.compute_span(0.0, 1e-3) != d.compute_span(0.0, 1e-3));
+  }
   // the jitter only delays, and its mean is close to 1 + compute_jitter
   spec.detour_duration_s = 0;
-  HostNoise h(spec, 11, 0);
+  HostNoise h(spec, 11, 0, 0);
   double sum = 0;
   const int k = 20000;
   for (int i = 0; i < k; ++i) {
@@ -86,7 +97,7 @@ TEST_CASE("noise with every parameter zero is off, and changes nothing", "[noise
   NoiseSpec zero;
   zero.detour_period_s = 1e-2; // a period with zero duration: no detours
   CHECK_FALSE(zero.any());
-  HostNoise h(zero, 1, 0);
+  HostNoise h(zero, 1, 0, 0);
   CHECK_FALSE(h.enabled());
   CHECK(h.compute_span(0.123, 4.5e-3) == 4.5e-3);
   CHECK(h.message_delay() == 0.0);

@@ -187,9 +187,10 @@ def schedules_table(args):
             ("2-3 swap", "23swap-MBR-RLE"), ("direct send", "directsend-MBR-RLE"),
             ("binary tree", "tree-MBR-RLE")]
     lines = ["T_all (T_com) in ms, mean over the 12 views; all schedules with MBR + RLE.", "",
-             "Caveat: no per-message CPU overhead (MPI's o) or eager/rendezvous protocol is modelled",
-             "yet, so schedules with many messages a round (direct send: n - 1, radix-k: k - 1) pay",
-             "one latency for all their concurrent flows; their advantage here is an upper bound.", ""]
+             "The platform's MPI protocol is modelled (per-message CPU overhead o, eager below its",
+             "threshold, rendezvous above: platforms/*.toml [mpi]); system noise is off. Schedules",
+             "with many messages a round (direct send: n - 1, radix-k: k - 1) pay o per message but",
+             "share one latency between their concurrent flows.", ""]
     head = "| schedule | " + " | ".join(f"{p} n = {n}" for p in platforms for n in ns) + " |"
     lines += [head, "|---" * (1 + len(ns) * len(platforms)) + "|"]
     for label, method in rows:

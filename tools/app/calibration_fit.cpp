@@ -453,8 +453,7 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   ident.insert("cells", static_cast<std::int64_t>(fit.cells.size()));
   ident.insert("parameters", static_cast<std::int64_t>(fit.parameters.size()));
   ident.insert("rank_at_prior", fit.at_prior.rank);
-  ident.insert("condition_at_prior",
-               std::isfinite(fit.at_prior.condition) ? fit.at_prior.condition : -1.0);
+  ident.insert("condition_at_prior", fit.at_prior.condition); // inf: rank-deficient
   ident.insert("fitted_rank", fit.fitted_set.rank);
   ident.insert("fitted_condition_at_prior", fit.fitted_at_prior.condition);
   ident.insert("fitted_condition", fit.fitted_set.condition);
@@ -503,15 +502,17 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
        << "# cell by cell to the SimGrid engine's replay until both agree to engine_tolerance.\n"
        << "# Only [calibration].fitted were fitted (the parameters the cells determine, "
           "[identifiability]);\n"
-       << "# fixed_at_prior keep their priors from " << o.priors << ".\n"
+       << "# fixed_at_prior keep their priors (costs from " << o.priors
+       << ", latency and bandwidth from\n# the platform file's [network]).\n"
        << "# [fit]: per fitted cell [paper ms, engine ms]. [uncertainty]: per fitted parameter "
           "[prior,\n"
-       << "# value, bootstrap standard deviation over views]. [held_out]: per row not fitted "
-          "[paper T_all,\n"
+       << "# value, bootstrap standard deviation over views: surrogate refits of resampled views "
+          "with the\n# engine corrections frozen; the paper's cells stay fixed]. [held_out]: per "
+          "row not fitted [paper T_all,\n"
        << "# predicted T_all, bootstrap 5 %, 95 %] in ms. [leave_one_out]: per reference row "
           "[paper T_all,\n"
-       << "# T_all predicted by a fit on every other row] in ms. Regenerate with the command "
-          "above.\n\n"
+       << "# T_all predicted by a fit through the engine on every other row, of the parameters "
+          "those rows\n# determine] in ms. Regenerate with the command above.\n\n"
        << body.str() << '\n';
   });
 }

@@ -18,10 +18,12 @@
 // holds the others at their priors; `fit` names the set instead, and a set the cells cannot
 // determine is refused (require_identifiable's message). Never more parameters than cells.
 //
-// Uncertainty: the fit is repeated on bootstrap resamples of the views (parameter spread; each
-// resample's held-out predictions replayed in the engine give their 5-95 % interval), and,
-// with `cross_validation`, once per reference row on all the other rows (leave-one-row-out:
-// the error of T_all predicted for the row left out).
+// Uncertainty: the surrogate is solved again on bootstrap resamples of the views, with the
+// engine corrections of the main fit frozen and the paper's cells fixed, so the spread is that
+// of our scene's views (each resample's held-out predictions, replayed in the engine, give
+// their 5-95 % interval). With `cross_validation`, a fit through the engine on all the other
+// reference rows predicts each row (leave-one-row-out); it fits the parameters those rows
+// determine, whatever `fit` says.
 #include "engine_cells.hpp"
 #include "identifiability.hpp"
 #include "reference_table.hpp"
@@ -61,7 +63,7 @@ struct FitResult {
     double spread = 0; // bootstrap standard deviation (fitted parameters)
   };
   std::vector<Parameter> parameters;
-  Identifiability at_prior;   // every parameter's Jacobian at the priors
+  Identifiability at_prior;        // every parameter's Jacobian at the priors
   Identifiability fitted_at_prior; // the fitted parameters' at the priors (what chose them)
   Identifiability fitted_set;      // the fitted parameters' at the solution
   int iterations = 0;
