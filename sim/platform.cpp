@@ -175,7 +175,6 @@ void build_platform(const PlatformSpec& spec, int nodes) {
           ->set_latency(0)
           ->set_sharing_policy(spec.backbone == "FATPIPE" ? sg4::Link::SharingPolicy::FATPIPE
                                                           : sg4::Link::SharingPolicy::SHARED);
-  backbone->seal();
   for (int i = 0; i < nodes; ++i) {
     sg4::Host* host = zone->create_host(fmt::format("node-{}", i), spec.host_speed_flops);
     host->set_core_count(spec.cores_per_node)->seal();
@@ -189,11 +188,11 @@ void build_platform(const PlatformSpec& spec, int nodes) {
     sg4::Link* lo = zone->create_link(fmt::format("loopback-{}", i), spec.loopback_bandwidth_Bps)
                         ->set_latency(spec.loopback_latency_s)
                         ->set_sharing_policy(sg4::Link::SharingPolicy::FATPIPE);
-    lo->seal();
     zone->add_route(host->get_netpoint(), host->get_netpoint(), nullptr, nullptr,
                     {sg4::LinkInRoute(lo)}, false);
   }
-  zone->seal();
+  zone->seal(); // seals every link and host once (sealing one twice makes SimGrid's tracer
+                // register it twice and stop)
 }
 
 } // namespace sortlast::sim

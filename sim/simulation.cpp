@@ -15,10 +15,26 @@ namespace sortlast::sim {
 namespace sg4 = simgrid::s4u;
 
 struct Simulation::EngineHolder {
-  int argc = 2;
-  std::string arg0 = "sortlast", arg1 = "--log=root.thresh:warning";
-  std::vector<char*> argv{arg0.data(), arg1.data(), nullptr};
-  sg4::Engine engine{&argc, argv.data()};
+  // Options SimGrid must see when the engine starts (tracing registers its callbacks then).
+  explicit EngineHolder(const std::vector<std::string>& options)
+      : args(make_args(options)), argc(static_cast<int>(args.size())), argv(pointers(args)),
+        engine(&argc, argv.data()) {}
+  static std::vector<std::string> make_args(const std::vector<std::string>& options) {
+    std::vector<std::string> a{"sortlast", "--log=root.thresh:warning"};
+    a.insert(a.end(), options.begin(), options.end());
+    return a;
+  }
+  static std::vector<char*> pointers(std::vector<std::string>& a) {
+    std::vector<char*> p;
+    for (std::string& s : a)
+      p.push_back(s.data());
+    p.push_back(nullptr);
+    return p;
+  }
+  std::vector<std::string> args;
+  int argc;
+  std::vector<char*> argv;
+  sg4::Engine engine;
 };
 
 Simulation::Simulation(const SimulationConfig& config, int processors)
@@ -39,7 +55,11 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     throw std::invalid_argument(fmt::format(
         "precision: surf/precision {} s must lie in (0, 1e-6], maxmin/precision {} in (0, 1]",
         prec.clock_s, prec.sharing));
-  engine_ = std::make_unique<EngineHolder>();
+  std::vector<std::string> options;
+  if (!config_.paje_file.empty()) // SimGrid's tracing: every actor's states, in Paje format
+    options = {"--cfg=tracing:yes", "--cfg=tracing/filename:" + config_.paje_file,
+               "--cfg=tracing/actor:yes"};
+  engine_ = std::make_unique<EngineHolder>(options);
   // before the platform exists: SimGrid reads them when it builds its models
   // ns-3 keeps its own clock in whole nanoseconds: below 1e-9 s SimGrid waits for ends that
   // ns-3 cannot date, detects a deadlock and crashes (seen on the reduced Table 2)

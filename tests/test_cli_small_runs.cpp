@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sys/wait.h>
 
 using sortlast::testing::TempDir;
@@ -191,4 +192,32 @@ TEST_CASE("noise seeds through sortlast run: mean and spread per case, and off b
   const auto again = run("again", "noise = \"on\"\nseeds = 3\n");
   CHECK(again["breakdown_ms"] == on["breakdown_ms"]);
   CHECK(again["breakdown_ms_std"] == on["breakdown_ms_std"]);
+}
+
+TEST_CASE("timeline --paje: SimGrid's trace holds every processor's states", "[sim][timeline]") {
+  const TempDir dir("paje-cli");
+  const std::string toml =
+      dir.write("p.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
+                          "views = 1\n[run]\nn = [4]\n");
+  const std::string trace = dir.file("case.trace");
+  const std::string cmd = fmt::format(
+      "{} timeline {} --n 4 --method BSLMBRC --json {} --paje {} --cache-dir {} > {} 2>&1",
+      SORTLAST_PROGRAM, toml, dir.file("t.json"), trace, dir.file("cache"), dir.file("t.log"));
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  std::ifstream in(trace);
+  REQUIRE(in.good());
+  std::map<std::string, int> events; // Paje event id -> count
+  std::set<std::string> actors;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '%' || line[0] == '#') continue;
+    const std::string id = line.substr(0, line.find(' '));
+    ++events[id];
+    for (int r = 0; r < 4; ++r)
+      if (line.rfind("6 ", 0) == 0 && line.find(fmt::format("\"p{}-", r)) != std::string::npos)
+        actors.insert(std::to_string(r));
+  }
+  CHECK(actors.size() == 4); // one container per processor
+  // states pushed and popped in pairs (PajePushState 12, PajePopState 13), and some of them
+  CHECK(events["12"] > 4 * 2);
+  CHECK(events["12"] == events["13"]);
 }

@@ -39,6 +39,7 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
     throw std::invalid_argument(fmt::format(
         "noise = \"on\" but {} has no [noise] parameters (detours or jitter)", m.platform.file));
   if (!m.noise) m.seeds = 1;
+  m.paje = ov.paje;
   return m;
 }
 
@@ -85,6 +86,7 @@ sim::SimulationConfig simulation_config(const Scenario& sc, const MachineSpec& m
   config.processors_per_node = sc.run.processors_per_node;
   config.costs = machine.calibration.costs;
   config.noise = machine.noise;
+  config.paje_file = machine.paje;
   return config;
 }
 

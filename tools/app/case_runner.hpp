@@ -30,6 +30,7 @@ struct RunOverrides {
   std::string costs;    // empty: the scenario's, else the platform's calibration
   std::string noise;    // empty: the scenario's; "on" | "off"
   int seeds = 0;        // 0: the scenario's
+  std::string paje;     // non-empty: write SimGrid's Paje trace of the case there
 };
 
 // The machine a case runs on, resolved from scenario and overrides.
@@ -38,7 +39,8 @@ struct MachineSpec {
   sim::Calibration calibration;
   std::string model;
   bool noise = false;
-  int seeds = 1; // noise draws per case (1 when noise is off: every draw would be the same)
+  int seeds = 1;    // noise draws per case (1 when noise is off: every draw would be the same)
+  std::string paje; // SimGrid's Paje trace file (empty: none)
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 

@@ -70,6 +70,8 @@ void register_timeline(CLI::App& app) {
   cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(CLI::NonNegativeNumber);
   cmd->add_option("--json", o->json, "write the intervals as JSON (default: timeline.json)");
   cmd->add_option("--png", o->png, "also draw them (tools/plot.py timeline, python3-matplotlib)");
+  cmd->add_option("--paje", o->overrides.paje,
+                  "also write SimGrid's Paje trace of the actors' states (for Vite or Paje)");
   cmd->add_option("--cache-dir", o->cache.directory, "subimage and work-trace cache")
       ->capture_default_str();
   add_machine_options(cmd, o->overrides);
