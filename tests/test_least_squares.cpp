@@ -356,14 +356,22 @@ TEST_CASE("analyse_jacobian: rank, condition and singular values of known matric
   CHECK(analyse_jacobian(tiny, 1e-8).condition == Approx(1e7).epsilon(1e-9));
 }
 
-TEST_CASE("identifiable_subset drops a collinear column and the ill-determined ones",
-          "[identifiability]") {
+namespace {
+// Five cells, four parameters: column 2 is half column 0 (collinear), columns 1 and 3 are free.
+Eigen::MatrixXd collinear_jacobian() {
   Eigen::MatrixXd J(5, 4);
   J << 1, 0, 0.5, 0, //
       0, 1, 0, 0,    //
       0, 0, 0, 1,    //
       0, 0, 0, 1,    //
       1, 0, 0.5, 0;  //
+  return J;
+}
+} // namespace
+
+TEST_CASE("identifiable_subset drops a collinear column and the ill-determined ones",
+          "[identifiability]") {
+  const Eigen::MatrixXd J = collinear_jacobian();
   // column 2 is half column 0: pivoting takes 0 (larger) and leaves 2 with nothing new
   const Identifiability a = analyse_jacobian(J);
   CHECK(a.rank == 3);
@@ -379,12 +387,7 @@ TEST_CASE("identifiable_subset drops a collinear column and the ill-determined o
 
 TEST_CASE("require_identifiable names the least determined parameters", "[identifiability]") {
   const std::vector<std::string> names = {"scan", "copy", "copy_twin", "encode"};
-  Eigen::MatrixXd J(5, 4);
-  J << 1, 0, 0.5, 0, //
-      0, 1, 0, 0,    //
-      0, 0, 0, 1,    //
-      0, 0, 0, 1,    //
-      1, 0, 0.5, 0;  //
+  const Eigen::MatrixXd J = collinear_jacobian();
   REQUIRE_THROWS_AS(require_identifiable(J, names, 1e3), std::invalid_argument);
   REQUIRE_THROWS_WITH(
       require_identifiable(J, names, 1e3),
