@@ -387,7 +387,7 @@ TEST_CASE("identifiable_subset drops a collinear column and the ill-determined o
 
 TEST_CASE("require_identifiable names the least determined parameters", "[identifiability]") {
   const std::vector<std::string> names = {"scan", "copy", "copy_twin", "encode"};
-  const Eigen::MatrixXd J = collinear_jacobian();
+  Eigen::MatrixXd J = collinear_jacobian();
   REQUIRE_THROWS_AS(require_identifiable(J, names, 1e3), std::invalid_argument);
   REQUIRE_THROWS_WITH(
       require_identifiable(J, names, 1e3),
