@@ -2,7 +2,7 @@
 # Quick-start command (1): set up, build, and run the main job: reproduce the study's Table 2
 # (textured belly, 512 x 512, 12 views, n = 64, Myrinet-2000, all seven methods) and print it
 # beside the paper's, with the relative error of every cell and the held-out error.
-# First run on 2 cores: the build about 2 minutes, then table2 about 18 s (volume, 12 renders,
+# First run on 2 cores: the build about 2.5 minutes, then table2 about 18 s (volume, 12 renders,
 # 84 simulated cases); later runs replay the cached subimages and work traces in seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
