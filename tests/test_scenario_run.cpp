@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 
 namespace {
-nlohmann::json run_scenario_cli(const std::string& out, const std::string& cache) {
+nlohmann::json run_scenario_cli(const std::string& out, const std::string& cache, int jobs = 2) {
   const std::string cmd = fmt::format(
-      "{} run {}/tests/data/table2_reduced.toml --jobs 2 --out {} --cache-dir {} > {}.log 2>&1",
-      SORTLAST_PROGRAM, SORTLAST_SOURCE_DIR, out, cache, out);
+      "{} run {}/tests/data/table2_reduced.toml --jobs {} --out {} --cache-dir {} > {}.log 2>&1",
+      SORTLAST_PROGRAM, SORTLAST_SOURCE_DIR, jobs, out, cache, out);
   REQUIRE(std::system(cmd.c_str()) == 0);
   std::ifstream in(out);
   return nlohmann::json::parse(in);
@@ -67,11 +67,26 @@ TEST_CASE("reduced Table 2: invariants of the breakdown, image and traffic", "[s
        << worst_interleaved << " ms, smallest of a block method " << best_block << " ms");
   REQUIRE(worst_interleaved < best_block);
 
-  // the second run replays the recorded work traces: identical results but for wall times
+  // the second run replays the recorded work traces: identical results but for wall times; so
+  // do one job at a time, cold (its own cache) and warm
   nlohmann::json second = run_scenario_cli(dir + "/second.json", dir + "/cache");
-  drop_wall_fields(first);
-  drop_wall_fields(second);
+  nlohmann::json serial_cold = run_scenario_cli(dir + "/serial-cold.json", dir + "/cache1", 1);
+  nlohmann::json serial_warm = run_scenario_cli(dir + "/serial-warm.json", dir + "/cache1", 1);
+  // the cold runs ran the kernels on every view, the warm ones replayed every view
+  for (const nlohmann::json* j : {&first, &serial_cold})
+    for (const auto& c : (*j)["cases"])
+      REQUIRE(c["views_replayed"] == 0);
+  for (const nlohmann::json* j : {&second, &serial_warm})
+    for (const auto& c : (*j)["cases"])
+      REQUIRE(c["views_replayed"] == c["views"]);
+  for (nlohmann::json* j : {&first, &second, &serial_cold, &serial_warm}) {
+    drop_wall_fields(*j);
+    for (auto& c : (*j)["cases"])
+      c.erase("views_replayed");
+  }
   REQUIRE(first.dump() == second.dump());
+  REQUIRE(first.dump() == serial_cold.dump());
+  REQUIRE(first.dump() == serial_warm.dump());
 
   // Fig. 9 from the results file
   REQUIRE(

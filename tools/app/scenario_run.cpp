@@ -40,6 +40,7 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   // breakdown: mean over processors, then over views; spread of T_all across processors
   double parts[6] = {0, 0, 0, 0, 0, 0};
   double all_spread = 0, error = 0, nonblank = 0, p0 = 0, wall = 0;
+  int replayed = 0; // views whose work trace was replayed (the others ran the kernels)
   bool bytes_match = true;
   const std::size_t rounds = first.at("bytes_per_round_per_proc").size();
   std::vector<double> bmax(rounds, 0), bmean(rounds, 0), bstd(rounds, 0);
@@ -82,6 +83,7 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
     p0 += v["nonblank_p0_mean"].get<double>() / double(views.size());
     bytes_match = bytes_match && v["bytes_sent_total"] == v["bytes_counted_total"];
     wall += v["wall_s"].get<double>();
+    replayed += v.value("trace_replayed", false) ? 1 : 0;
   }
   nlohmann::json b;
   for (int i = 0; i < 6; ++i)
@@ -124,6 +126,7 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   c["nonblank_p0_mean"] = p0;
   c["image_max_abs_error"] = error;
   c["wall_s"] = wall; // summed over the view processes
+  c["views_replayed"] = replayed;
   return c;
 }
 
