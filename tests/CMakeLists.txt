@@ -96,3 +96,10 @@ add_test(NAME cli.render
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-render
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/check_render_json.cmake)
 set_tests_properties(cli.render PROPERTIES LABELS unit)
+
+# Every Catch2 test case is exactly one CTest entry (a ';' in a name would split it into two
+# that run nothing and pass).
+add_test(NAME ctest.every_case_runs
+         COMMAND ${CMAKE_COMMAND} "-DBINARIES=$<TARGET_FILE:sortlast-tests>;$<TARGET_FILE:sortlast-sim-tests>"
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_count.cmake)
+set_tests_properties(ctest.every_case_runs PROPERTIES LABELS unit)
