@@ -2,6 +2,7 @@
 // invariants, the image, the traffic, and that a replay from the work traces is identical.
 #include "reference.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdlib>
 #include <filesystem>
@@ -47,9 +48,20 @@ TEST_CASE("reduced Table 2: invariants of the breakdown, image and traffic", "[s
     const std::string m = c["method"];
     INFO(m);
     const auto& b = c["breakdown_ms"];
-    const double sum = b["cpy"].get<double>() + b["syn"].get<double>() + b["com"].get<double>() +
-                       b["cal"].get<double>() + b["fin"].get<double>();
-    REQUIRE(sum == Approx(b["all"].get<double>()).epsilon(1e-12));
+    // T_all against an independent measure: the slowest processor's end in the timeline of the
+    // same case (view 0), not the sum the breakdown defines it as
+    const std::string tl = fmt::format("{}/timeline-{}.json", dir, m);
+    REQUIRE(std::system(fmt::format("{} timeline {}/tests/data/table2_reduced.toml --n 8 --method "
+                                    "{} --view 0 --json {} --cache-dir {}/cache > {}.log 2>&1",
+                                    SORTLAST_PROGRAM, SORTLAST_SOURCE_DIR, m, tl, dir, tl)
+                            .c_str()) == 0);
+    std::ifstream tin(tl);
+    const nlohmann::json timeline = nlohmann::json::parse(tin);
+    double last_end = 0;
+    for (const auto& p : timeline["processors"])
+      for (const auto& i : p["intervals"])
+        if (i["phase"] != "finish") last_end = std::max(last_end, i["end_ms"].get<double>());
+    REQUIRE(c["breakdown_ms_per_view"][0]["all"].get<double>() == Approx(last_end).epsilon(1e-12));
     REQUIRE(c["t_all_spread_ms"].get<double>() <=
             1e-9 * b["all"].get<double>()); // same T_all everywhere
     REQUIRE(c["image_max_abs_error"].get<double>() <= sortlast::tree_composite_bound(8).max_abs());
