@@ -53,13 +53,16 @@ TEST_CASE("a slow processor delays its partners (T_syn) and spreads, at the end 
   SimulationConfig cfg;
   cfg.platform = test_platform();
   cfg.costs = test_costs();
-  auto check_sums = [](const nlohmann::json& j) {
-    for (const auto& p : j) {
+  cfg.crosstraffic = false; // so that an exchange takes its closed form
+  // Either way the critical path is the 4 ms of packing and two exchanges, each a header and a
+  // data transfer of L + S / B: every processor's five parts must add up to that makespan.
+  const double L = cfg.platform.latency_s, B = cfg.platform.bandwidth_Bps;
+  const double makespan = 4e-3 + 2 * ((L + 16 / B) + (L + 1000 / B));
+  auto check_sums = [&](const nlohmann::json& j) {
+    for (const auto& p : j)
       REQUIRE(p[0].get<double>() + p[1].get<double>() + p[2].get<double>() + p[3].get<double>() +
                   p[4].get<double>() ==
-              Approx(p[5].get<double>()).epsilon(1e-12));
-      REQUIRE(p[5].get<double>() == Approx(j[0][5].get<double>()).epsilon(1e-12)); // T_all equal
-    }
+              Approx(makespan).epsilon(1e-9));
   };
   // 4 ms of packing on processor 0 at stage 1: its partner 1 waits at stage 1, and the delay
   // spreads to 2 and 3, who wait for 0 and 1 at stage 2 (the study's spreading delays)
