@@ -72,10 +72,11 @@ struct Synthetic {
     reference = dir.write("reference.toml", "scenario = \"tiny.toml\"\nn = 8\n[rows]\n" + rows);
   }
   // Runs calibrate with `args`; returns its exit code and fills `log`.
-  int calibrate(const std::string& args, const std::string& out, std::string& log) const {
+  int calibrate(const std::string& args, const std::string& out, std::string& log,
+                const std::string& cache = "cache") const {
     const std::string cmd = fmt::format(
         "{} calibrate {} --priors {} --out {} --cache-dir {} {} > {} 2>&1", SORTLAST_PROGRAM,
-        reference, kPriors, out, dir.file("cache"), args, dir.file("calibrate.log"));
+        reference, kPriors, out, dir.file(cache), args, dir.file("calibrate.log"));
     const int status = std::system(cmd.c_str());
     log = slurp(dir.file("calibrate.log"));
     return WEXITSTATUS(status);
@@ -127,10 +128,11 @@ TEST_CASE("calibrate chooses the identifiable parameters itself, and refuses a s
   CHECK_FALSE(std::ifstream(s.dir.file("never.toml")).good()); // nothing written
   CHECK(s.calibrate("--rows BS --fit no_such_cost", s.dir.file("never.toml"), log) == 1);
   CHECK_THAT(log, Catch::Matchers::Contains("--fit no_such_cost: not a parameter"));
-  // left to choose, it fits only what the rows determine, within the condition bound
+  // left to choose, it fits only what the rows determine, within the condition bound (and, on a
+  // cache without the rows' traces, records them first)
   const std::string out = s.dir.file("auto.toml");
-  REQUIRE(s.calibrate("--rows BS,BSLMBRC --network --bootstrap 0 --no-cross-validation", out,
-                      log) == 0);
+  REQUIRE(s.calibrate("--rows BS,BSLMBRC --network --bootstrap 0 --no-cross-validation", out, log,
+                      "empty-cache") == 0);
   INFO(log);
   const toml::table fit = toml::parse_file(out);
   const auto* fitted = fit["calibration"]["fitted"].as_array();

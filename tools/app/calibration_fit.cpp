@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <memory>
 #include <numeric>
 #include <sstream>
 #include <toml++/toml.h>
@@ -289,8 +290,12 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
   const sim::Calibration priors = sim::load_calibration(o.priors);
   const std::vector<std::string> names = fit_parameter_names(o.network);
 
-  // the work traces of every reference row (recorded now if the cache lacks them)
-  {
+  // the work traces of every reference row, recorded first if the cache lacks any
+  auto load_traces = [&] { return std::make_unique<EngineCells>(sc, ref.order, ref.n, o.cache); };
+  std::unique_ptr<EngineCells> traces;
+  try {
+    traces = load_traces();
+  } catch (const MissingTrace&) {
     RunOptions run;
     run.cache = o.cache;
     run.quiet = true;
@@ -300,8 +305,9 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     Scenario at_n = sc;
     at_n.run.n = {ref.n};
     run_scenario(at_n, run);
+    traces = load_traces();
   }
-  const EngineCells engine(sc, ref.order, ref.n, o.cache);
+  const EngineCells& engine = *traces;
   MachineSpec base;
   base.platform = platform; // the platform file's network: the priors
   base.calibration = priors;

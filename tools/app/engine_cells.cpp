@@ -27,7 +27,7 @@ EngineCells::EngineCells(const Scenario& sc, const std::vector<std::string>& met
       c.schedule = case_schedule(sc, renderer, method_by_name(m), spec);
       const std::string file = trace_file(renderer, cache, spec);
       if (!std::filesystem::exists(file))
-        throw std::runtime_error(fmt::format(
+        throw MissingTrace(fmt::format(
             "{} n = {} view {}: no work trace in {} (run the scenario first)", m, n, v, file));
       c.trace = read_trace(file);
       if (c.trace.processors.size() != static_cast<std::size_t>(n))

@@ -9,15 +9,21 @@
 #include "timeline.hpp"
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace sortlast::app {
 
+// A case whose work trace is not in the cache (run the scenario first).
+struct MissingTrace : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class EngineCells {
 public:
   // Loads the traces of `methods` at n on every view of the scenario from the cache; throws
-  // std::runtime_error naming the case whose trace is missing (run the scenario first).
+  // MissingTrace naming the first case whose trace is missing.
   EngineCells(const Scenario& scenario, const std::vector<std::string>& methods, int n,
               const CacheOptions& cache);
   ~EngineCells();
