@@ -167,6 +167,7 @@ TEST_CASE("a calibration's network override applies to its own platform only",
   REQUIRE(eth.calibration.costs.copy_per_pixel == myri.calibration.costs.copy_per_pixel);
   if (myri.calibration.network)
     REQUIRE(myri.platform.bandwidth_Bps == myri.calibration.network->bandwidth_Bps);
-  REQUIRE_THROWS_WITH(resolve_machine(s, RunOverrides{"NS9", "", "", "", 0}),
-                      Contains("network model 'NS9'"));
+  RunOverrides bad_model;
+  bad_model.model = "NS9";
+  REQUIRE_THROWS_WITH(resolve_machine(s, bad_model), Contains("network model 'NS9'"));
 }
