@@ -1,5 +1,6 @@
 // Scenario files: defaults, and a clear error naming file, line and key for bad input.
 #include "app/case_runner.hpp"
+#include "app/reference_table.hpp"
 #include "app/scenario.hpp"
 #include "temp_dir.hpp"
 
@@ -170,4 +171,14 @@ TEST_CASE("a calibration's network override applies to its own platform only",
   RunOverrides bad_model;
   bad_model.model = "NS9";
   REQUIRE_THROWS_WITH(resolve_machine(s, bad_model), Contains("network model 'NS9'"));
+}
+
+TEST_CASE("a reference table keeps its rows in the file's order", "[scenario]") {
+  const sortlast::app::ReferenceTable t =
+      sortlast::app::load_reference(SORTLAST_SOURCE_DIR "/scenarios/reference/table2.toml");
+  // the study's Table 2 order, which is not alphabetical (BSLC comes before BSLBR)
+  REQUIRE(t.order ==
+          std::vector<std::string>{"BS", "BSBRC", "BSLC", "BSLBR", "BSLBRC", "BSLMBR", "BSLMBRC"});
+  REQUIRE(t.n == 64);
+  REQUIRE(t.rows.at("BSLC").cpy == 14.4);
 }

@@ -3,6 +3,7 @@
 #include "method.hpp"
 #include "toml_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -36,6 +37,7 @@ ReferenceTable load_reference(const std::string& file) {
   const toml::table* rows = root["rows"].as_table();
   if (!rows || rows->empty())
     throw std::runtime_error(fmt::format("{}: rows: missing table of method rows", file));
+  std::vector<std::pair<std::uint32_t, std::string>> in_file_order; // TOML tables sort by key
   for (auto&& [k, v] : *rows) {
     const std::string name(k.str());
     const auto line = v.source().begin.line;
@@ -56,9 +58,12 @@ ReferenceTable load_reference(const std::string& file) {
             fmt::format("{}:{}: rows.{}.{}: expected milliseconds >= 0", file, line, name, part));
       row.part(part) = *x;
     }
-    t.order.push_back(name);
+    in_file_order.emplace_back(line, name);
     t.rows[name] = row;
   }
+  std::sort(in_file_order.begin(), in_file_order.end());
+  for (const auto& [line, name] : in_file_order)
+    t.order.push_back(name);
   return t;
 }
 

@@ -121,8 +121,9 @@ std::string format_comparison(const nlohmann::json& results, const nlohmann::jso
                    results["cases"].empty() ? "" : results["cases"][0]["volume"].get<std::string>(),
                    ref.n, m["platform"].get<std::string>(), m["model"].get<std::string>(),
                    m["calibration_file"].get<std::string>());
-  s += fmt::format(
-      "reference: {}   (* = row used for calibration; all other rows are held out)\n\n", ref.file);
+  s += fmt::format("reference: {}   (* = row used for calibration; all other rows are held out)\n",
+                   ref.file);
+  s += "simulated milliseconds, means over processors and views; rows in the paper's order\n\n";
   s += fmt::format("{:<9} {:<6}", "method", "");
   for (const std::string& p : kParts)
     s += fmt::format(" {:>8}", "T_" + p);
@@ -137,8 +138,8 @@ std::string format_comparison(const nlohmann::json& results, const nlohmann::jso
     for (const std::string& p : kParts)
       s += fmt::format(" {:>8.2f}", r["paper_ms"][p].get<double>());
     s += fmt::format("\n{:<9} {:<6}", "", "error");
-    for (const std::string& p : kParts)
-      s += fmt::format(" {:>7.0f}%", 100 * r["relative_error"][p].get<double>());
+    for (const std::string& p : kParts) // rounded first, so that no "-0%" is printed
+      s += fmt::format(" {:>7.0f}%", std::round(100 * r["relative_error"][p].get<double>()) + 0.0);
     s += "\n";
   }
   auto summary = [&](const char* key, const char* title) {
