@@ -4,31 +4,19 @@
 
 namespace sortlast::sim {
 
-namespace {
-std::uint64_t splitmix64(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-} // namespace
-
 HostNoise::HostNoise(const NoiseSpec& spec, std::uint64_t seed, int host, int rank)
     : on_(spec.any()), spec_(spec) {
-  // the detour phase from (seed, host), the jitter stream from (seed, processor)
-  std::uint64_t h = seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(host) + 1);
-  h = splitmix64(h);
-  phase_ = double(splitmix64(h) >> 11) * 0x1.0p-53 * spec_.detour_period_s; // [0, period)
-  std::uint64_t r = seed * 0x9e6c63d0676a9a99ULL ^ (static_cast<std::uint64_t>(rank) + 1);
-  state_ = splitmix64(r);
-}
-
-std::uint64_t HostNoise::next() {
-  return splitmix64(state_);
+  // the detour phase from (seed, host), the jitter stream from (seed, processor); each
+  // generator starts from the first draw of one seeded by the mixed pair
+  const std::uint64_t h = seed * 0xd1b54a32d192ed03ULL ^ (static_cast<std::uint64_t>(host) + 1);
+  const double u = double(SplitMix64(SplitMix64(h).next()).next() >> 11) * 0x1.0p-53; // [0, 1)
+  phase_ = u * spec_.detour_period_s;
+  const std::uint64_t r = seed * 0x9e6c63d0676a9a99ULL ^ (static_cast<std::uint64_t>(rank) + 1);
+  rng_ = SplitMix64(SplitMix64(r).next());
 }
 
 double HostNoise::exponential() {
-  const double u = double(next() >> 11) * 0x1.0p-53; // [0, 1)
+  const double u = double(rng_.next() >> 11) * 0x1.0p-53; // [0, 1)
   return -std::log1p(-u);
 }
 

@@ -24,6 +24,8 @@
 //   precedes every data message plays the request-to-send).
 // Without an [mpi] table the protocol is "ideal": no overhead, and every transfer starts when
 // both sides have posted, with no hand-shake (the model of earlier versions).
+#include "synthetic.hpp" // SplitMix64
+
 #include <cstdint>
 #include <limits>
 #include <string>
@@ -67,12 +69,11 @@ public:
 
 private:
   double exponential(); // Exp(1)
-  std::uint64_t next();
 
   bool on_ = false;
   NoiseSpec spec_;
-  double phase_ = 0; // first detour of this host begins at phase_ (mod period)
-  std::uint64_t state_ = 0;
+  double phase_ = 0;  // first detour of this host begins at phase_ (mod period)
+  SplitMix64 rng_{0}; // this processor's jitter draws
 };
 
 // The end of a computation of `work` seconds started at `start` on a CPU that is unavailable

@@ -5,6 +5,7 @@
 #include "least_squares.hpp"
 #include "network_bound.hpp"
 #include "scenario_run.hpp"
+#include "synthetic.hpp" // SplitMix64
 
 #include <algorithm>
 #include <cmath>
@@ -153,6 +154,7 @@ std::vector<int> all_views(int views) {
 // One fit through the engine: surrogate NNLS, engine replay, per-cell correction, until the
 // surrogate equals the engine on every cell to the tolerance.
 struct Solution {
+  std::vector<Features> rows; // the problem's rows' features, averaged over every view
   std::vector<double> theta, rho;
   std::vector<int> fitted;
   int iterations = 0;
@@ -163,11 +165,10 @@ struct Solution {
 Solution fit_through_engine(const Problem& p, const EngineCells& engine, const MachineSpec& base,
                             const FitOptions& o, const std::vector<std::string>& names,
                             const std::vector<std::size_t>& evaluated) {
-  const int views = engine.views();
-  std::vector<Features> rows;
-  for (const auto& per_view : p.features)
-    rows.push_back(mean_features(per_view, all_views(views)));
   Solution s;
+  for (const auto& per_view : p.features)
+    s.rows.push_back(mean_features(per_view, all_views(engine.views())));
+  const std::vector<Features>& rows = s.rows;
   s.theta = p.prior;
   s.rho.assign(p.cells.size(), 1.0);
   // identifiability at the priors
@@ -216,13 +217,6 @@ Solution fit_through_engine(const Problem& p, const EngineCells& engine, const M
 
 double t_all(const std::vector<sim::Breakdown>& views) {
   return mean_breakdown(views).all();
-}
-
-std::uint64_t splitmix(std::uint64_t& x) {
-  std::uint64_t z = (x += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
 }
 
 double quantile(std::vector<double> v, double q) {
@@ -341,9 +335,7 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
   out.iterations = main.iterations;
   out.engine_discrepancy = main.discrepancy;
   {
-    std::vector<Features> rows;
-    for (const auto& per_view : problem.features)
-      rows.push_back(mean_features(per_view, all_views(engine.views())));
+    const std::vector<Features>& rows = main.rows;
     std::vector<double> ones(problem.cells.size(), 1.0);
     auto columns = [&](const Eigen::MatrixXd& J) {
       Eigen::MatrixXd sub(J.rows(), static_cast<Eigen::Index>(main.fitted.size()));
@@ -369,13 +361,12 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
   // bootstrap over views: parameter spread, and the held-out rows' T_all interval
   std::vector<std::vector<double>> thetas;
   std::vector<std::vector<double>> held_all(held.size());
-  std::uint64_t state = 0x5eed;
+  SplitMix64 rng(0x5eed);
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<int> sample;
     sample.reserve(static_cast<std::size_t>(engine.views()));
     for (int v = 0; v < engine.views(); ++v)
-      sample.push_back(
-          static_cast<int>(splitmix(state) % static_cast<std::uint64_t>(engine.views())));
+      sample.push_back(static_cast<int>(rng.next() % static_cast<std::uint64_t>(engine.views())));
     std::vector<Features> rows;
     for (const auto& per_view : problem.features)
       rows.push_back(mean_features(per_view, sample));
