@@ -97,7 +97,18 @@ const std::string& check_network_model(const std::string& model) {
       fmt::format("network model '{}': expected one of CM02, LV08, SMPI, ns-3", model));
 }
 
-PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir) {
+void merge_toml(toml::table& root, const toml::table& patch) {
+  for (auto&& [key, value] : patch) {
+    toml::node* mine = root.get(key);
+    if (value.is_table() && mine && mine->is_table())
+      merge_toml(*mine->as_table(), *value.as_table());
+    else
+      root.insert_or_assign(key, value);
+  }
+}
+
+PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir,
+                           const toml::table* patch) {
   const bool is_path = name_or_path.find('/') != std::string::npos ||
                        std::filesystem::path(name_or_path).extension() == ".toml";
   const std::string file =
@@ -113,7 +124,8 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
     throw std::runtime_error(fmt::format("platform '{}': no file {} (platforms in {}: {})",
                                          name_or_path, file, platform_dir, known));
   }
-  const toml::table root = parse_toml_file(file, "platform file");
+  toml::table root = parse_toml_file(file, "platform file");
+  if (patch) merge_toml(root, *patch);
   reject_unknown(root, file, "(top)", {"platform", "network", "noise", "mpi"});
   const toml::table* p = root["platform"].as_table();
   const toml::table* n = root["network"].as_table();

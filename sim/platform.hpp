@@ -6,6 +6,7 @@
 #include "system_model.hpp"
 
 #include <string>
+#include <toml++/toml.h>
 
 namespace sortlast::sim {
 
@@ -30,7 +31,14 @@ struct PlatformSpec {
 
 // `name_or_path`: a name under `platform_dir` (myrinet2000 -> platform_dir/myrinet2000.toml) or
 // a path to a .toml file. Throws std::runtime_error naming the file, line and key.
-PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir);
+// `patch` (a sweep point's values, e.g. {network = {bandwidth_Bps = 1e9}}) replaces keys of the
+// file's tables before they are read, so patched values are validated like the file's own.
+PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir,
+                           const toml::table* patch = nullptr);
+
+// Replaces, key by key and table by table, what `patch` holds in `root` (arrays and values are
+// replaced whole).
+void merge_toml(toml::table& root, const toml::table& patch);
 
 // The network models a scenario may ask for; throws std::invalid_argument for others.
 const std::string& check_network_model(const std::string& model);

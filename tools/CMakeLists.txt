@@ -14,6 +14,7 @@ add_library(sortlast_app STATIC
   app/calibration_fit.cpp
   app/case_runner.cpp
   app/engine_cells.cpp
+  app/fork_pool.cpp
   app/identifiability.cpp
   app/least_squares.cpp
   app/png_writer.cpp
@@ -22,6 +23,8 @@ add_library(sortlast_app STATIC
   app/scenario.cpp
   app/scene.cpp
   app/scenario_run.cpp
+  app/sweep_file.cpp
+  app/sweep_run.cpp
   app/table_comparison.cpp
   app/trace_io.cpp
   ${code_version_cpp}
@@ -41,6 +44,8 @@ add_executable(sortlast
   cli/render_command.cpp
   cli/run_command.cpp
   cli/sparsity_command.cpp
+  cli/sweep_command.cpp
+  cli/list_command.cpp
   cli/table2_command.cpp
   cli/timeline_command.cpp
   cli/validators.cpp

@@ -1,5 +1,6 @@
 // sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
 #include "app/code_version.hpp"
+#include "app/fork_pool.hpp"
 #include "cli/commands.hpp"
 
 #include <CLI/CLI.hpp>
@@ -23,6 +24,9 @@ int run(int argc, char** argv) {
   sortlast::cli::register_calibrate(app);
   sortlast::cli::register_accuracy(app);
   sortlast::cli::register_timeline(app);
+  sortlast::cli::register_sweep(app);
+  sortlast::cli::register_merge(app);
+  sortlast::cli::register_list(app);
   sortlast::cli::register_case(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
@@ -45,6 +49,9 @@ int run(int argc, char** argv) {
     // One clear line, exit code 2, for any unknown subcommand, flag or bad value.
     fmt::print(stderr, "sortlast: error: {} (see sortlast --help)\n", e.what());
     return 2;
+  } catch (const sortlast::app::Interrupted& e) {
+    fmt::print(stderr, "sortlast: {}\n", e.what());
+    return e.exit_code();
   } catch (const std::exception& e) {
     fmt::print(stderr, "sortlast: error: {}\n", e.what());
     return 1;

@@ -17,8 +17,8 @@ namespace sortlast::app {
 
 MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
   MachineSpec m;
-  m.platform =
-      sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform, sc.run.platform_dir);
+  m.platform = sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform,
+                                  sc.run.platform_dir, ov.platform_patch.get());
   const std::string costs = !ov.costs.empty()       ? ov.costs
                             : !sc.run.costs.empty() ? sc.run.costs
                                                     : m.platform.calibration;
@@ -27,9 +27,14 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
         "{}: no calibration file (set platform.calibration or run.costs)", m.platform.file));
   m.calibration = sim::load_calibration(costs);
   if (m.calibration.network && m.calibration.network->platform == m.platform.name) {
-    m.platform.latency_s = m.calibration.network->latency_s;
-    m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
+    auto patched = [&](const char* key) {
+      return ov.platform_patch && (*ov.platform_patch)["network"][key].node() != nullptr;
+    };
+    if (!patched("latency_s")) m.platform.latency_s = m.calibration.network->latency_s;
+    if (!patched("bandwidth_Bps")) m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
   }
+  for (const auto& [name, value] : ov.cost_values)
+    sim::cost_parameter(m.calibration.costs, name) = value;
   m.model = sim::check_network_model(ov.model.empty() ? sc.run.model : ov.model);
   if (!ov.noise.empty() && ov.noise != "on" && ov.noise != "off")
     throw std::invalid_argument(fmt::format("--noise {}: expected on or off", ov.noise));
@@ -90,58 +95,79 @@ sim::SimulationConfig simulation_config(const Scenario& sc, const MachineSpec& m
   return config;
 }
 
-SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
-                            const CacheOptions& cache) {
-  const MachineSpec machine = resolve_machine(sc, overrides);
-  const Method method = method_by_name(spec.method);
-  SceneRenderer renderer(sc.scene, cache);
-  const std::unique_ptr<Schedule> schedule = case_schedule(sc, renderer, method, spec);
-  const std::string key = trace_key(renderer, spec, schedule->tree());
-  const std::string trace_path = trace_file_for(cache, key);
-
-  sim::Simulation simulation(simulation_config(sc, machine), spec.n); // validates before pixels
-
-  CaseTrace trace;
-  bool replayed = false;
-  if (cache.enabled && std::filesystem::exists(trace_path)) {
+PreparedCase prepare_case(const Scenario& sc, SceneRenderer& renderer, const CaseSpec& spec,
+                          const CacheOptions& cache) {
+  PreparedCase p;
+  p.spec = spec;
+  p.schedule = case_schedule(sc, renderer, method_by_name(spec.method), spec);
+  p.key = trace_key(renderer, spec, p.schedule->tree());
+  p.trace_path = trace_file_for(cache, p.key);
+  if (cache.enabled && std::filesystem::exists(p.trace_path)) {
     try {
-      trace = read_trace(trace_path);
-      replayed = trace.key == key && trace.processors.size() == static_cast<std::size_t>(spec.n);
+      CaseTrace trace = read_trace(p.trace_path);
+      if (trace.key == p.key && trace.processors.size() == static_cast<std::size_t>(spec.n))
+        p.trace = std::move(trace);
     } catch (const std::runtime_error& e) {
       fmt::print(stderr, "sortlast: warning: {} (recording it again)\n", e.what());
     }
   }
+  return p;
+}
+
+SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
+                                const PreparedCase& p, SceneRenderer& renderer,
+                                const CacheOptions& cache) {
+  const CaseSpec& spec = p.spec;
+  const Schedule& schedule = *p.schedule;
+  sim::Simulation simulation(simulation_config(sc, machine), spec.n); // validates before pixels
+  CaseTrace trace;
   std::vector<sim::ActorTimeline> timelines;
-  if (replayed) {
-    timelines = sim::run_replay(simulation, *schedule, trace.processors, 1);
+  if (p.trace) {
+    trace = *p.trace;
+    timelines = sim::run_replay(simulation, schedule, trace.processors, 1);
   } else {
-    const RenderedView rv = renderer.render(schedule->tree(), spec.view);
+    const RenderedView rv = renderer.render(schedule.tree(), spec.view);
     // the reference first, streaming over the sparse subimages: no dense copies are kept
-    const ImageD reference = composite_reference_double(rv.subimages, schedule->front_to_back());
+    const ImageD reference = composite_reference_double(rv.subimages, schedule.front_to_back());
     double p0 = 0;
     for (const SparseSubimage& s : rv.subimages)
       p0 += double(s.nonblank());
-    sim::LiveRun live = sim::run_live(simulation, method, *schedule, rv.subimages, 1);
+    sim::LiveRun live =
+        sim::run_live(simulation, method_by_name(spec.method), schedule, rv.subimages, 1);
     timelines = std::move(live.timelines);
-    trace.key = key;
+    trace.key = p.key;
     trace.processors = std::move(live.trace);
     trace.image_max_abs_error = max_abs_difference(live.final_image, reference);
     trace.nonblank_final = live.final_image.count_nonblank();
     trace.nonblank_p0_mean = p0 / double(rv.subimages.size());
-    if (cache.enabled) write_trace(trace_path, trace);
+    if (cache.enabled) write_trace(p.trace_path, trace);
   }
   // more noise draws: the same work, replayed (the engine runs one case after another)
   std::vector<std::vector<sim::ActorTimeline>> others;
   for (int seed = 2; seed <= machine.seeds; ++seed)
     others.push_back(
-        sim::run_replay(simulation, *schedule, trace.processors, static_cast<std::uint64_t>(seed)));
-  return {std::move(timelines), std::move(others), std::move(trace), replayed, schedule->rounds()};
+        sim::run_replay(simulation, schedule, trace.processors, static_cast<std::uint64_t>(seed)));
+  return {std::move(timelines), std::move(others), std::move(trace), p.trace.has_value(),
+          schedule.rounds()};
+}
+
+SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
+                            const CacheOptions& cache) {
+  const MachineSpec machine = resolve_machine(sc, overrides);
+  SceneRenderer renderer(sc.scene, cache);
+  const PreparedCase prepared = prepare_case(sc, renderer, spec, cache);
+  return simulate_prepared(sc, machine, prepared, renderer, cache);
 }
 
 nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
                         const CacheOptions& cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const SimulatedCase run = simulate_case(sc, spec, overrides, cache);
+  return case_document(
+      spec, run, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+}
+
+nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s) {
   const std::vector<sim::ActorTimeline>& timelines = run.timelines;
   const CaseTrace& trace = run.trace;
   const bool replayed = run.replayed;
@@ -210,7 +236,7 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
   j["nonblank_final"] = trace.nonblank_final;
   j["nonblank_p0_mean"] = trace.nonblank_p0_mean;
   j["trace_replayed"] = replayed;
-  j["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  j["wall_s"] = wall_s;
   return j;
 }
 

@@ -13,7 +13,11 @@
 
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <toml++/toml.h>
+#include <utility>
+#include <vector>
 
 namespace sortlast::app {
 
@@ -31,6 +35,11 @@ struct RunOverrides {
   std::string noise;    // empty: the scenario's; "on" | "off"
   int seeds = 0;        // 0: the scenario's
   std::string paje;     // non-empty: write SimGrid's Paje trace of the case there
+  // A sweep point's machine values (sweep_file.hpp; forked cases only, never passed to a
+  // `sortlast case` process): keys of the platform file's tables, and cost constants by name.
+  // They win over the calibration's network override.
+  std::shared_ptr<const toml::table> platform_patch;
+  std::vector<std::pair<std::string, double>> cost_values;
 };
 
 // The machine a case runs on, resolved from scenario and overrides.
@@ -81,6 +90,25 @@ struct SimulatedCase {
 };
 SimulatedCase simulate_case(const Scenario& scenario, const CaseSpec& spec,
                             const RunOverrides& overrides, const CacheOptions& cache);
+
+// What a case needs that does not depend on the machine, prepared once in a parent process and
+// inherited by the forked child that simulates it (fork_pool.hpp): the schedule for the view,
+// the work trace's key and file, and the trace itself when the cache holds a valid one.
+struct PreparedCase {
+  CaseSpec spec;
+  std::unique_ptr<Schedule> schedule;
+  std::string key, trace_path;
+  std::optional<CaseTrace> trace; // empty: the case runs live (and records it)
+};
+PreparedCase prepare_case(const Scenario& scenario, SceneRenderer& renderer, const CaseSpec& spec,
+                          const CacheOptions& cache);
+// Simulates a prepared case on a machine: replays its trace, or runs the kernels on the cached
+// subimages and records the trace. simulate_case is prepare_case and this, in one process.
+SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& machine,
+                                const PreparedCase& prepared, SceneRenderer& renderer,
+                                const CacheOptions& cache);
+// The case document of a simulated case (see kCaseSchema); wall_s is the only wall-clock field.
+nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
 
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
                         const RunOverrides& overrides, const CacheOptions& cache);

@@ -298,7 +298,7 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   return s;
 }
 
-RunSpec read_run(const std::string& file, const toml::table& t) {
+RunSpec read_run(const std::string& file, const toml::table& t, const toml::table* platform_patch) {
   Reader r(file, t, "run");
   RunSpec run;
   const auto dir = std::filesystem::path(file).parent_path();
@@ -378,7 +378,7 @@ RunSpec read_run(const std::string& file, const toml::table& t) {
     const std::string path_like = run.platform.find('/') != std::string::npos
                                       ? (dir / run.platform).lexically_normal().string()
                                       : run.platform;
-    const sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir);
+    const sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir, platform_patch);
     run.platform = path_like;
     for (int n : run.n) {
       const int nodes = (n + run.processors_per_node - 1) / run.processors_per_node;
@@ -415,13 +415,15 @@ std::string source_tree_path(const std::string& relative) {
   return (std::filesystem::path(SORTLAST_SOURCE_DIR) / relative).lexically_normal().string();
 }
 
-Scenario load_scenario(const std::string& path) {
+Scenario load_scenario(const std::string& path, const toml::table* patch,
+                       const toml::table* platform_patch) {
   toml::table root;
   try {
     root = sim::parse_toml_file(path, "scenario file");
   } catch (const std::runtime_error& e) {
     throw ScenarioError(e.what());
   }
+  if (patch) sim::merge_toml(root, *patch);
   Scenario sc;
   sc.path = path;
   Reader top(path, root, "");
@@ -432,7 +434,7 @@ Scenario load_scenario(const std::string& path) {
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);
   if (run) {
-    sc.run = read_run(path, *run);
+    sc.run = read_run(path, *run, platform_patch);
   } else {
     sc.run.platform_dir = default_platform_dir(path);
   }

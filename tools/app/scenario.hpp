@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <toml++/toml.h>
 #include <vector>
 
 namespace sortlast::app {
@@ -64,7 +65,11 @@ struct Scenario {
 // throws std::invalid_argument for an unknown name.
 void apply_transfer_function_preset(SceneSpec& scene, const std::string& name);
 
-Scenario load_scenario(const std::string& path);
+// `patch` replaces keys of the file before it is read (a sweep point's values, e.g.
+// {run = {n = [64]}}); `platform_patch` is applied to the platform file when the platform is
+// checked (sim::load_platform). Patched values are validated like the file's own.
+Scenario load_scenario(const std::string& path, const toml::table* patch = nullptr,
+                       const toml::table* platform_patch = nullptr);
 
 // `relative` inside the source tree this program was built from (for defaults such as the
 // study's reference table, so that commands work from any directory).

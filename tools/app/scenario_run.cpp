@@ -2,6 +2,7 @@
 #include "app/code_version.hpp"
 
 #include "atomic_file.hpp"
+#include "fork_pool.hpp"
 #include "method.hpp"
 #include "process_pool.hpp"
 #include "schedules/registry.hpp"
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <set>
 #include <unistd.h>
@@ -130,6 +132,63 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   return c;
 }
 
+namespace {
+// The path every case took before fork_pool: this program run again per case (`sortlast case`),
+// kept to measure the forked path against and to check that both give the same results.
+std::map<std::pair<int, std::string>, std::vector<nlohmann::json>>
+run_cases_per_process(const Scenario& sc, const RunOptions& o,
+                      const std::vector<std::string>& methods,
+                      const std::function<void()>& progress, std::size_t& total) {
+  const int views = sc.scene.sweep.views;
+  const std::string tmp_dir =
+      (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
+  std::filesystem::create_directories(tmp_dir);
+  struct Job {
+    std::string method;
+    int n, view;
+    std::string out;
+  };
+  std::vector<Job> jobs;
+  std::vector<ChildJob> children;
+  for (int n : sc.run.n)
+    for (const std::string& m : methods)
+      for (int v = 0; v < views; ++v) {
+        Job j{m, n, v, fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v)};
+        ChildJob c;
+        c.label = fmt::format("{} n={} view={}", m, n, v);
+        c.args = {"case",   sc.path,           "--method", m,     "--n",         std::to_string(n),
+                  "--view", std::to_string(v), "--out",    j.out, "--cache-dir", o.cache.directory};
+        if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
+        if (!o.overrides.platform.empty())
+          c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
+        if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+        if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
+        if (o.overrides.seeds > 0)
+          c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
+        jobs.push_back(j);
+        children.push_back(c);
+      }
+  total = children.size();
+  try {
+    run_children(children, o.jobs, [&](std::size_t) { progress(); });
+  } catch (...) {
+    std::filesystem::remove_all(tmp_dir);
+    throw;
+  }
+  std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+  try {
+    for (const Job& j : jobs)
+      grouped[{j.n, j.method}].push_back(read_case_result(j.out));
+  } catch (...) {
+    std::filesystem::remove_all(tmp_dir);
+    throw;
+  }
+  std::filesystem::remove_all(tmp_dir);
+
+  return grouped;
+}
+} // namespace
+
 nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const MachineSpec machine = resolve_machine(sc, o.overrides);
@@ -159,54 +218,56 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
     }
   }
 
-  const std::string tmp_dir =
-      (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
-  std::filesystem::create_directories(tmp_dir);
-  struct Job {
-    std::string method;
-    int n, view;
-    std::string out;
-  };
-  std::vector<Job> jobs;
-  std::vector<ChildJob> children;
-  for (int n : sc.run.n)
-    for (const std::string& m : methods)
-      for (int v = 0; v < views; ++v) {
-        Job j{m, n, v, fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v)};
-        ChildJob c;
-        c.label = fmt::format("{} n={} view={}", m, n, v);
-        c.args = {"case",   sc.path,           "--method", m,     "--n",         std::to_string(n),
-                  "--view", std::to_string(v), "--out",    j.out, "--cache-dir", o.cache.directory};
-        if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
-        if (!o.overrides.platform.empty())
-          c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
-        if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
-        if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
-        if (o.overrides.seeds > 0)
-          c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
-        jobs.push_back(j);
-        children.push_back(c);
-      }
-  std::size_t done = 0;
-  try {
-    run_children(children, o.jobs, [&](std::size_t) {
-      ++done;
-      if (!o.quiet && (done % 10 == 0 || done == children.size()))
-        fmt::print(stderr, "simulated {}/{} cases\n", done, children.size());
-    });
-  } catch (...) {
-    std::filesystem::remove_all(tmp_dir);
-    throw;
-  }
   std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
-  try {
-    for (const Job& j : jobs)
-      grouped[{j.n, j.method}].push_back(read_case_result(j.out));
-  } catch (...) {
-    std::filesystem::remove_all(tmp_dir);
-    throw;
+  std::size_t done = 0, total = 0;
+  auto progress = [&] {
+    ++done;
+    if (!o.quiet && (done % 10 == 0 || done == total))
+      fmt::print(stderr, "simulated {}/{} cases\n", done, total);
+  };
+  if (o.per_process) {
+    grouped = run_cases_per_process(sc, o, methods, progress, total);
+  } else {
+    // one forked child per case (fork_pool.hpp): the scenario, schedules and work traces are
+    // prepared here once and inherited; each child builds its own engine
+    SceneRenderer renderer(sc.scene, o.cache);
+    std::vector<PreparedCase> cases;
+    for (int n : sc.run.n)
+      for (const std::string& m : methods)
+        for (int v = 0; v < views; ++v)
+          cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache));
+    total = cases.size();
+    std::vector<nlohmann::json> docs(cases.size());
+    ForkJobs jobs;
+    jobs.count = cases.size();
+    jobs.work = [&](std::size_t i) {
+      const auto c0 = std::chrono::steady_clock::now();
+      const SimulatedCase run = simulate_prepared(sc, machine, cases[i], renderer, o.cache);
+      return case_document(
+                 cases[i].spec, run,
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count())
+          .dump();
+    };
+    jobs.label = [&](std::size_t i) {
+      return fmt::format("{} n={} view={}", cases[i].spec.method, cases[i].spec.n,
+                         cases[i].spec.view);
+    };
+    jobs.on_done = [&](std::size_t i, std::string&& text) {
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw std::runtime_error(
+            fmt::format("case {}: unreadable result ({})", jobs.label(i), e.what()));
+      }
+      check_case_result(j, jobs.label(i));
+      docs[i] = std::move(j);
+      progress();
+    };
+    run_forked(jobs, o.jobs);
+    for (std::size_t i = 0; i < cases.size(); ++i)
+      grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));
   }
-  std::filesystem::remove_all(tmp_dir);
 
   nlohmann::json r;
   r["scenario"] = sc.path;

@@ -13,6 +13,7 @@ struct RunOptions {
   int jobs = 2;
   bool quiet = false;
   std::vector<std::string> methods; // empty: the scenario's
+  bool per_process = false;         // run each case as `sortlast case` (the path before fork_pool)
 };
 
 // The results document: {"scenario", "code_version", "machine", "cases": [...], "wall_s"}.

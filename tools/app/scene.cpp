@@ -5,12 +5,26 @@
 #include "volume_io.hpp"
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace sortlast::app {
+
+std::string default_cache_directory() {
+  auto env = [](const char* name) -> std::string {
+    const char* v = std::getenv(name);
+    return v && *v ? std::string(v) : std::string();
+  };
+  if (std::string d = env("SORTLAST_CACHE_DIR"); !d.empty()) return d;
+  if (std::string d = env("XDG_CACHE_HOME"); !d.empty())
+    return (std::filesystem::path(d) / "sortlast").string();
+  if (std::string d = env("HOME"); !d.empty())
+    return (std::filesystem::path(d) / ".cache" / "sortlast").string();
+  return ".cache/sortlast";
+}
 
 namespace {
 constexpr const char* kCacheMagic = "SORTLAST-SUBIMAGES 1";

@@ -16,9 +16,14 @@ namespace sortlast::app {
 // Bump when the renderer's output changes for the same inputs: it invalidates every cache entry.
 constexpr int kRendererVersion = 1;
 
+// Where subimages and work traces are cached unless --cache-dir says otherwise:
+// $SORTLAST_CACHE_DIR, else $XDG_CACHE_HOME/sortlast, else $HOME/.cache/sortlast (the same folder
+// from any working directory, so a run elsewhere reuses what was rendered).
+std::string default_cache_directory();
+
 struct CacheOptions {
   bool enabled = true;
-  std::string directory = ".cache/sortlast";
+  std::string directory = default_cache_directory();
 };
 
 struct RenderedView {

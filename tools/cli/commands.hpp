@@ -13,6 +13,9 @@ void register_table2(CLI::App& app);
 void register_calibrate(CLI::App& app);
 void register_accuracy(CLI::App& app);
 void register_timeline(CLI::App& app);
+void register_sweep(CLI::App& app);
+void register_merge(CLI::App& app);
+void register_list(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

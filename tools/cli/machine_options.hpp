@@ -27,8 +27,12 @@ inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {
   cmd->add_option("--jobs", o.jobs, "cases simulated in parallel (one process each)")
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
-  cmd->add_option("--cache-dir", o.cache.directory, "subimage and work-trace cache")
+  cmd->add_option("--cache-dir", o.cache.directory,
+                  "subimage and work-trace cache (default: $SORTLAST_CACHE_DIR, else "
+                  "$XDG_CACHE_HOME/sortlast, else ~/.cache/sortlast)")
       ->capture_default_str();
+  // the path before fork_pool: `sortlast case` per case (benchmarks and equivalence tests)
+  cmd->add_flag("--per-process", o.per_process, "")->group("");
 }
 
 } // namespace sortlast::cli
