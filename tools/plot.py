@@ -6,6 +6,9 @@
   tools/plot.py fig11 ACCURACY.json --png fig11.png              bytes per processor: measured vs models
   tools/plot.py breakdown RESULTS.json --png breakdown.png       stacked T_cpy..T_fin per method
   tools/plot.py sparsity A.json[=label] B.json ... --png s.png   sparsity signatures (sortlast sparsity --json)
+  tools/plot.py table2 RESULTS.json --png t2.png                 Table 2: our stacked breakdown beside the paper's
+  tools/plot.py crossover SWEEP.jsonl --png c.png [--latency S]  fastest method per (bandwidth, latency); T_all vs bandwidth
+  tools/plot.py fig8 SWEEP.jsonl --png fig8.png                  T_all against n per method, one panel per volume
 """
 import argparse
 import json
@@ -221,11 +224,131 @@ def schedules_table(args):
     print(text, end="")
 
 
+
+PARTS = ["cpy", "syn", "com", "cal", "fin"]
+PART_COLOURS = {"cpy": "#4c72b0", "syn": "#dd8452", "com": "#55a868", "cal": "#c44e52", "fin": "#8172b3"}
+METHOD_STYLE = {"BS": "o-", "BSBRC": "s-", "BSLC": "^-", "BSLBR": "v--", "BSLBRC": "D--", "BSLMBR": "<:",
+                "BSLMBRC": ">:"}
+
+
+def table2(args):
+    doc = load(args.input, "comparison")
+    rows = doc["comparison"]["rows"]
+    fig, ax = plt.subplots(figsize=(10, 4.8))
+    width = 0.38
+    for i, r in enumerate(rows):
+        for off, key, hatch in ((-width / 2, "ours_ms", None), (width / 2, "paper_ms", "//")):
+            bottom = 0.0
+            for p in PARTS:
+                v = r[key][p]
+                ax.bar(i + off, v, width, bottom=bottom, color=PART_COLOURS[p], hatch=hatch, edgecolor="white",
+                       linewidth=0.5, label=(f"T_{p}" if i == 0 and key == "ours_ms" else None))
+                bottom += v
+    ax.set_xticks(range(len(rows)))
+    ax.set_xticklabels([f"{r['method']}{' *' if r['calibration'] else ''}" for r in rows])
+    ax.set_ylabel("simulated time, ms (mean over processors and views)")
+    ax.set_title("Table 2, n = 64: ours (left bar) beside the paper's (right bar, hatched); * calibration rows")
+    ax.legend(fontsize=8, ncol=5)
+    ax.grid(True, axis="y", alpha=0.3)
+    save(fig, args.png)
+
+
+def load_sweep(path):
+    try:
+        with open(path) as f:
+            lines = [json.loads(line) for line in f if line.strip()]
+    except (OSError, json.JSONDecodeError) as e:
+        fail(f"{path}: {e}")
+    if not lines or "sortlast_sweep" not in lines[0]:
+        fail(f"{path}: not a sortlast sweep file (sortlast sweep writes one)")
+    return lines[0], lines[1:]
+
+
+def crossover(args):
+    head, records = load_sweep(args.input)
+    bw_key, lat_key = "network.bandwidth_Bps", "network.latency_s"
+    for k in (bw_key, lat_key):
+        if k not in head["keys"]:
+            fail(f"{args.input}: the sweep does not vary {k}")
+    t = {}  # (bandwidth, latency) -> {method: T_all}
+    for r in records:
+        key = (r["values"][bw_key], r["values"][lat_key])
+        for c in r["cases"]:
+            t.setdefault(key, {})[c["method"]] = c["breakdown_ms"]["all"]
+    bws = sorted({k[0] for k in t})
+    lats = sorted({k[1] for k in t})
+    methods = sorted({m for v in t.values() for m in v}, key=lambda m: list(METHOD_STYLE).index(m)
+                     if m in METHOD_STYLE else 99)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.8))
+    # the fastest method at each point
+    import matplotlib.colors as mcolors
+    cmap = plt.get_cmap("tab10")
+    grid = [[methods.index(min(t[(b, l)], key=t[(b, l)].get)) if (b, l) in t else -1 for b in bws] for l in lats]
+
+    def edges(v):
+        e = [v[0] / (v[1] / v[0]) ** 0.5] + [(v[i] * v[i + 1]) ** 0.5 for i in range(len(v) - 1)]
+        return e + [v[-1] * (v[-1] / v[-2]) ** 0.5]
+    a1.pcolormesh([b / 1e6 for b in edges(bws)], [l * 1e6 for l in edges(lats)], grid,
+                  cmap=mcolors.ListedColormap([cmap(i) for i in range(len(methods))]),
+                  vmin=-0.5, vmax=len(methods) - 0.5, shading="flat")
+    a1.set_xscale("log")
+    a1.set_yscale("log")
+    a1.set_xlabel("link and backbone bandwidth, MB/s (log)")
+    a1.set_ylabel("latency, us (log)")
+    a1.set_title("fastest method (T_all)")
+    used = sorted({g for row in grid for g in row if g >= 0})
+    a1.legend(handles=[plt.Rectangle((0, 0), 1, 1, color=cmap(i)) for i in used], labels=[methods[i] for i in used],
+              fontsize=8, loc="upper right")
+    # T_all against bandwidth at one latency, with the points where the winner changes
+    lat = min(lats, key=lambda l: abs(l - args.latency)) if args.latency else lats[0]
+    for m in methods:
+        xs = [b for b in bws if (b, lat) in t and m in t[(b, lat)]]
+        a2.plot([b / 1e6 for b in xs], [t[(b, lat)][m] for b in xs], METHOD_STYLE.get(m, "o-"), label=m, markersize=4)
+    winners = [min(t[(b, lat)], key=t[(b, lat)].get) for b in bws if (b, lat) in t]
+    for i in range(1, len(winners)):
+        if winners[i] != winners[i - 1]:
+            x = (bws[i - 1] * bws[i]) ** 0.5 / 1e6
+            a2.axvline(x, color="grey", linestyle=":", linewidth=1)
+            a2.annotate(f"{winners[i - 1]} -> {winners[i]}", (x, a2.get_ylim()[1] if False else max(
+                t[(bws[i], lat)].values())), fontsize=7, rotation=90, va="top", ha="right")
+    a2.set_xscale("log")
+    a2.set_yscale("log")
+    a2.set_xlabel("link and backbone bandwidth, MB/s (log)")
+    a2.set_ylabel("T_all, ms (log)")
+    a2.set_title(f"T_all at latency {lat * 1e6:g} us; dotted: the fastest method changes")
+    a2.legend(fontsize=7, ncol=2)
+    a2.grid(True, which="both", alpha=0.3)
+    save(fig, args.png)
+
+
+def fig8(args):
+    head, records = load_sweep(args.input)
+    if "volume" not in head["keys"]:
+        fail(f"{args.input}: the sweep does not vary volume")
+    series = {}  # volume -> method -> [(n, T_all)]
+    for r in records:
+        for c in r["cases"]:
+            series.setdefault(c["volume"], {}).setdefault(c["method"], []).append((c["n"], c["breakdown_ms"]["all"]))
+    vols = list(series)
+    fig, axes = plt.subplots(1, len(vols), figsize=(4.2 * len(vols), 4.2), squeeze=False)
+    for ax, v in zip(axes[0], vols):
+        for m, pts in series[v].items():
+            pts.sort()
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], METHOD_STYLE.get(m, "o-"), label=m, markersize=4)
+        ax.set_xscale("log", base=2)
+        ax.set_xlabel("processors n")
+        ax.set_ylabel("T_all, ms")
+        ax.set_title(v)
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0][0].legend(fontsize=7)
+    save(fig, args.png)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = ap.add_subparsers(dest="figure", required=True)
     for name, fn in [("accuracy", accuracy), ("fig9", fig9), ("fig11", fig11), ("breakdown", breakdown),
-                     ("timeline", timeline)]:
+                     ("timeline", timeline), ("table2", table2), ("fig8", fig8)]:
         p = sub.add_parser(name)
         p.add_argument("input")
         p.add_argument("--png", required=True)
@@ -235,6 +358,11 @@ def main():
     p.add_argument("--n", type=int, default=64)
     p.add_argument("--png", required=True)
     p.set_defaults(fn=sparsity)
+    p = sub.add_parser("crossover")
+    p.add_argument("input", help="sortlast sweep JSON Lines varying network.bandwidth_Bps and network.latency_s")
+    p.add_argument("--latency", type=float, default=None, help="latency of the right panel, s (default: the lowest)")
+    p.add_argument("--png", required=True)
+    p.set_defaults(fn=crossover)
     p = sub.add_parser("schedules-table")
     p.add_argument("input", help="directory of tools/schedules-table.sh results")
     p.add_argument("output", help="markdown file to write")

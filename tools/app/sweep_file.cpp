@@ -42,9 +42,9 @@ constexpr ScenarioKey kScenarioKeys[] = {
 constexpr const char* kPlatformTables[] = {"network", "mpi", "noise", "platform", "topology"};
 
 std::string known_keys() {
-  std::string s;
+  std::string s = "scenario";
   for (const ScenarioKey& k : kScenarioKeys)
-    s += std::string(s.empty() ? "" : ", ") + k.key;
+    s += std::string(", ") + k.key;
   for (const char* t : kPlatformTables)
     s += fmt::format(", \"{}.KEY\"", t);
   return s + ", \"costs.NAME\"";
@@ -152,6 +152,7 @@ Axis read_axis(const std::string& file, const std::string& key, const toml::node
 // Checks a key's name (not its value) and returns where a problem with it is reported.
 void check_key(const std::string& file, std::size_t line, const std::string& where,
                const std::string& key) {
+  if (key == "scenario") return; // the base scenario file itself (relative to the sweep file)
   for (const ScenarioKey& k : kScenarioKeys)
     if (key == k.key) return;
   const auto dot = key.find('.');
@@ -212,11 +213,8 @@ SweepFile load_sweep(const std::string& path) {
       fail(path, v.source().begin.line, "sweep." + std::string(k.str()),
            "unknown key (expected scenario, combine)");
   const auto scenario = (*head)["scenario"].value<std::string>();
-  if (!scenario)
-    fail(path, head->source().begin.line, "sweep.scenario",
-         "missing (the base scenario file, relative to the sweep file)");
   const auto dir = std::filesystem::path(path).parent_path();
-  sw.scenario_path = (dir / *scenario).lexically_normal().string();
+  if (scenario) sw.scenario_path = (dir / *scenario).lexically_normal().string();
   const std::string combine = (*head)["combine"].value_or(std::string("product"));
   if (combine != "product" && combine != "zip")
     fail(path, (*head)["combine"].node()->source().begin.line, "sweep.combine",
@@ -324,11 +322,19 @@ SweepFile load_sweep(const std::string& path) {
     pt.index = i;
     pt.values = nlohmann::json::object();
     toml::table scenario_patch, platform_patch;
+    std::string base = sw.scenario_path;
     nlohmann::json scenario_values = nlohmann::json::object();
     for (std::size_t vi = 0; vi < p.values.size(); ++vi) {
       const std::string& key = p.values[vi].first;
       const nlohmann::json& value = p.values[vi].second;
       pt.values[key] = value;
+      if (key == "scenario") {
+        if (!value.is_string())
+          fail(path, p.lines[vi], p.where_prefix + ".\"scenario\"",
+               "expected a scenario file name (relative to the sweep file)");
+        base = (dir / value.get<std::string>()).lexically_normal().string();
+        continue;
+      }
       bool done = false;
       for (const ScenarioKey& k : kScenarioKeys)
         if (key == k.key) {
@@ -377,12 +383,18 @@ SweepFile load_sweep(const std::string& path) {
       std::ostringstream shape;
       for (const char* t : {"topology", "platform"})
         if (const toml::table* pt_table = platform_patch[t].as_table()) shape << t << *pt_table;
-      const std::string signature = scenario_values.dump() + "|" + shape.str();
+      if (base.empty())
+        fail(path, head->source().begin.line, "sweep.scenario",
+             "missing (the base scenario file, relative to the sweep file, here or as a key)");
+      if (std::find(sw.scenario_files.begin(), sw.scenario_files.end(), base) ==
+          sw.scenario_files.end())
+        sw.scenario_files.push_back(base);
+      const std::string signature = base + "|" + scenario_values.dump() + "|" + shape.str();
       auto it = scenarios.find(signature);
       if (it == scenarios.end())
         it = scenarios
-                 .emplace(signature, load_scenario(sw.scenario_path, &scenario_patch,
-                                                   pt.overrides.platform_patch.get()))
+                 .emplace(signature,
+                          load_scenario(base, &scenario_patch, pt.overrides.platform_patch.get()))
                  .first;
       pt.scenario = it->second;
       pt.machine = resolve_machine(pt.scenario, pt.overrides); // the machine's values, checked
@@ -391,7 +403,9 @@ SweepFile load_sweep(const std::string& path) {
     }
     sw.points.push_back(std::move(pt));
   }
-  const std::string bytes = file_bytes(path) + file_bytes(sw.scenario_path);
+  std::string bytes = file_bytes(path);
+  for (const std::string& f : sw.scenario_files)
+    bytes += file_bytes(f);
   sw.fingerprint = fmt::format("{:016x}", fnv1a64(bytes.data(), bytes.size()));
   return sw;
 }

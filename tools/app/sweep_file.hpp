@@ -17,11 +17,11 @@
 //   method = "BSLC"
 //   "costs.scan_per_pixel" = 5e-8
 //
-// Keys: the scenario's n, method, views, screen ([w, h]), model, platform, processors_per_node,
-// noise ("on" | "off"), seeds, crosstraffic; any key of the platform file's tables as
-// "network.KEY", "mpi.KEY", "noise.KEY", "platform.KEY", "topology.KEY"; cost constants as
-// "costs.NAME". A point runs the base scenario with its values: every method and n of the
-// scenario that the point does not set, every view.
+// Keys: "scenario" (another base scenario file, e.g. one per volume), the scenario's n, method,
+// views, screen ([w, h]), model, platform, processors_per_node, noise ("on" | "off"), seeds,
+// crosstraffic; any key of the platform file's tables as "network.KEY", "mpi.KEY", "noise.KEY",
+// "platform.KEY", "topology.KEY"; cost constants as "costs.NAME". A point runs the base scenario
+// with its values: every method and n of the scenario that the point does not set, every view.
 #include "case_runner.hpp"
 #include "scenario.hpp"
 
@@ -43,8 +43,9 @@ struct SweepPoint {
 
 struct SweepFile {
   std::string path;
-  std::string scenario_path;
-  std::vector<std::string> keys; // in the order written
+  std::string scenario_path;               // [sweep] scenario (empty: every point names one)
+  std::vector<std::string> scenario_files; // every base scenario the points use
+  std::vector<std::string> keys;           // in the order written
   std::vector<SweepPoint> points;
   std::string fingerprint; // hash of the sweep and base scenario files' bytes (for resume/merge)
 };

@@ -33,7 +33,7 @@ std::string shard_name(int k, int n) {
 nlohmann::json header(const SweepFile& sw, int shard, int shards) {
   return {{"sortlast_sweep", 1},
           {"sweep", sw.path},
-          {"scenario", sw.scenario_path},
+          {"scenario", sw.scenario_files},
           {"fingerprint", sw.fingerprint},
           {"code_version", code_version()},
           {"keys", sw.keys},
@@ -143,8 +143,10 @@ private:
   Clock::time_point t0_, last_;
 };
 
-std::string scene_signature(const SceneSpec& s) {
-  return fmt::format("{}x{} views={}", s.width, s.height, s.sweep.views);
+// The scene of a point: its base scenario file, with the screen and view count a point may set.
+std::string scene_signature(const Scenario& sc) {
+  return fmt::format("{} {}x{} views={}", sc.path, sc.scene.width, sc.scene.height,
+                     sc.scene.sweep.views);
 }
 
 } // namespace
@@ -182,7 +184,7 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
   // 1. subimages: one scene per screen and view count, rendered here once
   std::map<std::string, std::unique_ptr<SceneRenderer>> renderers;
   auto renderer_for = [&](const SweepPoint& p) -> SceneRenderer& {
-    auto& r = renderers[scene_signature(p.scenario.scene)];
+    auto& r = renderers[scene_signature(p.scenario)];
     if (!r) r = std::make_unique<SceneRenderer>(p.scenario.scene, o.cache);
     return *r;
   };
@@ -191,13 +193,13 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
     for (int n : p->scenario.run.n)
       for (const std::string& m : p->scenario.run.methods) {
         const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
-        const std::string key = scene_signature(p->scenario.scene) + " " + tree.shape();
+        const std::string key = scene_signature(p->scenario) + " " + tree.shape();
         if (!rendered.insert(key).second) continue;
         for (int v = 0; v < p->scenario.scene.sweep.views; ++v) {
           const RenderedView rv = renderer_for(*p).render(tree, v);
           if (!o.quiet && !rv.cache_hit)
             fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", v + 1,
-                       p->scenario.scene.sweep.views, scene_signature(p->scenario.scene), n,
+                       p->scenario.scene.sweep.views, scene_signature(p->scenario), n,
                        rv.volume_wall_s + rv.render_wall_s);
         }
       }
@@ -211,7 +213,7 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
   std::map<std::string, const SweepPoint*> first_user;
   std::vector<std::vector<CaseRef>> point_cases(todo.size());
   auto case_key = [](const SweepPoint& p, const CaseSpec& c) {
-    return fmt::format("{} {} {} {}", scene_signature(p.scenario.scene), c.method, c.n, c.view);
+    return fmt::format("{} {} {} {}", scene_signature(p.scenario), c.method, c.n, c.view);
   };
   for (std::size_t i = 0; i < todo.size(); ++i) {
     const SweepPoint& p = *todo[i];
