@@ -31,7 +31,8 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
-find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage
+find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage, the zlib codec
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4) # the LZ4 codec
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE) # calibration: least squares, SVD
 

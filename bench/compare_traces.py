@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Compares the work traces of two cache directories case by case: the traces of schema 1
 (positional counters, one partner per stage) against schema 2 (named fields, sends/receives per
-round). Cases are matched by their key without the version suffixes. Exit 1 on any difference.
+round; schema 3 adds the byte codecs' counters, which schema 2 lacks, so they are not compared).
+Cases are matched by their key without the version suffixes. Exit 1 on any difference.
 Usage: bench/compare_traces.py OLD_CACHE_DIR NEW_CACHE_DIR"""
 import glob, json, re, sys
 

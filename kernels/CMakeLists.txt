@@ -8,6 +8,7 @@
 file(GLOB schedule_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compositing/schedules/*.cpp)
 add_library(sortlast_compositing STATIC
   compositing/bounding.cpp
+  compositing/codec.cpp
   compositing/compositing_tree.cpp
   compositing/compositor.cpp
   compositing/footprint.cpp
@@ -23,7 +24,8 @@ add_library(sortlast_compositing STATIC
   ${schedule_sources}
 )
 target_include_directories(sortlast_compositing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/compositing)
-target_link_libraries(sortlast_compositing PUBLIC fmt::fmt)
+# zlib and LZ4: the byte codecs on packed pixels (codec.hpp)
+target_link_libraries(sortlast_compositing PUBLIC fmt::fmt PRIVATE ZLIB::ZLIB PkgConfig::LZ4)
 
 add_library(sortlast_scene STATIC
   scene/camera.cpp

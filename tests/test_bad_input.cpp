@@ -56,7 +56,8 @@ TEST_CASE("a schedule that does not allow n says so", "[bad-input]") {
                       Contains("every k >= 2"));
   REQUIRE_THROWS_WITH(run_in_process(method_by_name("swap7-BR-raw"), six, rank_order()),
                       Contains("unknown schedule 'swap7'") && Contains("23swap"));
-  REQUIRE_THROWS_WITH(method_by_name("23swap-BR-lz4"), Contains("codec raw or RLE"));
+  // codec names are case-sensitive: LZ4, not lz4
+  REQUIRE_THROWS_WITH(method_by_name("23swap-BR-lz4"), Contains("codec raw, RLE, zlib or LZ4"));
   REQUIRE_THROWS_WITH(method_by_name("23swap-XBR-raw"), Contains("rect none, BR"));
 }
 

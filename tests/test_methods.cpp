@@ -1,4 +1,5 @@
-// The seven methods end to end through the in-process driver.
+// The seven methods, and the byte-codec aliases (BSLBR-zlib, ..., BSLMBR-LZ4), end to end
+// through the in-process driver.
 #include "inprocess.hpp"
 #include "naive.hpp"
 
@@ -30,7 +31,7 @@ VisibilityOrder mixed_order(int stages) {
 }
 } // namespace
 
-TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64", "[methods]") {
+TEST_CASE("every alias equals the serial reference for n = 1, 2, 4, 8, 64", "[methods]") {
   for (int n : {1, 2, 4, 8, 64}) {
     const auto scene = random_blob_scene(96, 80, n, 1000 + static_cast<std::uint64_t>(n));
     const VisibilityOrder order = mixed_order(binary_swap_stages(n));
@@ -38,7 +39,7 @@ TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64",
     const Image ref_float = composite_reference(scene, ftb);
     const ImageLD exact = composite_reference_long_double(scene, ftb);
     REQUIRE(error_to_bound_ratio(ref_float, exact, linear_composite_bound(n)) <= 1.0);
-    for (const Method& m : all_methods()) {
+    for (const Method& m : method_aliases()) {
       INFO(fmt::format("method {} n {}", m.name, n));
       const InProcessResult r = run_in_process(m, scene, order);
       REQUIRE(error_to_bound_ratio(r.final_image, exact, tree_composite_bound(n)) <= 1.0);
@@ -52,6 +53,14 @@ TEST_CASE("all seven methods equal the serial reference for n = 1, 2, 4, 8, 64",
           if (m.codec == Codec::None) REQUIRE(s.payload_bytes_sent() == 16 * s.pixels_sent());
           if (m.codec == Codec::Rle)
             REQUIRE(s.payload_bytes_sent() <= rle_worst_case_bytes(s.pixels_sent()));
+          if (m.codec == Codec::Zlib || m.codec == Codec::Lz4) {
+            // what went into the compressor is the raw footprint; out came at most its bound
+            const std::uint64_t in = 16 * s.pixels_sent();
+            REQUIRE(s.pack.zlib_compressed + s.pack.lz4_compressed == in);
+            REQUIRE(s.payload_bytes_sent() <= in + in / 100 + 64 * s.sends.size());
+            REQUIRE(s.absorb.zlib_decompressed + s.absorb.lz4_decompressed ==
+                    16 * s.absorb.composited);
+          }
         }
       }
     }
@@ -77,7 +86,7 @@ TEST_CASE("dense images: every method sends half its current region per stage", 
   for (int i = 0; i < n; ++i)
     scene.push_back(random_sparse(w, h, 1.0, 2000 + static_cast<std::uint64_t>(i)));
   const std::uint64_t A = static_cast<std::uint64_t>(w) * h;
-  for (const Method& m : all_methods()) {
+  for (const Method& m : method_aliases()) {
     INFO(m.name);
     const InProcessResult r = run_in_process(m, scene, VisibilityOrder::uniform(6, true));
     for (const auto& p : r.processors) {
@@ -98,7 +107,7 @@ TEST_CASE("dense images: every method sends half its current region per stage", 
 TEST_CASE("blank subimages send only headers", "[methods]") {
   const int n = 8;
   const std::vector<Image> scene(n, Image(40, 24));
-  for (const Method& m : all_methods()) {
+  for (const Method& m : method_aliases()) {
     INFO(m.name);
     const InProcessResult r = run_in_process(m, scene, VisibilityOrder::uniform(3, true));
     REQUIRE(r.final_image.count_nonblank() == 0);
@@ -107,7 +116,7 @@ TEST_CASE("blank subimages send only headers", "[methods]") {
         REQUIRE(s.absorb.composited == 0);
         if (m.rect != RectMode::None) REQUIRE(s.payload_bytes_sent() == 0);
         // without a rectangle, RLE still says "all blank" in one run header
-        else
+        else if (m.codec == Codec::Rle)
           REQUIRE(s.payload_bytes_sent() == kRunHeaderBytes);
         REQUIRE(s.header_bytes_sent() <= 32);
       }
@@ -125,7 +134,7 @@ TEST_CASE("disjoint bands: the result equals each band's owner pixel for pixel",
           const int band = (rows ? y : x) * n / (rows ? h : w);
           scene[static_cast<std::size_t>(band)].at(x, y) = full.at(x, y);
         }
-      for (const Method& m : all_methods()) {
+      for (const Method& m : method_aliases()) {
         INFO(fmt::format("{} n {} rows {}", m.name, n, rows));
         const InProcessResult r = run_in_process(m, scene, mixed_order(binary_swap_stages(n)));
         REQUIRE(r.final_image.pixels() == full.pixels());

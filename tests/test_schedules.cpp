@@ -189,8 +189,8 @@ TEST_CASE("every schedule's final image is the serial reference within its bound
       const ImageLD exact = composite_reference_long_double(scene, s->front_to_back());
       const ErrorBound bound = over_depth_bound(s->over_depth(), n);
       const std::vector<std::string> modes =
-          n <= 100 ? std::vector<std::string>{"none-raw", "BR-raw", "MBR-raw",
-                                              "none-RLE", "BR-RLE", "MBR-RLE"}
+          n <= 100 ? std::vector<std::string>{"none-raw", "BR-raw",  "MBR-raw",  "none-RLE",
+                                              "BR-RLE",   "MBR-RLE", "none-LZ4", "MBR-zlib"}
                    : std::vector<std::string>{"none-raw", "MBR-RLE"};
       for (const std::string& mode : modes) {
         INFO(fmt::format("{}-{} n = {}", name, mode, n));

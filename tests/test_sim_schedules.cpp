@@ -33,7 +33,9 @@ nlohmann::json trace_json(const std::vector<ProcessorTrace>& t) {
       for (const ReceiveRecord& m : s.receives)
         receives.push_back({m.from, m.depth == Depth::ReceivedInFront, m.replaces, m.bytes});
       j.push_back({sends, receives, s.pack.scanned, s.pack.copied, s.pack.runs_encoded,
-                   s.absorb.composited, s.absorb.runs_decoded, s.absorb.rows_updated});
+                   s.absorb.composited, s.absorb.runs_decoded, s.absorb.rows_updated,
+                   s.pack.zlib_compressed, s.pack.lz4_compressed, s.absorb.zlib_decompressed,
+                   s.absorb.lz4_decompressed});
     }
   return j;
 }
@@ -43,7 +45,7 @@ TEST_CASE("every schedule runs live in SimGrid as in process, and its trace repl
           "[sim][schedules]") {
   const SimulationConfig cfg = test_config(false);
   for (const Case& c : kCases)
-    for (const char* mode : {"MBR-RLE", "BR-raw"}) {
+    for (const char* mode : {"MBR-RLE", "BR-raw", "MBR-LZ4"}) {
       const Method m = method_by_name(fmt::format("{}-{}", c.schedule, mode));
       INFO(m.name << " n " << c.n);
       const auto scene = random_blob_scene(53, 47, c.n, 31 + static_cast<std::uint64_t>(c.n));

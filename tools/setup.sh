@@ -13,7 +13,8 @@ packages=(
   libcli11-dev            # command line
   nlohmann-json3-dev      # results files
   libpng-dev              # PNG images
-  zlib1g-dev              # gzip NRRD and compressed MetaImage volumes
+  zlib1g-dev              # gzip NRRD and compressed MetaImage volumes; the zlib codec
+  liblz4-dev              # the LZ4 codec (methods ...-LZ4)
   libeigen3-dev           # Eigen: calibration's least squares and SVD
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots

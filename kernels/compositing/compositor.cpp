@@ -1,5 +1,7 @@
 #include "compositor.hpp"
 
+#include "codec.hpp"
+
 #include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -74,6 +76,7 @@ Message ProcessorCompositor::pack_one(const Region& region, WorkCounters& counte
     m.rle = rle_encode(image_, m.footprint, counters);
     m.payload_bytes = m.rle.bytes();
   } else {
+    // raw, and the byte codecs' input: the footprint's pixels packed as they are
     m.raw.reserve(static_cast<std::size_t>(m.footprint.pixels));
     for (const RowSegment& s : m.footprint.segments) {
       const Pixel* row = image_.row(s.y);
@@ -81,6 +84,13 @@ Message ProcessorCompositor::pack_one(const Region& region, WorkCounters& counte
     }
     m.payload_bytes = m.footprint.pixels * static_cast<std::uint64_t>(kPixelBytes);
     counters.copied += m.footprint.pixels;
+    if (is_byte_codec(method_.codec) && m.footprint.pixels > 0) {
+      const std::uint64_t in = m.payload_bytes;
+      compress_bytes(method_.codec, m.raw.data(), static_cast<std::size_t>(in), m.compressed);
+      std::vector<Pixel>().swap(m.raw); // the receiver gets only the compressed block
+      m.payload_bytes = m.compressed.size();
+      (method_.codec == Codec::Zlib ? counters.zlib_compressed : counters.lz4_compressed) += in;
+    }
     counters.bytes_produced += m.payload_bytes;
   }
   m.header_bytes = kMessageFixedHeaderBytes + geometry_bytes(method_.rect, m.footprint);
@@ -117,11 +127,28 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
     if (method_.codec == Codec::Rle) {
       rle_decode_composite(message.rle, message.footprint, image_, rc.depth, counters);
     } else {
-      if (message.raw.size() != message.footprint.pixels)
+      std::vector<Pixel> decompressed;
+      const std::vector<Pixel>* raw = &message.raw;
+      if (is_byte_codec(method_.codec) && message.footprint.pixels > 0) {
+        // decompress the whole block first: a corrupt one leaves the image untouched
+        decompressed.resize(static_cast<std::size_t>(message.footprint.pixels));
+        const std::uint64_t out =
+            message.footprint.pixels * static_cast<std::uint64_t>(kPixelBytes);
+        try {
+          decompress_bytes(method_.codec, message.compressed.data(), message.compressed.size(),
+                           decompressed.data(), static_cast<std::size_t>(out));
+        } catch (const std::runtime_error& e) {
+          throw std::invalid_argument(fmt::format("processor {} stage {}: {}", rank_, k, e.what()));
+        }
+        (method_.codec == Codec::Zlib ? counters.zlib_decompressed : counters.lz4_decompressed) +=
+            out;
+        raw = &decompressed;
+      }
+      if (raw->size() != message.footprint.pixels)
         throw std::invalid_argument(
             fmt::format("processor {} stage {}: message carries {} pixels, its footprint {}", rank_,
-                        k, message.raw.size(), message.footprint.pixels));
-      const Pixel* next = message.raw.data();
+                        k, raw->size(), message.footprint.pixels));
+      const Pixel* next = raw->data();
       for (const RowSegment& s : message.footprint.segments) {
         const auto w = static_cast<std::size_t>(s.width());
         composite_span(image_.row(s.y) + s.x0, next, w, rc.depth);

@@ -17,7 +17,7 @@ namespace sortlast {
 
 // Bump whenever a kernel's work counters or message sizes change for the same input: it is part
 // of the work-trace cache key, so a kernel change never replays a stale trace.
-constexpr int kKernelVersion = 2;
+constexpr int kKernelVersion = 3; // 3: zlib and LZ4 codecs and their four counters
 
 class ProcessorCompositor {
 public:

@@ -1,7 +1,7 @@
 #pragma once
 // What one processor hands its partner at one stage: a small header (sizes and geometry) and the
-// data (raw pixels or an RLE stream). Only the sizes matter on a simulated network; the content
-// is handed over by pointer.
+// data (raw pixels, an RLE stream, or the raw pixels packed and compressed by zlib or LZ4). Only
+// the sizes matter on a simulated network; the content is handed over by pointer.
 #include "footprint.hpp"
 #include "rle.hpp"
 
@@ -17,6 +17,8 @@ struct Message {
   Footprint footprint;    // where the payload's pixels belong (sender's sent region, clipped)
   std::vector<Pixel> raw; // Codec::None: every footprint pixel, blanks included
   RleStream rle;          // Codec::Rle
+  std::vector<std::uint8_t> compressed; // Codec::Zlib, Codec::Lz4: the packed raw pixels,
+                                        // compressed as one block (empty for no pixels)
   std::uint64_t header_bytes = 0;
   std::uint64_t payload_bytes = 0;
   std::uint64_t bytes() const { return header_bytes + payload_bytes; }

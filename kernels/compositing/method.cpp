@@ -18,21 +18,33 @@ const std::array<Method, 7>& all_methods() {
   return methods;
 }
 
+const std::vector<Method>& method_aliases() {
+  static const std::vector<Method> aliases = [] {
+    std::vector<Method> a(all_methods().begin(), all_methods().end());
+    a.push_back({"BSLBR-zlib", "bswap-interleaved", RectMode::Single, Codec::Zlib});
+    a.push_back({"BSLBR-LZ4", "bswap-interleaved", RectMode::Single, Codec::Lz4});
+    a.push_back({"BSLMBR-zlib", "bswap-interleaved", RectMode::Multiple, Codec::Zlib});
+    a.push_back({"BSLMBR-LZ4", "bswap-interleaved", RectMode::Multiple, Codec::Lz4});
+    return a;
+  }();
+  return aliases;
+}
+
 std::string Method::canonical() const {
   return fmt::format("{}-{}-{}", schedule, to_string(rect), to_string(codec));
 }
 
 Method method_by_name(std::string_view name) {
-  for (const Method& m : all_methods())
+  for (const Method& m : method_aliases())
     if (m.name == name) return m;
   // <schedule>-<rect>-<codec>: the schedule part may itself hold '-' (bswap-block)
   const auto expected = [&] {
     std::string aliases;
-    for (const Method& m : all_methods())
+    for (const Method& m : method_aliases())
       aliases += (aliases.empty() ? "" : ", ") + m.name;
     return std::invalid_argument(fmt::format(
         "unknown method '{}': expected one of {} or <schedule>-<rect>-<codec> with rect none, BR "
-        "or MBR and codec raw or RLE (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
+        "or MBR and codec raw, RLE, zlib or LZ4 (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
         name, aliases));
   };
   const std::size_t c = name.rfind('-');
@@ -55,6 +67,10 @@ Method method_by_name(std::string_view name) {
     m.codec = Codec::None;
   else if (codec == "RLE")
     m.codec = Codec::Rle;
+  else if (codec == "zlib")
+    m.codec = Codec::Zlib;
+  else if (codec == "LZ4")
+    m.codec = Codec::Lz4;
   else
     throw expected();
   return m;
@@ -75,7 +91,17 @@ std::string_view to_string(RectMode m) {
   return "?";
 }
 std::string_view to_string(Codec c) {
-  return c == Codec::None ? "raw" : "RLE";
+  switch (c) {
+  case Codec::None:
+    return "raw";
+  case Codec::Rle:
+    return "RLE";
+  case Codec::Zlib:
+    return "zlib";
+  case Codec::Lz4:
+    return "LZ4";
+  }
+  return "?";
 }
 
 } // namespace sortlast

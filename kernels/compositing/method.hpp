@@ -7,12 +7,16 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace sortlast {
 
 enum class Splitting { Block, Interleaved };    // binary swap's two ways to halve a region
 enum class RectMode { None, Single, Multiple }; // no rectangle, one BR, one span per scanline
-enum class Codec { None, Rle };
+// raw pixels, the study's RLE of blank runs, or a general-purpose byte codec applied to the
+// packed raw pixels (the footprint's float RGBA, blanks included): zlib (deflate at
+// kZlibLevel, codec.hpp) or LZ4 (its default fast mode).
+enum class Codec { None, Rle, Zlib, Lz4 };
 
 struct Method {
   std::string name;     // as the user wrote it (results report this name)
@@ -24,12 +28,15 @@ struct Method {
 
 // The study's seven methods (BS, BSBRC, BSLC, BSLBR, BSLBRC, BSLMBR, BSLMBRC), in its order.
 const std::array<Method, 7>& all_methods();
+// Every alias: the study's seven, then the byte codecs on the study's interleaved rectangles
+// (BSLBR-zlib, BSLBR-LZ4, BSLMBR-zlib, BSLMBR-LZ4: bswap-interleaved-{BR,MBR}-{zlib,LZ4}).
+const std::vector<Method>& method_aliases();
 // An alias of the study or a canonical name. Throws std::invalid_argument saying what is
 // expected. The schedule part is checked when a schedule is made (it needs n).
 Method method_by_name(std::string_view name);
 
 std::string_view to_string(Splitting s);
 std::string_view to_string(RectMode m); // none | BR | MBR
-std::string_view to_string(Codec c);    // raw | RLE
+std::string_view to_string(Codec c);    // raw | RLE | zlib | LZ4
 
 } // namespace sortlast
