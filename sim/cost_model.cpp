@@ -16,6 +16,21 @@ const std::vector<std::string>& cost_parameter_names() {
   return names;
 }
 
+const std::vector<std::string>& codec_cost_parameter_names() {
+  static const std::vector<std::string> names{"zlib_compress_per_byte", "zlib_decompress_per_byte",
+                                              "lz4_compress_per_byte", "lz4_decompress_per_byte"};
+  return names;
+}
+
+const std::vector<std::string>& all_cost_parameter_names() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> all = cost_parameter_names();
+    all.insert(all.end(), codec_cost_parameter_names().begin(), codec_cost_parameter_names().end());
+    return all;
+  }();
+  return names;
+}
+
 double& cost_parameter(CostModel& m, const std::string& name) {
   if (name == "scan_per_pixel") return m.scan_per_pixel;
   if (name == "copy_per_pixel") return m.copy_per_pixel;
@@ -23,6 +38,10 @@ double& cost_parameter(CostModel& m, const std::string& name) {
   if (name == "over_per_pixel") return m.over_per_pixel;
   if (name == "run_decode") return m.run_decode;
   if (name == "row_update") return m.row_update;
+  if (name == "zlib_compress_per_byte") return m.zlib_compress_per_byte;
+  if (name == "zlib_decompress_per_byte") return m.zlib_decompress_per_byte;
+  if (name == "lz4_compress_per_byte") return m.lz4_compress_per_byte;
+  if (name == "lz4_decompress_per_byte") return m.lz4_decompress_per_byte;
   throw std::invalid_argument("unknown cost parameter " + name);
 }
 
@@ -38,7 +57,7 @@ Calibration load_calibration(const std::string& file) {
   const toml::table* costs = root["costs"].as_table();
   if (!costs) throw std::runtime_error(fmt::format("{}: missing table [costs]", file));
   for (auto&& [k, v] : *costs) {
-    const auto& names = cost_parameter_names();
+    const auto& names = all_cost_parameter_names();
     if (std::find(names.begin(), names.end(), std::string(k.str())) == names.end())
       throw std::runtime_error(fmt::format("{}:{}: costs.{}: unknown cost parameter", file,
                                            v.source().begin.line, k.str()));
@@ -46,7 +65,7 @@ Calibration load_calibration(const std::string& file) {
       throw std::runtime_error(fmt::format("{}:{}: costs.{}: expected seconds >= 0", file,
                                            v.source().begin.line, k.str()));
   }
-  for (const std::string& name : cost_parameter_names()) {
+  for (const std::string& name : all_cost_parameter_names()) {
     const toml::node* n = costs->get(name);
     if (!n)
       throw std::runtime_error(
@@ -55,6 +74,7 @@ Calibration load_calibration(const std::string& file) {
   }
   if (const toml::table* meta = root["calibration"].as_table()) {
     c.command = (*meta)["command"].value_or(std::string());
+    c.codec_costs_source = (*meta)["codec_costs_source"].value_or(std::string());
     if (const toml::array* rows = (*meta)["rows"].as_array())
       for (const toml::node& r : *rows)
         c.rows.push_back(r.value_or(std::string()));

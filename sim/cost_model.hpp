@@ -18,14 +18,25 @@ struct CostModel {
   double over_per_pixel = 0;
   double run_decode = 0;
   double row_update = 0;
+  // byte codecs, seconds per uncompressed byte: compressing on the send side (T_cpy),
+  // decompressing on the receive side (T_cal). Measured rates scaled to the target CPU, never
+  // fitted (no reference row uses a byte codec).
+  double zlib_compress_per_byte = 0;
+  double zlib_decompress_per_byte = 0;
+  double lz4_compress_per_byte = 0;
+  double lz4_decompress_per_byte = 0;
 
   double pack_seconds(const WorkCounters& c) const {
     return scan_per_pixel * double(c.scanned) + copy_per_pixel * double(c.copied) +
-           run_encode * double(c.runs_encoded);
+           run_encode * double(c.runs_encoded) +
+           zlib_compress_per_byte * double(c.zlib_compressed) +
+           lz4_compress_per_byte * double(c.lz4_compressed);
   }
   double absorb_seconds(const WorkCounters& c) const {
     return over_per_pixel * double(c.composited) + run_decode * double(c.runs_decoded) +
-           row_update * double(c.rows_updated);
+           row_update * double(c.rows_updated) +
+           zlib_decompress_per_byte * double(c.zlib_decompressed) +
+           lz4_decompress_per_byte * double(c.lz4_decompressed);
   }
 };
 
@@ -42,6 +53,9 @@ struct Calibration {
   std::optional<NetworkOverride> network;
   std::vector<std::string> rows; // reference rows the values were fitted to (empty: not fitted)
   std::string command;           // the command that produced the file
+  // [calibration].codec_costs_source: how the byte codecs' costs were obtained (measured rates,
+  // the command that measured them, the rule that scales them to the target CPU)
+  std::string codec_costs_source;
   // T_all of each reference row predicted by a fit on every other row: (row, paper, predicted)
   struct Prediction {
     std::string row;
@@ -53,8 +67,14 @@ struct Calibration {
 // Throws std::runtime_error naming the file, line and key.
 Calibration load_calibration(const std::string& file);
 
-// Names of the cost parameters, in the order used by the fit.
+// Names of the fitted cost parameters, in the order used by the fit (tools/app/
+// calibration_fit.cpp): the six per-operation costs the study's methods use.
 const std::vector<std::string>& cost_parameter_names();
-double& cost_parameter(CostModel& m, const std::string& name);
+// Names of the byte codecs' costs (zlib_compress_per_byte, ...): read and written with the
+// others in [costs], but never fitted; a calibration copies them from its priors.
+const std::vector<std::string>& codec_cost_parameter_names();
+// Both lists, the fitted ones first: every key of a calibration file's [costs].
+const std::vector<std::string>& all_cost_parameter_names();
+double& cost_parameter(CostModel& m, const std::string& name); // any of all_cost_parameter_names
 
 } // namespace sortlast::sim

@@ -10,6 +10,7 @@ add_executable(sortlast-tests
   test_least_squares.cpp
   test_system_model.cpp
   test_rle.cpp
+  test_codecs.cpp
   test_schedule.cpp
   test_schedules.cpp
   test_methods.cpp
@@ -24,7 +25,8 @@ add_executable(sortlast-tests
   test_presets.cpp
   test_phantoms_textured.cpp
 )
-target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB) # zlib: test inputs
+# zlib: test inputs; zlib and LZ4: the codec tests' sizes, from the libraries directly
+target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB PkgConfig::LZ4)
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).

@@ -36,6 +36,10 @@ inline sim::CostModel test_costs() {
   c.over_per_pixel = 80e-9;
   c.run_decode = 20e-9;
   c.row_update = 10e-9;
+  c.zlib_compress_per_byte = 12e-9;
+  c.zlib_decompress_per_byte = 3e-9;
+  c.lz4_compress_per_byte = 2e-9;
+  c.lz4_decompress_per_byte = 0.5e-9;
   return c;
 }
 

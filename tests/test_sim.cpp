@@ -92,7 +92,7 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
   SimulationConfig cfg;
   cfg.platform = test_platform();
   cfg.costs = test_costs();
-  for (const char* name : {"BS", "BSLMBRC", "BSLC"}) {
+  for (const char* name : {"BS", "BSLMBRC", "BSLC", "BSLMBR-zlib", "BSLMBR-LZ4"}) {
     const Method& m = method_by_name(name);
     const int n = 8;
     const auto scene = random_blob_scene(96, 64, n, 11);
@@ -128,7 +128,9 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
         for (const StageRecord& s : t.stages)
           stages.push_back({s.header_bytes_sent(), s.payload_bytes_sent(), s.pack.scanned,
                             s.pack.copied, s.pack.runs_encoded, s.absorb.composited,
-                            s.absorb.runs_decoded, s.absorb.rows_updated});
+                            s.absorb.runs_decoded, s.absorb.rows_updated, s.pack.zlib_compressed,
+                            s.pack.lz4_compressed, s.absorb.zlib_decompressed,
+                            s.absorb.lz4_decompressed});
       return nlohmann::json{{"timings", timings}, {"same_as_in_process", same}, {"stages", stages}};
     });
     REQUIRE_FALSE(live.contains("error"));
@@ -146,6 +148,10 @@ TEST_CASE("live kernels and their replayed trace give identical timings", "[sim]
         rec.absorb.composited = s[5];
         rec.absorb.runs_decoded = s[6];
         rec.absorb.rows_updated = s[7];
+        rec.pack.zlib_compressed = s[8];
+        rec.pack.lz4_compressed = s[9];
+        rec.absorb.zlib_decompressed = s[10];
+        rec.absorb.lz4_decompressed = s[11];
         trace[static_cast<std::size_t>(r)].stages.push_back(rec);
       }
     const auto replayed = in_child([&] { return replay(cfg, trace, m.schedule); });
@@ -335,7 +341,7 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
   REQUIRE(takeuchi_nall(1000, 1000, 1) == 0.0);
   REQUIRE(ma_nall(1000, 1) == 0.0);
   // n = 2: one stage; the closed form is pack, header + data at L + S/B each, absorb
-  for (const char* m : {"BS", "BSLMBRC", "BSLC"}) {
+  for (const char* m : {"BS", "BSLMBRC", "BSLC", "BSLMBR-zlib", "BSLMBR-LZ4"}) {
     const auto two = kernel_trace(m, 2, 48, 40, 3);
     const auto sim2 = in_child([&] { return replay(cfg, two, method_by_name(m).schedule); });
     REQUIRE_FALSE(sim2.contains("error"));
@@ -361,9 +367,29 @@ TEST_CASE("n = 1 and n = 2 through SimGrid, the dag and the analytic model, exac
       INFO(m << " processor " << r);
       const double cpy = cfg.costs.pack_seconds(two[r].stages[0].pack);
       const double cal = cfg.costs.absorb_seconds(two[r].stages[0].absorb);
+      if (method_by_name(m).codec == Codec::Zlib || method_by_name(m).codec == Codec::Lz4) {
+        // by hand: the codec's per-byte cost on top of the copy (send) and the over (receive)
+        const WorkCounters &p = two[r].stages[0].pack, &a = two[r].stages[0].absorb;
+        const bool z = method_by_name(m).codec == Codec::Zlib;
+        REQUIRE((z ? p.zlib_compressed : p.lz4_compressed) == 16 * p.copied);
+        REQUIRE(p.copied > 0);
+        const sim::CostModel& c = cfg.costs;
+        REQUIRE(cpy ==
+                Approx(c.scan_per_pixel * double(p.scanned) + c.copy_per_pixel * double(p.copied) +
+                       (z ? c.zlib_compress_per_byte : c.lz4_compress_per_byte) * 16.0 *
+                           double(p.copied))
+                    .epsilon(1e-12));
+        REQUIRE(cal == Approx(c.over_per_pixel * double(a.composited) +
+                              c.row_update * double(a.rows_updated) +
+                              (z ? c.zlib_decompress_per_byte : c.lz4_decompress_per_byte) * 16.0 *
+                                  double(a.composited))
+                           .epsilon(1e-12));
+        REQUIRE((z ? c.zlib_compress_per_byte : c.lz4_compress_per_byte) > 0);
+      }
+      // T_cal is a difference of two clock readings near t_all: ulp-level error of the clock
       for (const auto* j : {&sim2, &dag2}) {
         REQUIRE((*j)[r][0].get<double>() == Approx(cpy).epsilon(1e-15));
-        REQUIRE((*j)[r][3].get<double>() == Approx(cal).epsilon(1e-15));
+        REQUIRE((*j)[r][3].get<double>() == Approx(cal).epsilon(1e-15).margin(1e-15 * t_all));
         REQUIRE((*j)[r][4].get<double>() == Approx(t_all - end[r]).margin(1e-15 * t_all));
         REQUIRE((*j)[r][5].get<double>() == Approx(t_all).epsilon(1e-15));
       }

@@ -442,6 +442,10 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
     (p.fitted ? fitted : fixed).push_back(p.name);
   meta.insert("fitted", fitted);
   meta.insert("fixed_at_prior", fixed);
+  // the byte codecs' costs are the priors' (never fitted): so is their provenance
+  const sim::Calibration priors = sim::load_calibration(o.priors);
+  if (!priors.codec_costs_source.empty())
+    meta.insert("codec_costs_source", priors.codec_costs_source);
   meta.insert("iterations", fit.iterations);
   meta.insert("engine_discrepancy", fit.engine_discrepancy);
   meta.insert("engine_tolerance", o.engine_tolerance);
@@ -454,8 +458,8 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   ident.insert("fitted_rank", fit.fitted_set.rank);
   ident.insert("fitted_condition_at_prior", fit.fitted_at_prior.condition);
   ident.insert("fitted_condition", fit.fitted_set.condition);
-  toml::table costs;
-  for (const std::string& name : sim::cost_parameter_names()) {
+  toml::table costs; // the fitted and fixed ones, and the byte codecs' (the priors', unfitted)
+  for (const std::string& name : sim::all_cost_parameter_names()) {
     sim::CostModel copy = fit.costs;
     costs.insert(name, sim::cost_parameter(copy, name));
   }
@@ -501,6 +505,8 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
           "[identifiability]);\n"
        << "# fixed_at_prior keep their priors (costs from " << o.priors
        << ", latency and bandwidth from\n# the platform file's [network]).\n"
+       << "# The byte codecs' costs (zlib_*, lz4_*_per_byte) are not fitted either (no reference "
+          "row\n# uses them): copied from the priors, with [calibration].codec_costs_source.\n"
        << "# [fit]: per fitted cell [paper ms, engine ms]. [uncertainty]: per fitted parameter "
           "[prior,\n"
        << "# value, bootstrap standard deviation over views: surrogate refits of resampled views "

@@ -2,7 +2,9 @@
 // Fits per-operation costs (and, with `network`, MPI-level latency and bandwidth) to named rows
 // of a reference table, through the engine that predicts.
 //
-// The parameters are the six costs of sim::CostModel and, with `network`, the latency and the
+// The parameters are the six per-operation costs of sim::CostModel (sim::cost_parameter_names;
+// the byte codecs' four costs are never fitted: no reference row uses a codec, so they keep the
+// priors' values, and write_calibration copies them) and, with `network`, the latency and the
 // inverse bandwidth. The fitted cells are each row's T_cpy and T_cal (and T_com): their mean per
 // processor over the scenario's views. A linear surrogate maps the parameters to the cells from
 // the work traces' counters (T_cpy and T_cal are exactly linear in the costs; T_com is

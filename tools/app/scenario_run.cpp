@@ -243,7 +243,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
                            {"eager_threshold_bytes", mpi.eager_threshold_bytes},
                            {"control_bytes", mpi.control_bytes}};
   nlohmann::json costs;
-  for (const std::string& name : sim::cost_parameter_names()) {
+  for (const std::string& name : sim::all_cost_parameter_names()) {
     sim::CostModel copy = machine.calibration.costs;
     costs[name] = sim::cost_parameter(copy, name);
   }
