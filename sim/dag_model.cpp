@@ -4,6 +4,7 @@
 
 #include <boost/graph/adjacency_list.hpp>
 #include <boost/graph/topological_sort.hpp>
+#include <fmt/format.h>
 #include <stdexcept>
 
 namespace sortlast::sim {
@@ -15,6 +16,10 @@ const char* kPhaseNames[] = {"pack", "exchange", "absorb"};
 
 DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec& platform, int ppn,
                     const CostModel& costs) {
+  if (!platform.topology.star()) // route_between() knows the star's routes only
+    throw std::invalid_argument(fmt::format(
+        "the dag model knows the star topology only (platform {} is a {}): use a SimGrid model",
+        platform.name, platform.topology.kind));
   using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
   const int n = static_cast<int>(trace.size());
   const int s = n == 0 ? 0 : static_cast<int>(trace[0].stages.size());

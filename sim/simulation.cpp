@@ -50,6 +50,10 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     throw std::invalid_argument(fmt::format("n = {} needs {} nodes, platform {} has {}", processors,
                                             nodes, config_.platform.name,
                                             config_.platform.max_nodes));
+  if (config_.model == "ns-3" && !config_.platform.topology.star())
+    throw std::invalid_argument(fmt::format(
+        "the ns-3 model runs the star topology only (platform {} is a {}): use CM02, LV08 or SMPI",
+        config_.platform.name, config_.platform.topology.kind));
   const EnginePrecision& prec = config_.precision;
   if (!(prec.clock_s > 0 && prec.clock_s <= 1e-6) || !(prec.sharing > 0 && prec.sharing <= 1))
     throw std::invalid_argument(fmt::format(
