@@ -29,6 +29,7 @@ target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT
   SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
 add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp
+  test_topology.cpp
   test_results_json.cpp
   test_cli_small_runs.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp)
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
