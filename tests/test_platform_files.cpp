@@ -4,6 +4,7 @@
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
+#include <filesystem>
 
 using namespace sortlast::sim;
 using Catch::Matchers::Contains;
@@ -25,6 +26,32 @@ TEST_CASE("the shipped platforms and calibrations load", "[platform]") {
   REQUIRE(c.costs.copy_per_pixel > 0);
   REQUIRE(c.costs.over_per_pixel > 0);
   REQUIRE(load_calibration(kPlatforms + "/piii-1ghz-priors.toml").rows.empty());
+}
+
+TEST_CASE("every shipped platform file loads, with its calibration", "[platform]") {
+  int platforms = 0;
+  for (const auto& e : std::filesystem::directory_iterator(kPlatforms)) {
+    const std::string stem = e.path().stem().string();
+    if (e.path().extension() != ".toml" || stem.rfind("piii-", 0) == 0) continue; // calibrations
+    INFO(e.path().string());
+    const PlatformSpec p = load_platform(stem, kPlatforms); // by name, as --platform NAME
+    REQUIRE(p.name == stem);
+    REQUIRE(p.max_nodes >= 64);
+    REQUIRE(p.latency_s > 0);
+    REQUIRE(load_calibration(p.calibration).costs.over_per_pixel > 0);
+    ++platforms;
+  }
+  REQUIRE(platforms == 7); // myrinet2000, fastethernet, 4 presets, fat-tree-64-4to1
+  const PlatformSpec qdr = load_platform("infiniband-qdr", kPlatforms);
+  REQUIRE(qdr.bandwidth_Bps < qdr.backbone_bandwidth_Bps); // MPI level below the 32 Gb/s data rate
+  REQUIRE(qdr.topology.star());
+  const PlatformSpec ft = load_platform("fat-tree-64-4to1", kPlatforms);
+  REQUIRE(ft.topology.kind == "fat-tree");
+  REQUIRE(ft.max_nodes == 64);
+  REQUIRE(ft.topology.oversubscription(1) == 4.0);
+  // the listing of a missing platform names the presets too (not the calibrations)
+  REQUIRE_THROWS_WITH(load_platform("nosuch", kPlatforms),
+                      Contains("infiniband-hdr") && !Contains("piii-1ghz"));
 }
 
 TEST_CASE("broken platform and calibration files are named precisely", "[platform][bad-input]") {
