@@ -169,6 +169,12 @@ LadderPrediction analytic_rung(const LadderContext& c, bool measured_p0) {
 }
 
 LadderPrediction dag_rung(const LadderContext& c) {
+  if (!c.machine.platform.topology.star()) { // its routes are the star's (route_between)
+    LadderPrediction p;
+    p.status = fmt::format("skipped: the dag model knows the star topology only ({} is a {})",
+                           c.machine.platform.name, c.machine.platform.topology.kind);
+    return p;
+  }
   return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json& critical) {
     return dag_case(c.sc, c.renderer, c.o.run.cache, c.machine, method, n, critical);
   });

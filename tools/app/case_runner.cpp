@@ -31,6 +31,10 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
     m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
   }
   m.model = sim::check_network_model(ov.model.empty() ? sc.run.model : ov.model);
+  if (m.model == "ns-3" && !m.platform.topology.star()) // before anything is rendered
+    throw std::invalid_argument(fmt::format(
+        "the ns-3 model runs the star topology only (platform {} is a {}): use CM02, LV08 or SMPI",
+        m.platform.name, m.platform.topology.kind));
   if (!ov.noise.empty() && ov.noise != "on" && ov.noise != "off")
     throw std::invalid_argument(fmt::format("--noise {}: expected on or off", ov.noise));
   m.noise = ov.noise.empty() ? sc.run.noise : ov.noise == "on";
