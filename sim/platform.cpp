@@ -415,8 +415,7 @@ void build_cluster_zone(const PlatformSpec& spec) {
                           unsigned long id) {
     return zone->create_link(fmt::format("loopback-{}", id), spec.loopback_bandwidth_Bps)
         ->set_latency(spec.loopback_latency_s)
-        ->set_sharing_policy(sg4::Link::SharingPolicy::FATPIPE)
-        ->seal();
+        ->set_sharing_policy(sg4::Link::SharingPolicy::FATPIPE); // the zone's seal seals it
   };
   const sg4::ClusterCallbacks callbacks(host, loopback, {});
   const double latency = spec.latency_s / t.nearest_links();
@@ -440,7 +439,7 @@ void build_cluster_zone(const PlatformSpec& spec) {
     throw std::invalid_argument(
         fmt::format("platform {}: unknown topology '{}'", spec.name, t.kind));
   }
-  zone->seal();
+  zone->seal(); // (SimGrid's zone sealed its own links already: see Simulation on --paje)
 }
 } // namespace
 

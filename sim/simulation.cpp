@@ -54,6 +54,13 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     throw std::invalid_argument(fmt::format(
         "the ns-3 model runs the star topology only (platform {} is a {}): use CM02, LV08 or SMPI",
         config_.platform.name, config_.platform.topology.kind));
+  // SimGrid 3.32's fat-tree, torus and dragonfly zones seal their links as they make them, and
+  // sealing the zone seals them again: the tracer then registers a link twice and stops
+  if (!config_.paje_file.empty() && !config_.platform.topology.star())
+    throw std::invalid_argument(fmt::format(
+        "--paje: SimGrid's tracer cannot trace the {} topology of platform {} (it registers the "
+        "zone's links twice); the star only",
+        config_.platform.topology.kind, config_.platform.name));
   const EnginePrecision& prec = config_.precision;
   if (!(prec.clock_s > 0 && prec.clock_s <= 1e-6) || !(prec.sharing > 0 && prec.sharing <= 1))
     throw std::invalid_argument(fmt::format(

@@ -222,13 +222,18 @@ TEST_CASE("a topology runs the compositing actors: first hosts, loopback for two
   REQUIRE_THAT(c.value("error", ""), Contains("n = 16 needs 16 nodes") && Contains("has 8"));
 }
 
-TEST_CASE("ns-3 and the dag model refuse a topology other than the star", "[topology]") {
+TEST_CASE("ns-3, the dag model and tracing refuse a topology other than the star", "[topology]") {
   const PlatformSpec p = with_topology(fat_tree({4, 2}, {1, 2}));
   SimulationConfig cfg = config_for(p);
   cfg.model = "ns-3";
   const auto j = in_child([&] { return replay(cfg, fixed_trace(2, 16, 100)); });
   REQUIRE_THAT(j.value("error", ""), Contains("ns-3 model runs the star topology only"));
   REQUIRE_THROWS_WITH(cluster_xml(p, 8), Contains("star topology only"));
+  // SimGrid's tracer registers these zones' links twice: --paje is refused, not a crash
+  cfg.model = "CM02";
+  cfg.paje_file = "/tmp/sortlast-topology-test.paje";
+  const auto k = in_child([&] { return replay(cfg, fixed_trace(2, 16, 100)); });
+  REQUIRE_THAT(k.value("error", ""), Contains("--paje") && Contains("fat-tree"));
   REQUIRE_THROWS_WITH(dag_model(fixed_trace(2, 16, 100), p, 1, test_costs()),
                       Contains("dag model knows the star topology only"));
 }
