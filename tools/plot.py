@@ -279,7 +279,7 @@ def crossover(args):
     lats = sorted({k[1] for k in t})
     methods = sorted({m for v in t.values() for m in v}, key=lambda m: list(METHOD_STYLE).index(m)
                      if m in METHOD_STYLE else 99)
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(12, 4.8))
+    fig, (a1, a3, a2) = plt.subplots(1, 3, figsize=(17, 4.8))
     # the fastest method at each point
     import matplotlib.colors as mcolors
     cmap = plt.get_cmap("tab10")
@@ -299,6 +299,22 @@ def crossover(args):
     used = sorted({g for row in grid for g in row if g >= 0})
     a1.legend(handles=[plt.Rectangle((0, 0), 1, 1, color=cmap(i)) for i in used], labels=[methods[i] for i in used],
               fontsize=8, loc="upper right")
+    # what RLE buys on MBR: T_all(with RLE) / T_all(without) - 1, with the break-even line
+    pair = ("BSLMBRC", "BSLMBR") if {"BSLMBRC", "BSLMBR"} <= set(methods) else None
+    if pair:
+        gain = [[100 * (t[(b, l)][pair[0]] / t[(b, l)][pair[1]] - 1) if (b, l) in t else float("nan") for b in bws]
+                for l in lats]
+        lim = max(abs(g) for row in gain for g in row)
+        mesh = a3.pcolormesh([b / 1e6 for b in edges(bws)], [l * 1e6 for l in edges(lats)], gain, cmap="RdBu_r",
+                             vmin=-lim, vmax=lim, shading="flat")
+        fig.colorbar(mesh, ax=a3, label="%")
+        if min(g for row in gain for g in row) < 0 < max(g for row in gain for g in row):
+            a3.contour([b / 1e6 for b in bws], [l * 1e6 for l in lats], gain, levels=[0], colors="k")
+        a3.set_title(f"T_all {pair[0]} / {pair[1]} - 1 (blue: RLE pays)")
+    a3.set_xscale("log")
+    a3.set_yscale("log")
+    a3.set_xlabel("link and backbone bandwidth, MB/s (log)")
+    a3.set_ylabel("latency, us (log)")
     # T_all against bandwidth at one latency, with the points where the winner changes
     lat = min(lats, key=lambda l: abs(l - args.latency)) if args.latency else lats[0]
     for m in methods:
@@ -311,11 +327,25 @@ def crossover(args):
             a2.axvline(x, color="grey", linestyle=":", linewidth=1)
             a2.annotate(f"{winners[i - 1]} -> {winners[i]}", (x, a2.get_ylim()[1] if False else max(
                 t[(bws[i], lat)].values())), fontsize=7, rotation=90, va="top", ha="right")
+    # where two methods' curves cross (x): e.g. interleaving without rectangles against BS
+    for i, m1 in enumerate(methods):
+        for m2 in methods[i + 1:]:
+            xs = [b for b in bws if (b, lat) in t and m1 in t[(b, lat)] and m2 in t[(b, lat)]]
+            d = [t[(b, lat)][m1] - t[(b, lat)][m2] for b in xs]
+            for k in range(1, len(xs)):
+                if d[k - 1] * d[k] < 0:
+                    f = d[k - 1] / (d[k - 1] - d[k])  # linear in log bandwidth
+                    x = xs[k - 1] * (xs[k] / xs[k - 1]) ** f
+                    y = t[(xs[k - 1], lat)][m1] + f * (t[(xs[k], lat)][m1] - t[(xs[k - 1], lat)][m1])
+                    a2.plot([x / 1e6], [y], "kx", markersize=7)
+                    a2.annotate(f"{m1}={m2}\n{x / 1e6:.0f} MB/s", (x / 1e6, y), fontsize=6, xytext=(4, 4),
+                                textcoords="offset points")
     a2.set_xscale("log")
     a2.set_yscale("log")
     a2.set_xlabel("link and backbone bandwidth, MB/s (log)")
     a2.set_ylabel("T_all, ms (log)")
-    a2.set_title(f"T_all at latency {lat * 1e6:g} us; dotted: the fastest method changes")
+    a2.set_title(f"T_all at latency {lat * 1e6:g} us (x: curves cross; dotted: the fastest changes)",
+                 fontsize=10)
     a2.legend(fontsize=7, ncol=2)
     a2.grid(True, which="both", alpha=0.3)
     save(fig, args.png)
