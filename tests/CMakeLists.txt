@@ -81,6 +81,11 @@ expect_bad_file(table2 "/no/such.toml: no such reference file" table2 --referenc
 expect_bad_file(calibrate "/no/such.toml: no such reference file" calibrate /no/such.toml --rows BS)
 expect_bad_file(directory "data: is a directory, expected a scenario file"
                 run ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# `sortlast list` names every kind it knows (methods, schedules, codecs, platforms, topologies,
+# models, volumes, presets), each read from its registry or folder
+add_test(NAME cli.list COMMAND sortlast list)
+set_tests_properties(cli.list PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
+  "BSLMBR-LZ4 +bswap-interleaved-MBR-LZ4.*23swap.*codecs: raw RLE zlib LZ4.*fat-tree-1024-4to1 .*infiniband-hdr .*torus.*dag.*skull-v3.*ct-soft-tissue.*topology.KEY")
 add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
 set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
 

@@ -7,6 +7,7 @@
 #include "cost_model.hpp"
 #include "inprocess.hpp"
 #include "naive.hpp"
+#include "orders.hpp"
 #include "schedules/registry.hpp"
 #include "temp_dir.hpp"
 
@@ -39,12 +40,7 @@ std::uint64_t library_size(Codec codec, const void* data, std::size_t bytes) {
 }
 
 OrderForTree mixed() {
-  return [](const CompositingTree& t) {
-    std::vector<bool> f(static_cast<std::size_t>(t.depth()));
-    for (std::size_t l = 0; l < f.size(); ++l)
-      f[l] = (l % 3) != 1;
-    return VisibilityOrder(f);
-  };
+  return sortlast::testing::mixed_order();
 }
 } // namespace
 

@@ -5,6 +5,7 @@
 #include "decomposition.hpp"
 #include "inprocess.hpp"
 #include "naive.hpp"
+#include "orders.hpp"
 #include "schedules/binary_swap.hpp"
 #include "schedules/registry.hpp"
 
@@ -39,14 +40,8 @@ std::vector<std::string> schedules_for(int n) {
   return v;
 }
 
-// Low side in front on levels 0, 2, 3, 5, 6, ...: both depths appear at every depth of tree.
 OrderForTree mixed() {
-  return [](const CompositingTree& t) {
-    std::vector<bool> f(static_cast<std::size_t>(t.depth()));
-    for (std::size_t l = 0; l < f.size(); ++l)
-      f[l] = (l % 3) != 1;
-    return VisibilityOrder(f);
-  };
+  return sortlast::testing::mixed_order();
 }
 
 std::unique_ptr<Schedule> schedule(const std::string& name, int w, int h, int n,

@@ -10,3 +10,7 @@ tools/setup.sh
 cmake -S . -B build
 cmake --build build -j"${JOBS:-2}"
 build/sortlast table2 --jobs "${JOBS:-2}"
+# the Table 2 figures, drawn by Debian's interpreter (python3-matplotlib), whatever python3 is first
+/usr/bin/python3 tools/plot.py table2 results/table2.json --png results/table2.png
+/usr/bin/python3 tools/plot.py fig9 results/table2.json --png results/fig9-table2.png
+echo "figures: $(pwd)/results/table2.png (our breakdown beside the paper's), $(pwd)/results/fig9-table2.png"

@@ -61,9 +61,10 @@ void register_list(CLI::App& app) {
     fmt::print(" raw nrrd metaimage\ntransfer-function presets:");
     for (const std::string& t : transfer_function_preset_names())
       fmt::print(" {}", t);
-    fmt::print("\nsweep keys: scenario, n, method, views, screen, model, platform, processors_per_node, "
-               "noise, seeds, crosstraffic, \"network.KEY\", \"mpi.KEY\", \"noise.KEY\", "
-               "\"platform.KEY\", \"topology.KEY\", \"costs.NAME\"\n");
+    fmt::print(
+        "\nsweep keys: scenario, n, method, views, screen, model, platform, processors_per_node, "
+        "noise, seeds, crosstraffic, \"network.KEY\", \"mpi.KEY\", \"noise.KEY\", "
+        "\"platform.KEY\", \"topology.KEY\", \"costs.NAME\"\n");
   });
 }
 
