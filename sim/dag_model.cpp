@@ -2,7 +2,7 @@
 
 #include "network_bound.hpp"
 
-#include <boost/graph/adjacency_list.hpp>
+#include <boost/graph/compressed_sparse_row_graph.hpp>
 #include <boost/graph/topological_sort.hpp>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -20,7 +20,8 @@ DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec
     throw std::invalid_argument(fmt::format(
         "the dag model knows the star topology only (platform {} is a {}): use a SimGrid model",
         platform.name, platform.topology.kind));
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS>;
+  // built once from its edge list: one allocation per array, not one per vertex and edge
+  using Graph = boost::compressed_sparse_row_graph<boost::bidirectionalS>;
   const int n = static_cast<int>(trace.size());
   const int s = n == 0 ? 0 : static_cast<int>(trace[0].stages.size());
   auto id = [&](int r, int k, int phase) {
@@ -29,7 +30,7 @@ DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec
                3 +
            static_cast<std::size_t>(phase);
   };
-  Graph g(static_cast<std::size_t>(n * s * 3));
+  std::vector<std::pair<std::size_t, std::size_t>> edges;
   std::vector<double> weight(static_cast<std::size_t>(n * s * 3), 0.0);
   const auto traffic = round_traffic(trace);
   for (int k = 1; k <= s; ++k)
@@ -43,12 +44,13 @@ DagResult dag_model(const std::vector<ProcessorTrace>& trace, const PlatformSpec
                           : exchange_seconds(slowest_route(platform, r, t.peers, ppn), t.header_out,
                                              t.header_in, t.payload_out, t.payload_in);
       weight[id(r, k, kAbsorb)] = costs.absorb_seconds(mine.absorb);
-      if (k > 1) boost::add_edge(id(r, k - 1, kAbsorb), id(r, k, kPack), g);
-      boost::add_edge(id(r, k, kPack), id(r, k, kExchange), g);
+      if (k > 1) edges.emplace_back(id(r, k - 1, kAbsorb), id(r, k, kPack));
+      edges.emplace_back(id(r, k, kPack), id(r, k, kExchange));
       for (int q : t.peers) // every peer has posted its side
-        boost::add_edge(id(q, k, kPack), id(r, k, kExchange), g);
-      boost::add_edge(id(r, k, kExchange), id(r, k, kAbsorb), g);
+        edges.emplace_back(id(q, k, kPack), id(r, k, kExchange));
+      edges.emplace_back(id(r, k, kExchange), id(r, k, kAbsorb));
     }
+  const Graph g(boost::edges_are_unsorted_multi_pass, edges.begin(), edges.end(), weight.size());
   std::vector<std::size_t> order;
   boost::topological_sort(g, std::back_inserter(order)); // reverse topological order
   std::vector<double> start(weight.size(), 0.0), end(weight.size(), 0.0);

@@ -231,3 +231,37 @@ TEST_CASE("run: cases forked from one process equal cases run each in its own pr
   CHECK(live["cases"][0]["views_replayed"] == 0);
   CHECK(live["cases"][0]["breakdown_ms"] == a["cases"][0]["breakdown_ms"]);
 }
+
+TEST_CASE("a sweep on the dag rung computes every point in process, below SimGrid's CM02",
+          "[sweep]") {
+  const TempDir dir("sweep-dag");
+  const std::string sweep = dir.write(
+      "s.toml", sweep_text("[grid]\n\"network.latency_s\" = [1e-6, 1e-4]\n"
+                           "method = [\"BS\", \"BSLMBRC\"]\nmodel = [\"CM02\", \"dag\"]\n"));
+  const auto sw = load_sweep(sweep);
+  REQUIRE(sw.points.size() == 8);
+  CHECK_FALSE(sw.points[0].dag);
+  CHECK(sw.points[1].dag);
+  CHECK(sw.points[1].machine.model == "dag");
+  CHECK(sw.points[1].scenario.run.model == "CM02"); // the traces are recorded in SimGrid
+  const std::string out = dir.file("s.jsonl");
+  REQUIRE(run(fmt::format("sweep {} --out {} --cache-dir {}", sweep, out, dir.file("cache")),
+              out + ".log") == 0);
+  const auto lines = lines_of(out);
+  REQUIRE(lines.size() == 9);
+  for (std::size_t i = 1; i < lines.size(); i += 2) {
+    const auto& cm02 = lines[i]["cases"][0];
+    const auto& dag = lines[i + 1]["cases"][0];
+    REQUIRE(cm02["model"] == "CM02");
+    REQUIRE(dag["model"] == "dag");
+    CHECK(dag["stages"] == cm02["stages"]); // the same trace: the same bytes per round
+    // the dag is the contention-free, ideal-protocol bound: below CM02 with the MPI protocol
+    const double t_dag = dag["breakdown_ms"]["all"], t_cm02 = cm02["breakdown_ms"]["all"];
+    CHECK(t_dag < t_cm02);
+    CHECK(t_dag > 0.7 * t_cm02);
+  }
+  // the dag rung knows the star only
+  const std::string ft = dir.write(
+      "ft.toml", sweep_text("[grid]\nplatform = [\"fat-tree-64-4to1\"]\nmodel = [\"dag\"]\n"));
+  CHECK_THAT(error_of(ft), Catch::Contains("star topology only"));
+}

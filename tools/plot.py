@@ -353,8 +353,8 @@ def crossover(args):
 
 def fig8(args):
     head, records = load_sweep(args.input)
-    if "volume" not in head["keys"]:
-        fail(f"{args.input}: the sweep does not vary volume")
+    if "scenario" not in head["keys"] and "n" not in head["keys"]:
+        fail(f"{args.input}: the sweep varies neither its scenario (volume) nor n")
     series = {}  # volume -> method -> [(n, T_all)]
     for r in records:
         for c in r["cases"]:

@@ -335,6 +335,10 @@ SweepFile load_sweep(const std::string& path) {
         base = (dir / value.get<std::string>()).lexically_normal().string();
         continue;
       }
+      if (key == "model" && value == "dag") { // not a SimGrid model: the scenario's stays
+        pt.dag = true;
+        continue;
+      }
       bool done = false;
       for (const ScenarioKey& k : kScenarioKeys)
         if (key == k.key) {
@@ -398,6 +402,15 @@ SweepFile load_sweep(const std::string& path) {
                  .first;
       pt.scenario = it->second;
       pt.machine = resolve_machine(pt.scenario, pt.overrides); // the machine's values, checked
+      if (pt.dag) {
+        if (!pt.machine.platform.topology.star())
+          throw std::invalid_argument(fmt::format(
+              "model \"dag\": the dag model knows the star topology only (platform {} is a {})",
+              pt.machine.platform.name, pt.machine.platform.topology.kind));
+        pt.machine.model = "dag";
+        pt.machine.noise = false;
+        pt.machine.seeds = 1;
+      }
     } catch (const std::exception& e) {
       point_failed(e.what());
     }

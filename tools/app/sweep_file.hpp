@@ -39,6 +39,7 @@ struct SweepPoint {
   Scenario scenario;      // the base scenario with the point's scenario values
   RunOverrides overrides; // the point's platform and cost values
   MachineSpec machine;    // the scenario's machine with them
+  bool dag = false;       // model = "dag": the ladder's contention-free task graph, in process
 };
 
 struct SweepFile {

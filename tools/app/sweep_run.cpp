@@ -2,6 +2,7 @@
 
 #include "app/code_version.hpp"
 #include "atomic_file.hpp"
+#include "dag_model.hpp"
 #include "fork_pool.hpp"
 #include "method.hpp"
 #include "scenario_run.hpp"
@@ -149,6 +150,61 @@ std::string scene_signature(const Scenario& sc) {
                      sc.scene.sweep.views);
 }
 
+// A dag-model case as the document a simulated case gives (case_runner.hpp's schema): the
+// ladder's task graph over the recorded trace, in this process.
+nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
+  const auto t0 = Clock::now();
+  if (!c.trace)
+    throw std::runtime_error(fmt::format(
+        "point {}: model \"dag\" reads the work traces from the cache (not with caching off)",
+        p.index));
+  const CaseTrace& trace = *c.trace;
+  const sim::DagResult d =
+      sim::dag_model(trace.processors, p.machine.platform, p.scenario.run.processors_per_node,
+                     p.machine.calibration.costs);
+  nlohmann::json j;
+  j["schema"] = kCaseSchema;
+  j["method"] = c.spec.method;
+  j["n"] = c.spec.n;
+  j["view"] = c.spec.view;
+  nlohmann::json per_proc = nlohmann::json::array();
+  double mean[6] = {0, 0, 0, 0, 0, 0};
+  for (const sim::Breakdown& b : d.per_processor) {
+    const double v[6] = {b.cpy, b.syn, b.com, b.cal, b.fin, b.all()};
+    nlohmann::json o;
+    for (int i = 0; i < 6; ++i) {
+      o[kBreakdownParts[i]] = v[i] * 1e3;
+      mean[i] += v[i] * 1e3 / double(d.per_processor.size());
+    }
+    per_proc.push_back(o);
+  }
+  nlohmann::json seed;
+  for (int i = 0; i < 6; ++i)
+    seed[kBreakdownParts[i]] = mean[i];
+  j["breakdown_ms_per_proc"] = per_proc;
+  j["seeds"] = 1;
+  j["breakdown_ms_per_seed"] = nlohmann::json::array({seed});
+  nlohmann::json rounds = nlohmann::json::array();
+  std::uint64_t total = 0;
+  for (std::size_t k = 0; k < trace.processors.front().stages.size(); ++k) {
+    nlohmann::json round = nlohmann::json::array();
+    for (const ProcessorTrace& pt : trace.processors) {
+      round.push_back(pt.stages[k].bytes_sent());
+      total += pt.stages[k].bytes_sent();
+    }
+    rounds.push_back(round);
+  }
+  j["bytes_per_round_per_proc"] = rounds;
+  j["bytes_sent_total"] = total; // the trace's bytes: the dag sends what the kernels counted
+  j["bytes_counted_total"] = total;
+  j["image_max_abs_error"] = trace.image_max_abs_error;
+  j["nonblank_final"] = trace.nonblank_final;
+  j["nonblank_p0_mean"] = trace.nonblank_p0_mean;
+  j["trace_replayed"] = true;
+  j["wall_s"] = since(t0);
+  return j;
+}
+
 } // namespace
 
 SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
@@ -204,6 +260,10 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
         }
       }
 
+  // the volumes the renders built are not needed again (camera and visibility come without
+  // them): dropped, so that the children below are forked from a small process
+  renderers.clear();
+
   // 2. the cases' schedules and work traces, prepared once for every point that uses them
   struct CaseRef {
     const SweepPoint* point;
@@ -243,7 +303,9 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
     live.count = missing.size();
     live.work = [&](std::size_t i) {
       const SweepPoint& p = *first_user[missing[i]];
-      simulate_prepared(p.scenario, p.machine, *prepared[missing[i]], renderer_for(p), o.cache);
+      MachineSpec machine = p.machine;
+      if (p.dag) machine.model = p.scenario.run.model; // recorded in SimGrid, whatever replays
+      simulate_prepared(p.scenario, machine, *prepared[missing[i]], renderer_for(p), o.cache);
       return std::string();
     };
     live.label = [&](std::size_t i) { return missing[i]; };
@@ -267,8 +329,9 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
   };
   std::vector<Job> jobs;
   for (std::size_t i = 0; i < todo.size(); ++i)
-    for (std::size_t k = 0; k < point_cases[i].size(); ++k)
-      jobs.push_back({i, k});
+    if (!todo[i]->dag)
+      for (std::size_t k = 0; k < point_cases[i].size(); ++k)
+        jobs.push_back({i, k});
   std::vector<std::vector<nlohmann::json>> docs(todo.size());
   std::vector<std::size_t> missing_cases(todo.size());
   for (std::size_t i = 0; i < todo.size(); ++i) {
@@ -292,11 +355,9 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
     return fmt::format("point {} {} n={} view={}", c.point->index, c.prepared->spec.method,
                        c.prepared->spec.n, c.prepared->spec.view);
   };
-  fj.on_done = [&](std::size_t j, std::string&& text) {
-    const std::size_t i = jobs[j].point;
-    nlohmann::json doc = nlohmann::json::parse(text);
-    check_case_result(doc, fj.label(j));
-    docs[i][jobs[j].slot] = std::move(doc);
+  // a point's case is in: once they all are, the point's record is written
+  auto case_done = [&](std::size_t i, std::size_t slot, nlohmann::json&& doc) {
+    docs[i][slot] = std::move(doc);
     ++summary.cases_run;
     if (--missing_cases[i] > 0) return;
     const SweepPoint& p = *todo[i];
@@ -321,6 +382,20 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
     ++summary.points_run;
     progress.update(++points_done);
   };
+  fj.on_done = [&](std::size_t j, std::string&& text) {
+    nlohmann::json doc = nlohmann::json::parse(text);
+    check_case_result(doc, fj.label(j));
+    case_done(jobs[j].point, jobs[j].slot, std::move(doc));
+  };
+  {
+    const StopOnSignal stop; // the dag points, here; then the others, forked
+    for (std::size_t i = 0; i < todo.size(); ++i)
+      if (todo[i]->dag)
+        for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
+          StopOnSignal::throw_if_received();
+          case_done(i, k, dag_case_document(*todo[i], *point_cases[i][k].prepared));
+        }
+  }
   run_forked(fj, o.jobs);
   progress.update(points_done, true);
   summary.replay_wall_s = since(r0);
