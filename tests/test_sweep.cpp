@@ -145,6 +145,13 @@ TEST_CASE("bad sweep files fail before anything runs, naming file, line and key"
   CHECK_THAT(bad("[[point]]\nn = [2, 4]\n"),
              Catch::StartsWith(f + ":4: point[0].\"n\": expected one value"));
   CHECK_THAT(bad(""), Catch::Contains("nothing to vary"));
+  CHECK_THAT(bad("[grid]\n\"network.latency_s\" = [1e-6]\n"
+                 "\"network.bandwidth_Bps,network.latency_s\" = [1e9]\n"),
+             Catch::StartsWith(f + ":5: grid.\"network.bandwidth_Bps,network.latency_s\": "
+                                   "\"network.latency_s\" is varied twice"));
+  CHECK_THAT(bad("[[point]]\n"), Catch::StartsWith(f + ":3: point[0]: an empty point"));
+  // every cost constant can be swept, the codecs' unfitted ones too
+  CHECK(bad("[grid]\n\"costs.lz4_compress_per_byte\" = [1e-9]\n") == "(no error)");
   CHECK_THAT(bad("[grid]\nn = { from = 1, to = 4 }\n"), Catch::Contains("points"));
 }
 
@@ -163,6 +170,10 @@ TEST_CASE("an interrupted sweep resumes to the file an uninterrupted run writes,
   REQUIRE(expected.size() == 21); // the header and 20 points, in point order
   for (std::size_t i = 1; i < expected.size(); ++i)
     REQUIRE(expected[i]["point"] == i - 1);
+  // the swept values reach the simulation: T_all grows with the latency, method by method
+  for (std::size_t i = 3; i < expected.size(); ++i)
+    CHECK(expected[i].at("cases").at(0).at("breakdown_ms").at("all").get<double>() >
+          expected[i - 2].at("cases").at(0).at("breakdown_ms").at("all").get<double>());
 
   // kill -9 once some points are written; the finished ones survive, --resume does the rest
   const std::string cut = dir.file("cut.jsonl");
@@ -200,6 +211,7 @@ TEST_CASE("an interrupted sweep resumes to the file an uninterrupted run writes,
   CHECK(run(fmt::format("merge --out {} {}", dir.file("x.jsonl"), a), m + ".log") == 1);
   CHECK_THAT(slurp(m + ".log"), Catch::Contains("10 of 20 points"));
   CHECK(run(fmt::format("merge --out {} {} {}", dir.file("x.jsonl"), a, a), m + ".log") == 1);
+  CHECK_THAT(slurp(m + ".log"), Catch::Contains("given twice"));
   const std::string other = dir.write(
       "o.toml", sweep_text("[grid]\n\"network.latency_s\" = { from = 1e-6, to = 1e-3, points = "
                            "10, scale = \"log\" }\nmethod = [\"BS\", \"BSLBR\"]\n"));
@@ -250,13 +262,14 @@ TEST_CASE("a sweep on the dag rung computes every point in process, below SimGri
   const auto lines = lines_of(out);
   REQUIRE(lines.size() == 9);
   for (std::size_t i = 1; i < lines.size(); i += 2) {
-    const auto& cm02 = lines[i]["cases"][0];
-    const auto& dag = lines[i + 1]["cases"][0];
+    const auto& cm02 = lines[i].at("cases").at(0);
+    const auto& dag = lines[i + 1].at("cases").at(0);
     REQUIRE(cm02["model"] == "CM02");
     REQUIRE(dag["model"] == "dag");
-    CHECK(dag["stages"] == cm02["stages"]); // the same trace: the same bytes per round
+    CHECK(dag.at("stages") == cm02.at("stages")); // the same trace: the same bytes per round
     // the dag is the contention-free, ideal-protocol bound: below CM02 with the MPI protocol
-    const double t_dag = dag["breakdown_ms"]["all"], t_cm02 = cm02["breakdown_ms"]["all"];
+    const double t_dag = dag.at("breakdown_ms").at("all"),
+                 t_cm02 = cm02.at("breakdown_ms").at("all");
     CHECK(t_dag < t_cm02);
     CHECK(t_dag > 0.7 * t_cm02);
   }
@@ -264,4 +277,39 @@ TEST_CASE("a sweep on the dag rung computes every point in process, below SimGri
   const std::string ft = dir.write(
       "ft.toml", sweep_text("[grid]\nplatform = [\"fat-tree-64-4to1\"]\nmodel = [\"dag\"]\n"));
   CHECK_THAT(error_of(ft), Catch::Contains("star topology only"));
+}
+
+TEST_CASE("SIGINT and SIGTERM stop a sweep with exit status 130 and 143, its finished points kept",
+          "[sweep]") {
+  const TempDir dir("sweep-signal");
+  const std::string sweep = dir.write(
+      "s.toml", sweep_text("[grid]\n\"network.latency_s\" = { from = 1e-6, to = 1e-3, points = "
+                           "10, scale = \"log\" }\nmethod = [\"BS\", \"BSLMBRC\"]\n"));
+  // record the traces first, so that the signal lands among replays
+  REQUIRE(run(fmt::format("sweep {} --out {} --cache-dir {}", sweep, dir.file("warm.jsonl"),
+                          dir.file("cache")),
+              dir.file("warm.log")) == 0);
+  for (const int sig : {SIGINT, SIGTERM}) {
+    const std::string out = dir.file(fmt::format("s{}.jsonl", sig));
+    const pid_t pid = ::fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      ::execl(SORTLAST_PROGRAM, SORTLAST_PROGRAM, "sweep", sweep.c_str(), "--out", out.c_str(),
+              "--jobs", "1", "--quiet", "--cache-dir", dir.file("cache").c_str(), nullptr);
+      ::_exit(127);
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    while (line_count(out) < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    ::kill(pid, sig); // the parent only: it must stop its children itself
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 128 + sig);
+    const std::size_t kept = line_count(out);
+    CHECK(kept >= 3);
+    CHECK(kept < 21);
+    // every kept record is complete JSON
+    CHECK(lines_of(out).size() == kept);
+  }
 }

@@ -3,6 +3,7 @@
 
 #include "analytic_model.hpp"
 #include "dag_model.hpp"
+#include "fork_pool.hpp"
 #include "schedules/registry.hpp"
 #include "trace_io.hpp"
 
@@ -205,6 +206,8 @@ const std::vector<LadderModel>& ladder() {
        [](const LadderContext& c) {
          try {
            return simgrid_rung(c, "ns-3");
+         } catch (const Interrupted&) {
+           throw; // Ctrl-C stops the ladder, not one rung
          } catch (const std::exception& e) {
            // only ns-3 is known to abort; anything else is a real error (the other rungs
            // let theirs through)

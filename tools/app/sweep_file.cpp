@@ -162,7 +162,7 @@ void check_key(const std::string& file, std::size_t line, const std::string& whe
     for (const char* t : kPlatformTables)
       if (table == t) return;
     if (table == "costs") {
-      const auto& names = sim::cost_parameter_names();
+      const auto& names = sim::all_cost_parameter_names();
       if (std::find(names.begin(), names.end(), name) != names.end()) return;
       std::string list;
       for (const std::string& n : names)
@@ -265,6 +265,19 @@ SweepFile load_sweep(const std::string& path) {
           pick[k] = combine == "zip" ? i : rest % size;
           rest /= size;
         }
+        if (i == 0) { // a key given twice (alone and tied, say) would double the points
+          std::vector<std::string> seen;
+          for (const Axis& a : axes)
+            for (std::size_t start = 0; start <= a.key.size();) {
+              const std::size_t comma = std::min(a.key.find(',', start), a.key.size());
+              const std::string one = a.key.substr(start, comma - start);
+              if (std::find(seen.begin(), seen.end(), one) != seen.end())
+                fail(path, a.line, "grid.\"" + a.key + "\"",
+                     fmt::format("\"{}\" is varied twice", one));
+              seen.push_back(one);
+              start = comma + 1;
+            }
+        }
         for (std::size_t k = 0; k < axes.size(); ++k) {
           std::size_t start = 0;
           const std::string& key = axes[k].key;
@@ -296,6 +309,8 @@ SweepFile load_sweep(const std::string& path) {
                "expected one value (lists belong in [grid])");
         order.emplace_back(v.source().begin.line, name);
       }
+      if (order.empty())
+        fail(path, e.source().begin.line, p.where_prefix, "an empty point (give it a key)");
       std::sort(order.begin(), order.end());
       for (const auto& [line, name] : order) {
         p.values.emplace_back(name, to_json(*e.as_table()->get(name)));
@@ -373,7 +388,7 @@ SweepFile load_sweep(const std::string& path) {
         std::string target = key;
         for (const ScenarioKey& s : kScenarioKeys)
           if (key == s.key) target = std::string(s.table) + "." + s.field;
-        if (message.find(target) != std::string::npos) return k;
+        if (message.find(target + ":") != std::string::npos) return k;
       }
       return std::size_t{0};
     };
@@ -382,14 +397,14 @@ SweepFile load_sweep(const std::string& path) {
       fail(path, p.lines[k], p.where_prefix + ".\"" + p.values[k].first + "\"",
            fmt::format("point {} {}: {}", i, pt.values.dump(), strip_location(message)));
     };
+    if (base.empty())
+      fail(path, head->source().begin.line, "sweep.scenario",
+           "missing (the base scenario file, relative to the sweep file, here or as a key)");
     try {
       // the scenario checks n against the platform's nodes: its topology and size matter
       std::ostringstream shape;
       for (const char* t : {"topology", "platform"})
         if (const toml::table* pt_table = platform_patch[t].as_table()) shape << t << *pt_table;
-      if (base.empty())
-        fail(path, head->source().begin.line, "sweep.scenario",
-             "missing (the base scenario file, relative to the sweep file, here or as a key)");
       if (std::find(sw.scenario_files.begin(), sw.scenario_files.end(), base) ==
           sw.scenario_files.end())
         sw.scenario_files.push_back(base);
@@ -416,9 +431,15 @@ SweepFile load_sweep(const std::string& path) {
     }
     sw.points.push_back(std::move(pt));
   }
+  // everything the results depend on besides the code: the sweep, its scenarios, and the
+  // platform and calibration files its points use
+  std::vector<std::string> files = sw.scenario_files;
+  for (const SweepPoint& pt : sw.points)
+    for (const std::string& f : {pt.machine.platform.file, pt.machine.calibration.file})
+      if (std::find(files.begin(), files.end(), f) == files.end()) files.push_back(f);
   std::string bytes = file_bytes(path);
-  for (const std::string& f : sw.scenario_files)
-    bytes += file_bytes(f);
+  for (const std::string& f : files)
+    bytes += f + '\n' + file_bytes(f);
   sw.fingerprint = fmt::format("{:016x}", fnv1a64(bytes.data(), bytes.size()));
   return sw;
 }

@@ -209,6 +209,7 @@ nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
 
 SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
   const auto t0 = Clock::now();
+  const StopOnSignal stop; // one for the whole run: a signal during any phase stops it
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
     throw std::invalid_argument(
         fmt::format("--shard {}: expected K/N with 1 <= K <= N", shard_name(o.shard, o.shards)));
@@ -383,12 +384,17 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
     progress.update(++points_done);
   };
   fj.on_done = [&](std::size_t j, std::string&& text) {
-    nlohmann::json doc = nlohmann::json::parse(text);
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw std::runtime_error(fmt::format("{}: unreadable result ({})", fj.label(j), e.what()));
+    }
     check_case_result(doc, fj.label(j));
     case_done(jobs[j].point, jobs[j].slot, std::move(doc));
   };
   {
-    const StopOnSignal stop; // the dag points, here; then the others, forked
+    // the dag points, here; then the others, forked
     for (std::size_t i = 0; i < todo.size(); ++i)
       if (todo[i]->dag)
         for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
