@@ -9,8 +9,13 @@
 namespace sortlast::app {
 
 namespace {
+// Unique among processes and hosts: shards of one sweep on several nodes may share a cache on
+// a network file system, where process ids repeat.
 std::string temporary_for(const std::string& path) {
-  return fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()));
+  char host[256] = "host";
+  ::gethostname(host, sizeof host - 1);
+  host[sizeof host - 1] = '\0';
+  return fmt::format("{}.tmp.{}.{}", path, host, static_cast<long>(::getpid()));
 }
 } // namespace
 
