@@ -41,13 +41,16 @@ TEST_CASE("every shipped platform file loads, with its calibration", "[platform]
     REQUIRE(load_calibration(p.calibration).costs.over_per_pixel > 0);
     ++platforms;
   }
-  REQUIRE(platforms == 7); // myrinet2000, fastethernet, 4 presets, fat-tree-64-4to1
+  REQUIRE(platforms == 8); // myrinet2000, fastethernet, 4 presets, 2 fat trees
   const PlatformSpec qdr = load_platform("infiniband-qdr", kPlatforms);
   REQUIRE(qdr.bandwidth_Bps < qdr.backbone_bandwidth_Bps); // MPI level below the 32 Gb/s data rate
   REQUIRE(qdr.topology.star());
   const PlatformSpec ft = load_platform("fat-tree-64-4to1", kPlatforms);
   REQUIRE(ft.topology.kind == "fat-tree");
   REQUIRE(ft.max_nodes == 64);
+  const PlatformSpec big = load_platform("fat-tree-1024-4to1", kPlatforms);
+  REQUIRE(big.topology.kind == "fat-tree");
+  REQUIRE(big.max_nodes == 1024); // 32 leaf switches of 32 nodes
   REQUIRE(ft.topology.oversubscription(1) == 4.0);
   // the listing of a missing platform names the presets too (not the calibrations)
   REQUIRE_THROWS_WITH(load_platform("nosuch", kPlatforms),
