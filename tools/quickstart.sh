@@ -2,13 +2,14 @@
 # Quick-start command (1): set up, build, and run the main job: reproduce the study's Table 2
 # (textured belly, 512 x 512, 12 views, n = 64, Myrinet-2000, all seven methods) and print it
 # beside the paper's, with the relative error of every cell and the held-out error.
-# First run on 2 cores: the build about 2.5 minutes, then table2 about 18 s (volume, 12 renders,
-# 84 simulated cases); later runs replay the cached subimages and work traces in seconds.
+# First run on a fresh 2-core machine: packages about 1 minute, the build about 5 minutes, then
+# table2 about 40 s (volume, 12 renders, 84 cases recorded live); later runs replay the cached
+# subimages and work traces in seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
 cmake -S . -B build
-cmake --build build -j"${JOBS:-2}"
+cmake --build build -j"${JOBS:-2}" --target sortlast  # the program only (tools/test.sh builds the tests)
 build/sortlast table2 --jobs "${JOBS:-2}"
 # the Table 2 figures, drawn by Debian's interpreter (python3-matplotlib), whatever python3 is first
 /usr/bin/python3 tools/plot.py table2 results/table2.json --png results/table2.png
