@@ -172,18 +172,28 @@ nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverr
 }
 
 nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s) {
-  const std::vector<sim::ActorTimeline>& timelines = run.timelines;
-  const CaseTrace& trace = run.trace;
-  const bool replayed = run.replayed;
+  // per seed, every processor's breakdown; per round, the bytes each processor sent
+  std::vector<std::vector<sim::Breakdown>> seeds{sim::breakdowns(run.timelines)};
+  for (const auto& other : run.other_seeds)
+    seeds.push_back(sim::breakdowns(other));
+  std::vector<std::vector<std::uint64_t>> bytes(static_cast<std::size_t>(run.rounds));
+  for (int k = 0; k < run.rounds; ++k)
+    for (const sim::ActorTimeline& a : run.timelines)
+      bytes[static_cast<std::size_t>(k)].push_back(
+          a.stages[static_cast<std::size_t>(k)].bytes_sent);
+  return case_document(spec, seeds, bytes, run.trace, run.replayed, wall_s);
+}
+
+nlohmann::json case_document(const CaseSpec& spec,
+                             const std::vector<std::vector<sim::Breakdown>>& seeds,
+                             const std::vector<std::vector<std::uint64_t>>& bytes_per_round,
+                             const CaseTrace& trace, bool replayed, double wall_s) {
   nlohmann::json j;
   j["schema"] = kCaseSchema;
   j["method"] = spec.method;
   j["n"] = spec.n;
   j["view"] = spec.view;
   // per processor: the mean over the seeds; per seed: the mean over the processors
-  std::vector<std::vector<sim::Breakdown>> seeds{sim::breakdowns(timelines)};
-  for (const auto& other : run.other_seeds)
-    seeds.push_back(sim::breakdowns(other));
   auto to_json = [](const double(&ms)[6]) {
     nlohmann::json o;
     for (int i = 0; i < 6; ++i)
@@ -196,7 +206,7 @@ nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, dou
       ms[i] = v[i] * 1e3;
   };
   nlohmann::json per_proc = nlohmann::json::array();
-  for (std::size_t r = 0; r < timelines.size(); ++r) {
+  for (std::size_t r = 0; r < seeds.front().size(); ++r) {
     double mean[6] = {0, 0, 0, 0, 0, 0};
     for (const auto& seed : seeds) {
       double ms[6];
@@ -220,18 +230,11 @@ nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, dou
   j["seeds"] = seeds.size();
   j["breakdown_ms_per_seed"] = per_seed;
   j["breakdown_ms_per_proc"] = per_proc;
-  nlohmann::json bytes = nlohmann::json::array();
-  for (int k = 0; k < run.rounds; ++k) {
-    nlohmann::json round = nlohmann::json::array();
-    for (const sim::ActorTimeline& a : timelines)
-      round.push_back(a.stages[static_cast<std::size_t>(k)].bytes_sent);
-    bytes.push_back(round);
-  }
-  j["bytes_per_round_per_proc"] = bytes;
+  j["bytes_per_round_per_proc"] = bytes_per_round;
   std::uint64_t traced = 0, simulated = 0;
-  for (std::size_t r = 0; r < timelines.size(); ++r)
-    for (std::size_t k = 0; k < timelines[r].stages.size(); ++k) {
-      simulated += timelines[r].stages[k].bytes_sent;
+  for (std::size_t k = 0; k < bytes_per_round.size(); ++k)
+    for (std::size_t r = 0; r < bytes_per_round[k].size(); ++r) {
+      simulated += bytes_per_round[k][r];
       traced += trace.processors[r].stages[k].bytes_sent();
     }
   j["bytes_sent_total"] = simulated;

@@ -109,6 +109,12 @@ SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& mac
                                 const CacheOptions& cache);
 // The case document of a simulated case (see kCaseSchema); wall_s is the only wall-clock field.
 nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
+// The same from its parts, for cases another model computes (the dag rung): per seed every
+// processor's breakdown (seconds), per round the bytes each processor sent, and the trace.
+nlohmann::json case_document(const CaseSpec& spec,
+                             const std::vector<std::vector<sim::Breakdown>>& seeds,
+                             const std::vector<std::vector<std::uint64_t>>& bytes_per_round,
+                             const CaseTrace& trace, bool replayed, double wall_s);
 
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
                         const RunOverrides& overrides, const CacheOptions& cache);

@@ -101,6 +101,17 @@ void insert_value(toml::table& t, const std::string& key, const nlohmann::json& 
     t.insert_or_assign(key, *one.get(0));
 }
 
+// "a,b" -> {"a", "b"}: tied keys take one value together
+std::vector<std::string> split_keys(const std::string& key) {
+  std::vector<std::string> out;
+  for (std::size_t start = 0; start <= key.size();) {
+    const std::size_t comma = std::min(key.find(',', start), key.size());
+    out.push_back(key.substr(start, comma - start));
+    start = comma + 1;
+  }
+  return out;
+}
+
 struct Axis {
   std::string key;
   std::size_t line;
@@ -229,13 +240,8 @@ SweepFile load_sweep(const std::string& path) {
     for (auto&& [k, v] : *grid) {
       const std::string key(k.str());
       // "a,b": tied keys, every point gives them the same value (e.g. link and backbone rate)
-      std::size_t start = 0;
-      while (start <= key.size()) {
-        const std::size_t comma = std::min(key.find(',', start), key.size());
-        const std::string one = key.substr(start, comma - start);
+      for (const std::string& one : split_keys(key))
         check_key(path, v.source().begin.line, "grid.\"" + key + "\"", one);
-        start = comma + 1;
-      }
       axes.push_back(read_axis(path, key, v));
     }
     std::stable_sort(axes.begin(), axes.end(),
@@ -268,24 +274,17 @@ SweepFile load_sweep(const std::string& path) {
         if (i == 0) { // a key given twice (alone and tied, say) would double the points
           std::vector<std::string> seen;
           for (const Axis& a : axes)
-            for (std::size_t start = 0; start <= a.key.size();) {
-              const std::size_t comma = std::min(a.key.find(',', start), a.key.size());
-              const std::string one = a.key.substr(start, comma - start);
+            for (const std::string& one : split_keys(a.key)) {
               if (std::find(seen.begin(), seen.end(), one) != seen.end())
                 fail(path, a.line, "grid.\"" + a.key + "\"",
                      fmt::format("\"{}\" is varied twice", one));
               seen.push_back(one);
-              start = comma + 1;
             }
         }
         for (std::size_t k = 0; k < axes.size(); ++k) {
-          std::size_t start = 0;
-          const std::string& key = axes[k].key;
-          while (start <= key.size()) {
-            const std::size_t comma = std::min(key.find(',', start), key.size());
-            p.values.emplace_back(key.substr(start, comma - start), axes[k].values[pick[k]]);
+          for (const std::string& one : split_keys(axes[k].key)) {
+            p.values.emplace_back(one, axes[k].values[pick[k]]);
             p.lines.push_back(axes[k].line);
-            start = comma + 1;
           }
         }
         raw.push_back(std::move(p));

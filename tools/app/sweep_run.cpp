@@ -162,47 +162,12 @@ nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
   const sim::DagResult d =
       sim::dag_model(trace.processors, p.machine.platform, p.scenario.run.processors_per_node,
                      p.machine.calibration.costs);
-  nlohmann::json j;
-  j["schema"] = kCaseSchema;
-  j["method"] = c.spec.method;
-  j["n"] = c.spec.n;
-  j["view"] = c.spec.view;
-  nlohmann::json per_proc = nlohmann::json::array();
-  double mean[6] = {0, 0, 0, 0, 0, 0};
-  for (const sim::Breakdown& b : d.per_processor) {
-    const double v[6] = {b.cpy, b.syn, b.com, b.cal, b.fin, b.all()};
-    nlohmann::json o;
-    for (int i = 0; i < 6; ++i) {
-      o[kBreakdownParts[i]] = v[i] * 1e3;
-      mean[i] += v[i] * 1e3 / double(d.per_processor.size());
-    }
-    per_proc.push_back(o);
-  }
-  nlohmann::json seed;
-  for (int i = 0; i < 6; ++i)
-    seed[kBreakdownParts[i]] = mean[i];
-  j["breakdown_ms_per_proc"] = per_proc;
-  j["seeds"] = 1;
-  j["breakdown_ms_per_seed"] = nlohmann::json::array({seed});
-  nlohmann::json rounds = nlohmann::json::array();
-  std::uint64_t total = 0;
-  for (std::size_t k = 0; k < trace.processors.front().stages.size(); ++k) {
-    nlohmann::json round = nlohmann::json::array();
-    for (const ProcessorTrace& pt : trace.processors) {
-      round.push_back(pt.stages[k].bytes_sent());
-      total += pt.stages[k].bytes_sent();
-    }
-    rounds.push_back(round);
-  }
-  j["bytes_per_round_per_proc"] = rounds;
-  j["bytes_sent_total"] = total; // the trace's bytes: the dag sends what the kernels counted
-  j["bytes_counted_total"] = total;
-  j["image_max_abs_error"] = trace.image_max_abs_error;
-  j["nonblank_final"] = trace.nonblank_final;
-  j["nonblank_p0_mean"] = trace.nonblank_p0_mean;
-  j["trace_replayed"] = true;
-  j["wall_s"] = since(t0);
-  return j;
+  // the dag sends what the kernels counted: the trace's bytes
+  std::vector<std::vector<std::uint64_t>> bytes(trace.processors.front().stages.size());
+  for (std::size_t k = 0; k < bytes.size(); ++k)
+    for (const ProcessorTrace& pt : trace.processors)
+      bytes[k].push_back(pt.stages[k].bytes_sent());
+  return case_document(c.spec, {d.per_processor}, bytes, trace, true, since(t0));
 }
 
 } // namespace
