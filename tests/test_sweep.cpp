@@ -67,6 +67,25 @@ std::string slurp(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
+// Starts `sortlast sweep SWEEP --out OUT --jobs 1` and sends it `sig` (the sweep's process only)
+// once OUT holds its header and two records; returns the wait status.
+int interrupt_sweep(const std::string& sweep, const std::string& out, const std::string& cache,
+                    int sig) {
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::execl(SORTLAST_PROGRAM, SORTLAST_PROGRAM, "sweep", sweep.c_str(), "--out", out.c_str(),
+            "--jobs", "1", "--quiet", "--cache-dir", cache.c_str(), nullptr);
+    ::_exit(127);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while (line_count(out) < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ::kill(pid, sig);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return status;
+}
 std::string error_of(const std::string& file) {
   try {
     load_sweep(file);
@@ -177,19 +196,7 @@ TEST_CASE("an interrupted sweep resumes to the file an uninterrupted run writes,
 
   // kill -9 once some points are written; the finished ones survive, --resume does the rest
   const std::string cut = dir.file("cut.jsonl");
-  const pid_t pid = ::fork();
-  REQUIRE(pid >= 0);
-  if (pid == 0) {
-    ::execl(SORTLAST_PROGRAM, SORTLAST_PROGRAM, "sweep", sweep.c_str(), "--out", cut.c_str(),
-            "--jobs", "1", "--quiet", "--cache-dir", dir.file("cache").c_str(), nullptr);
-    ::_exit(127);
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  while (line_count(cut) < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
+  const int status = interrupt_sweep(sweep, cut, dir.file("cache"), SIGKILL);
   REQUIRE(WIFSIGNALED(status));
   const std::size_t kept = line_count(cut);
   INFO("lines when killed: " << kept);
@@ -291,19 +298,8 @@ TEST_CASE("SIGINT and SIGTERM stop a sweep with exit status 130 and 143, its fin
               dir.file("warm.log")) == 0);
   for (const int sig : {SIGINT, SIGTERM}) {
     const std::string out = dir.file(fmt::format("s{}.jsonl", sig));
-    const pid_t pid = ::fork();
-    REQUIRE(pid >= 0);
-    if (pid == 0) {
-      ::execl(SORTLAST_PROGRAM, SORTLAST_PROGRAM, "sweep", sweep.c_str(), "--out", out.c_str(),
-              "--jobs", "1", "--quiet", "--cache-dir", dir.file("cache").c_str(), nullptr);
-      ::_exit(127);
-    }
-    const auto t0 = std::chrono::steady_clock::now();
-    while (line_count(out) < 3 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60))
-      std::this_thread::sleep_for(std::chrono::milliseconds(2));
-    ::kill(pid, sig); // the parent only: it must stop its children itself
-    int status = 0;
-    ::waitpid(pid, &status, 0);
+    // the parent only: it must stop its children itself
+    const int status = interrupt_sweep(sweep, out, dir.file("cache"), sig);
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 128 + sig);
     const std::size_t kept = line_count(out);
