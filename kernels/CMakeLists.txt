@@ -21,6 +21,7 @@ add_library(sortlast_compositing STATIC
   compositing/schedule.cpp
   compositing/sparse_image.cpp
   compositing/synthetic.cpp
+  compositing/wire.cpp
   ${schedule_sources}
 )
 target_include_directories(sortlast_compositing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/compositing)

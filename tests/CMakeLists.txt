@@ -11,6 +11,7 @@ add_executable(sortlast-tests
   test_system_model.cpp
   test_rle.cpp
   test_codecs.cpp
+  test_wire.cpp
   test_schedule.cpp
   test_schedules.cpp
   test_methods.cpp
