@@ -40,6 +40,17 @@ add_subdirectory(kernels)
 add_subdirectory(sim)
 add_subdirectory(tools)
 
+# The MPI backend (build/sortlast-mpi), when an MPI is installed (tools/setup.sh installs Open MPI).
+option(SORTLAST_MPI "Build the MPI backend when an MPI is found" ON)
+if(SORTLAST_MPI)
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    add_subdirectory(mpi)
+  else()
+    message(STATUS "sortlast: no MPI found, build/sortlast-mpi is not built")
+  endif()
+endif()
+
 if(SORTLAST_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)

@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "compositing_actor.hpp"
+#include "s4u_transport.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -128,8 +129,8 @@ std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
   if (!config_.platform.mpi.ideal)
     for (int r = 0; r < processors_; ++r)
       for (int k = 1; k <= schedule.rounds(); ++k)
-        for (const char* kind : CompositingActor::kMailboxKinds)
-          CompositingActor::mailbox(kind, r, k)->set_receiver(actors[static_cast<std::size_t>(r)]);
+        for (const char* kind : S4uTransport::kMailboxKinds)
+          S4uTransport::mailbox(kind, r, k)->set_receiver(actors[static_cast<std::size_t>(r)]);
   engine_->engine.run();
   return timelines;
 }

@@ -22,7 +22,7 @@ struct SimulationConfig {
   bool crosstraffic = true;    // SimGrid's network/crosstraffic (acknowledgement flows)
   int processors_per_node = 1; // 2: both CPUs of a node, sharing its NIC
   CostModel costs;
-  bool noise = false; // the platform's [noise] on (seeded per run) or off (deterministic)
+  bool noise = false;    // the platform's [noise] on (seeded per run) or off (deterministic)
   std::string paje_file; // non-empty: SimGrid's own Paje trace of the actors (Vite, Paje)
 };
 

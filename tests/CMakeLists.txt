@@ -112,3 +112,32 @@ add_test(NAME ctest.every_case_runs
          COMMAND ${CMAKE_COMMAND} "-DBINARIES=$<TARGET_FILE:sortlast-tests>;$<TARGET_FILE:sortlast-sim-tests>"
                  -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_count.cmake)
 set_tests_properties(ctest.every_case_runs PROPERTIES LABELS unit)
+
+# The MPI backend on this machine (label `mpi`): the simulator records the work traces of
+# scenarios/ci-mpi*.toml, then build/sortlast-mpi runs the same cases on 2, 4 and 8 real ranks
+# and must reproduce every trace, image error and byte count exactly (--check-trace). The ranks
+# oversubscribe the cores: timings are meaningless here, correctness is not.
+if(TARGET sortlast-mpi)
+  find_program(MPIEXEC_PROGRAM NAMES mpirun mpiexec HINTS ${MPIEXEC_EXECUTABLE})
+  set(mpi_cache ${CMAKE_CURRENT_BINARY_DIR}/mpi-cache)
+  add_test(NAME mpi.record_traces
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache} sh -c
+                   "$<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-radixk.json")
+  set_tests_properties(mpi.record_traces PROPERTIES FIXTURES_SETUP mpi_traces LABELS mpi)
+  foreach(np 2 4 8)
+    add_test(NAME mpi.np${np}
+             COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np ${np}
+                     $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml
+                     --cache-dir ${mpi_cache} --check-trace --quiet
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-${np}.json)
+    set_tests_properties(mpi.np${np} PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
+                         RESOURCE_LOCK mpi TIMEOUT 300)
+  endforeach()
+  add_test(NAME mpi.np8.radixk
+           COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 8
+                   $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml
+                   --cache-dir ${mpi_cache} --check-trace --quiet
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-8-radixk.json)
+  set_tests_properties(mpi.np8.radixk PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
+                       RESOURCE_LOCK mpi TIMEOUT 300)
+endif()

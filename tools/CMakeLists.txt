@@ -7,33 +7,42 @@ add_custom_target(sortlast_code_version
   BYPRODUCTS ${code_version_cpp}
   COMMENT "Code version from git describe" VERBATIM)
 
-# Scenario files, scene rendering with its cache, and result writers: shared by the commands.
+# Scenario files, scene rendering with its cache, work traces and case documents: everything a
+# case needs that is not the engine (no SimGrid: the MPI backend links this, not sortlast_app).
+add_library(sortlast_io STATIC
+  app/atomic_file.cpp
+  app/case_setup.cpp
+  app/png_writer.cpp
+  app/scenario.cpp
+  app/scene.cpp
+  app/trace_io.cpp
+  ${code_version_cpp}
+)
+add_dependencies(sortlast_io sortlast_code_version)
+target_include_directories(sortlast_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sortlast_io PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sortlast_io PUBLIC sortlast_kernels sortlast_model tomlplusplus::tomlplusplus
+                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
+
+# The commands' engines: simulated cases, fork pools, sweeps, accuracy, calibration.
 add_library(sortlast_app STATIC
   app/accuracy.cpp
-  app/atomic_file.cpp
   app/calibration_fit.cpp
   app/case_runner.cpp
   app/engine_cells.cpp
   app/fork_pool.cpp
   app/identifiability.cpp
   app/least_squares.cpp
-  app/png_writer.cpp
   app/process_pool.cpp
   app/reference_table.cpp
-  app/scenario.cpp
-  app/scene.cpp
   app/scenario_run.cpp
   app/sweep_file.cpp
   app/sweep_run.cpp
   app/table_comparison.cpp
-  app/trace_io.cpp
-  ${code_version_cpp}
 )
-add_dependencies(sortlast_app sortlast_code_version)
 target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sortlast_app PUBLIC sortlast_kernels sortlast_sim tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt Eigen3::Eigen)
+target_link_libraries(sortlast_app PUBLIC sortlast_io sortlast_sim Eigen3::Eigen)
 
 add_executable(sortlast
   main.cpp

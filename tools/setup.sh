@@ -16,6 +16,7 @@ packages=(
   zlib1g-dev              # gzip NRRD and compressed MetaImage volumes; the zlib codec
   liblz4-dev              # the LZ4 codec (methods ...-LZ4)
   libeigen3-dev           # Eigen: calibration's least squares and SVD
+  libopenmpi-dev openmpi-bin  # Open MPI: build/sortlast-mpi and its tests (mpirun)
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
   time jq                 # bench/live_case.sh: GNU time (peak RSS, page faults) and its JSON

@@ -14,7 +14,7 @@ cmake -S . -B build
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-cmake -S . -B build-asan -DSORTLAST_SANITIZE=ON -DSORTLAST_BUILD_BENCH=OFF
+cmake -S . -B build-asan -DSORTLAST_SANITIZE=ON -DSORTLAST_BUILD_BENCH=OFF -DSORTLAST_MPI=OFF
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L unit

@@ -1,6 +1,7 @@
 #pragma once
 // One simulated case: one view of the scene, n processors, one method, on the scenario's
 // machine. Runs in a process of its own (SimGrid cannot reset its engine).
+#include "case_setup.hpp"
 #include "cost_model.hpp"
 #include "method.hpp"
 #include "platform.hpp"
@@ -21,63 +22,8 @@
 
 namespace sortlast::app {
 
-struct CaseSpec {
-  std::string method;
-  int n = 1;
-  int view = 0;
-};
-
-// Settings a command may change without editing the scenario (passed on to child processes).
-struct RunOverrides {
-  std::string model;    // empty: the scenario's
-  std::string platform; // empty: the scenario's
-  std::string costs;    // empty: the scenario's, else the platform's calibration
-  std::string noise;    // empty: the scenario's; "on" | "off"
-  int seeds = 0;        // 0: the scenario's
-  std::string paje;     // non-empty: write SimGrid's Paje trace of the case there
-  // A sweep point's machine values (sweep_file.hpp; forked cases only, never passed to a
-  // `sortlast case` process): keys of the platform file's tables, and cost constants by name.
-  // They win over the calibration's network override.
-  std::shared_ptr<const toml::table> platform_patch;
-  std::vector<std::pair<std::string, double>> cost_values;
-};
-
-// The machine a case runs on, resolved from scenario and overrides.
-struct MachineSpec {
-  sim::PlatformSpec platform;
-  sim::Calibration calibration;
-  std::string model;
-  bool noise = false;
-  int seeds = 1;    // noise draws per case (1 when noise is off: every draw would be the same)
-  std::string paje; // SimGrid's Paje trace file (empty: none)
-};
-MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
-
 // The engine's configuration for the scenario on a machine.
 sim::SimulationConfig simulation_config(const Scenario& scenario, const MachineSpec& machine);
-
-// The schedule of a case, for the view's order on the schedule's tree; an n the schedule does
-// not allow is a std::invalid_argument naming the method and n.
-std::unique_ptr<Schedule> case_schedule(const Scenario& scenario, SceneRenderer& renderer,
-                                        const Method& method, const CaseSpec& spec);
-
-// The work trace of a case: its key (subimage cache key + method) and file in the cache.
-std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec);
-std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec);
-
-// The case file `sortlast case` writes and `sortlast run` reads back (a JSON object):
-//   "schema": kCaseSchema, "method", "n", "view",
-//   "breakdown_ms_per_proc": one {"cpy", "syn", "com", "cal", "fin", "all"} per processor (ms),
-//     the mean over the seeds,
-//   "seeds": S, "breakdown_ms_per_seed": S such objects, each the mean over processors,
-//   "bytes_per_round_per_proc": one list per round of the schedule, holding per processor the
-//     bytes it sent in that round (all its messages of the round),
-//   "bytes_sent_total", "bytes_counted_total", "image_max_abs_error", "nonblank_final",
-//   "nonblank_p0_mean", "trace_replayed", and "wall_s" (the only wall-clock field).
-// Schema 2 had no "seeds" or "breakdown_ms_per_seed" (no noise). Schema 1 (no "schema" key) had
-// positional [cpy, syn, com, cal, fin, all] arrays and "bytes_per_stage_per_proc".
-inline constexpr int kCaseSchema = 3;
-inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
 
 // Simulates one case (SimGrid: once per process) and returns its case document.
 // One case simulated (live, or replaying its cached trace): every processor's timeline.
@@ -109,21 +55,8 @@ SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& mac
                                 const CacheOptions& cache);
 // The case document of a simulated case (see kCaseSchema); wall_s is the only wall-clock field.
 nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
-// The same from its parts, for cases another model computes (the dag rung): per seed every
-// processor's breakdown (seconds), per round the bytes each processor sent, and the trace.
-nlohmann::json case_document(const CaseSpec& spec,
-                             const std::vector<std::vector<sim::Breakdown>>& seeds,
-                             const std::vector<std::vector<std::uint64_t>>& bytes_per_round,
-                             const CaseTrace& trace, bool replayed, double wall_s);
 
 nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
                         const RunOverrides& overrides, const CacheOptions& cache);
-
-// Checks a case document's schema and layout; throws std::runtime_error starting with `where`
-// (the file it came from) if the schema is not kCaseSchema or a field is missing or misshapen.
-void check_case_result(const nlohmann::json& result, const std::string& where);
-
-// Reads and checks a case file (errors name the file).
-nlohmann::json read_case_result(const std::string& path);
 
 } // namespace sortlast::app

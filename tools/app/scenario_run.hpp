@@ -19,9 +19,4 @@ struct RunOptions {
 // The results document: {"scenario", "code_version", "machine", "cases": [...], "wall_s"}.
 nlohmann::json run_scenario(const Scenario& scenario, const RunOptions& options);
 
-// Aggregates one (method, n)'s per-view case documents (read_case_result's; means over
-// processors and views). The results' per-round byte statistics keep their name "stages".
-nlohmann::json aggregate_case(const Scenario& scenario, const MachineSpec& machine,
-                              const std::vector<nlohmann::json>& views);
-
 } // namespace sortlast::app

@@ -5,8 +5,16 @@
 // touching a pixel.
 #include "inprocess.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 #include <vector>
+
+namespace sortlast {
+// One processor's trace as the file holds it (the MPI backend gathers them this way).
+void to_json(nlohmann::json& j, const ProcessorTrace& p);
+void from_json(const nlohmann::json& j, ProcessorTrace& p);
+} // namespace sortlast
 
 namespace sortlast::app {
 

@@ -1,0 +1,184 @@
+// build/sortlast-mpi: the study's methods on real MPI ranks (one rank per processor, n = the
+// number of ranks). Each case is a (method, view) of the scenario; the results file has the
+// schema of `sortlast run`'s, with "platform": "mpi".
+//
+//   mpirun -np 8 build/sortlast-mpi scenarios/ci-mpi.toml --out results/ci-mpi-8.json
+//
+// Exit codes as sortlast's: 0 done, 1 a bad file or a failed check, 2 misuse.
+#include "app/atomic_file.hpp"
+#include "app/case_setup.hpp"
+#include "app/code_version.hpp"
+#include "mpi_case.hpp"
+#include "mpi_transport.hpp"
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <fmt/format.h>
+#include <mpi.h>
+#include <set>
+
+using namespace sortlast;
+
+namespace {
+struct Options {
+  std::string scenario, out, methods, cache_dir = app::default_cache_directory();
+  int views = 0; // 0: the scenario's
+  bool check_trace = false, quiet = false;
+};
+
+std::vector<std::string> split(const std::string& list) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  while (at <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', at), list.size());
+    if (comma > at) out.push_back(list.substr(at, comma - at));
+    at = comma + 1;
+  }
+  return out;
+}
+
+nlohmann::json machine(MPI_Comm comm) {
+  int rank = 0, size = 1, len = 0;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  char name[MPI_MAX_PROCESSOR_NAME] = {};
+  MPI_Get_processor_name(name, &len);
+  std::vector<char> names(rank == 0 ? static_cast<std::size_t>(size) * MPI_MAX_PROCESSOR_NAME : 0);
+  MPI_Gather(name, MPI_MAX_PROCESSOR_NAME, MPI_CHAR, names.data(), MPI_MAX_PROCESSOR_NAME, MPI_CHAR,
+             0, comm);
+  char library[MPI_MAX_LIBRARY_VERSION_STRING] = {};
+  MPI_Get_library_version(library, &len);
+  std::string lib(library, static_cast<std::size_t>(std::max(0, len)));
+  while (!lib.empty() && (lib.back() == '\n' || lib.back() == '\0'))
+    lib.pop_back();
+  nlohmann::json hosts = nlohmann::json::array();
+  for (int r = 0; r < size && rank == 0; ++r)
+    hosts.push_back(
+        std::string(names.data() + static_cast<std::size_t>(r) * MPI_MAX_PROCESSOR_NAME));
+  int flag = 0, *global = nullptr;
+  MPI_Comm_get_attr(comm, MPI_WTIME_IS_GLOBAL, &global, &flag);
+  return {
+      {"platform", "mpi"},
+      {"model", "measured"},
+      {"ranks", size},
+      {"hosts", hosts},
+      {"mpi_library", lib},
+      {"clock", fmt::format("MPI_Wtime (tick {:g} s), offsets to rank 0 estimated", MPI_Wtick())}};
+}
+
+int run(const Options& o) {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const auto t0 = std::chrono::steady_clock::now();
+  const app::Scenario sc = app::load_scenario(o.scenario);
+  app::SceneRenderer renderer(sc.scene, app::CacheOptions{true, o.cache_dir});
+  std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : split(o.methods);
+  const int views = o.views > 0 ? std::min(o.views, sc.scene.sweep.views) : sc.scene.sweep.views;
+  mpi::MpiCaseOptions options;
+  options.cache.directory = o.cache_dir;
+  options.clock_offset = mpi::clock_offset_to_rank0(comm);
+
+  nlohmann::json results;
+  if (rank == 0) {
+    results["scenario"] = sc.path;
+    results["code_version"] = app::code_version();
+    results["machine"] = nlohmann::json::object();
+  }
+  const nlohmann::json m = machine(comm);
+  if (rank == 0) results["machine"] = m;
+  app::MachineSpec spec_machine;
+  spec_machine.platform.name = "mpi";
+  spec_machine.model = "measured";
+  std::vector<std::string> mismatches;
+  results["cases"] = nlohmann::json::array();
+  for (const std::string& name : methods) {
+    std::vector<nlohmann::json> docs;
+    for (int v = 0; v < views; ++v) {
+      const app::CaseSpec spec{name, size, v};
+      nlohmann::json doc = mpi::run_mpi_case(comm, sc, renderer, spec, options);
+      if (rank != 0) continue;
+      if (o.check_trace && doc["wire_bytes_sent_total"] != doc["bytes_counted_total"])
+        mismatches.push_back(fmt::format("{} n = {} view {}: {} bytes went to MPI, {} counted",
+                                         name, size, v, doc["wire_bytes_sent_total"].dump(),
+                                         doc["bytes_counted_total"].dump()));
+      if (o.check_trace && doc["trace_matches_simulator"] != true)
+        mismatches.push_back(fmt::format(
+            "{} n = {} view {}: {}", name, size, v,
+            doc["trace_matches_simulator"].is_null()
+                ? std::string("no simulator trace in the cache (run `sortlast run` on the "
+                              "scenario first)")
+                : doc.value("trace_mismatch", std::string("differs"))));
+      docs.push_back(std::move(doc));
+    }
+    if (rank != 0) continue;
+    nlohmann::json c = app::aggregate_case(sc, spec_machine, docs);
+    c["per_view"] = docs;
+    results["cases"].push_back(std::move(c));
+    if (!o.quiet) {
+      const auto& b = results["cases"].back()["breakdown_ms"];
+      fmt::print(
+          "{:<22} {:>4} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}  error {:.2g}\n",
+          name, size, b["cpy"].get<double>(), b["syn"].get<double>(), b["com"].get<double>(),
+          b["cal"].get<double>(), b["fin"].get<double>(), b["all"].get<double>(),
+          results["cases"].back()["image_max_abs_error"].get<double>());
+      std::fflush(stdout);
+    }
+  }
+  if (rank != 0) return 0;
+  results["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string out = !o.out.empty() ? o.out : sc.run.output;
+  if (!out.empty())
+    app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
+  for (const std::string& s : mismatches)
+    fmt::print(stderr, "sortlast-mpi: trace check failed: {}\n", s);
+  if (!o.quiet)
+    fmt::print("{} ranks, wall {:.1f} s{}\n", size, results["wall_s"].get<double>(),
+               out.empty() ? "" : ", results in " + out);
+  return mismatches.empty() ? 0 : 1;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  CLI::App app{"The study's compositing methods on real MPI ranks (n = the number of ranks)"};
+  Options o;
+  app.add_option("scenario", o.scenario, "scenario file (TOML)")->required();
+  app.add_option("--out", o.out, "results file (default: the scenario's [output] json)");
+  app.add_option("--methods", o.methods, "comma-separated methods (default: the scenario's)");
+  app.add_option("--views", o.views, "the first N views only (default: all)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--cache-dir", o.cache_dir, "subimage and work-trace cache");
+  app.add_flag("--check-trace", o.check_trace,
+               "fail unless every case's work trace and image error equal the simulator's "
+               "cached trace, and the bytes sent equal the bytes counted");
+  app.add_flag("--quiet", o.quiet, "print nothing but errors");
+  int code = 0;
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) {
+      if (rank == 0) app.exit(e);
+    } else {
+      if (rank == 0)
+        fmt::print(stderr, "sortlast-mpi: error: {} (see sortlast-mpi --help)\n", e.what());
+      code = 2;
+    }
+    MPI_Finalize();
+    return code;
+  }
+  try {
+    code = run(o);
+  } catch (const std::exception& e) {
+    // a failure on one rank leaves the others waiting in a collective: stop them all
+    fmt::print(stderr, "sortlast-mpi: error: rank {}: {}\n", rank, e.what());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  MPI_Finalize();
+  return code;
+}
