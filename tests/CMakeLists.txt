@@ -141,3 +141,12 @@ if(TARGET sortlast-mpi)
   set_tests_properties(mpi.np8.radixk PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
                        RESOURCE_LOCK mpi TIMEOUT 300)
 endif()
+if(TARGET sortlast-mpi)
+  # calibrate from a real run: the 4-rank results recorded above, fitted on four methods, the
+  # others predicted (held out) and reported; the written file must load as a calibration
+  add_test(NAME mpi.calibrate_from
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache} sh -c
+                   "$<TARGET_FILE:sortlast> calibrate --from ${CMAKE_CURRENT_BINARY_DIR}/mpi-4.json --rows BS,BSLMBRC,23swap-BR-raw,directsend-none-raw --network --bootstrap 5 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --costs ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-predicted.json")
+  set_tests_properties(mpi.calibrate_from PROPERTIES DEPENDS mpi.np4 FIXTURES_REQUIRED mpi_traces
+                       LABELS mpi PASS_REGULAR_EXPRESSION "held-out mean \\|T_all error\\| [0-9]+ %.*wrote .*mpi-calibration.toml.*wall")
+endif()

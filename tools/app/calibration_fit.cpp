@@ -203,7 +203,10 @@ Solution fit_through_engine(const Problem& p, const EngineCells& engine, const M
       const Cell& c = p.cells[i];
       const double e = breakdown_part(mean_breakdown(s.engine[c.row]), c.part);
       const double sur = surrogate(rows[c.row], c.part, s.theta);
-      s.discrepancy = std::max(s.discrepancy, std::fabs(s.rho[i] * sur / e - 1.0));
+      // relative, except for cells the solution makes vanish (a cost fitted to 0): below a
+      // picosecond, far under any clock's resolution, the difference is absolute
+      s.discrepancy =
+          std::max(s.discrepancy, std::fabs(s.rho[i] * sur - e) / std::max(std::fabs(e), 1e-12));
       if (sur > 0) next[i] = e / sur;
     }
     if (s.discrepancy <= o.engine_tolerance) return s;
@@ -493,8 +496,8 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   std::ostringstream body;
   body << root;
   write_atomically(path, [&](std::ostream& os) {
-    os << "# Per-operation compute costs on one Pentium III 1 GHz CPU, in seconds: FITTED, not "
-          "measured.\n"
+    os << "# Per-operation compute costs, in seconds: FITTED, not measured. Fitted to: "
+       << o.target_description << "\n"
        << "# Written by: " << command << "\n"
        << "# Method (tools/app/calibration_fit.hpp): non-negative least squares (Lawson-Hanson) "
           "of the\n"

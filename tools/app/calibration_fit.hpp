@@ -53,6 +53,8 @@ struct FitOptions {
   double engine_tolerance = 0.005;
   int max_iterations = 10;
   int jobs = 2; // cases recorded in parallel when the cache lacks their traces
+  // what the cells come from, for the calibration file's header
+  std::string target_description = "the reference table's rows (one Pentium III 1 GHz CPU)";
 };
 
 struct FitResult {

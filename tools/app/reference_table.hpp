@@ -18,9 +18,19 @@ struct ReferenceTable {
   int n = 0;
   std::vector<std::string> order; // row names in file order
   std::map<std::string, ReferenceRow> rows;
+  // measured tables: cases left out of the rows (byte-codec methods: the fit has no parameters
+  // for their costs, which stay the priors')
+  std::vector<std::string> skipped;
 };
 
 // Throws std::runtime_error naming file, line and key.
 ReferenceTable load_reference(const std::string& file);
+
+// A measured table: the results file of `sortlast run` or of build/sortlast-mpi (a real
+// machine's breakdown), one row per case (method), all at one n. Its scenario is the one the
+// results name, resolved against the working directory (where the run started) and then
+// against the results file's directory. Cases of byte-codec methods go to `skipped`. Throws
+// std::runtime_error naming the file and key.
+ReferenceTable reference_from_results(const std::string& file);
 
 } // namespace sortlast::app

@@ -12,15 +12,20 @@ namespace sortlast::cli {
 
 namespace {
 struct CalibrateOptions {
-  std::string reference, out;
+  std::string reference, from, out;
   app::FitOptions fit;
 };
 
 void run_calibrate(const CalibrateOptions& o, const std::string& command) {
-  const app::ReferenceTable ref = app::load_reference(o.reference);
+  const app::ReferenceTable ref =
+      o.from.empty() ? app::load_reference(o.reference) : app::reference_from_results(o.from);
   const app::Scenario sc = app::load_scenario(ref.scenario);
   const sim::PlatformSpec platform = sim::load_platform(sc.run.platform, sc.run.platform_dir);
   app::FitOptions fit = o.fit;
+  fit.target_description =
+      o.from.empty()
+          ? fmt::format("the rows of {} (one Pentium III 1 GHz CPU, the study's)", o.reference)
+          : fmt::format("the measured breakdowns of {} (the machine it was run on)", o.from);
   if (fit.priors.empty()) {
     if (platform.calibration.empty())
       throw std::runtime_error(
@@ -29,6 +34,10 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
   }
   const std::string out = o.out.empty() ? platform.calibration : o.out;
   const app::FitResult r = app::fit_calibration(ref, sc, platform, fit);
+  const char* target = o.from.empty() ? "paper" : "measured";
+  if (!ref.skipped.empty())
+    fmt::print("not fitted to: {} (byte codecs: their costs are not calibrated)\n",
+               fmt::join(ref.skipped, ", "));
   app::write_calibration(out, r, fit, command);
   fmt::print("fitted to {} rows of {}: {} ({} cells)\n", fit.rows.size(), ref.file,
              fmt::join(fit.rows, ", "), r.cells.size());
@@ -57,21 +66,21 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
       "through the engine: {} iterations, surrogate = engine to {:.2f} % on the fitted cells\n",
       r.iterations, 100 * r.engine_discrepancy);
   for (const auto& c : r.cells)
-    fmt::print("  {:<8} T_{}: paper {:6.2f} ms, engine {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
-               c.target_ms, c.fitted_ms, 100.0 * (c.fitted_ms / c.target_ms - 1.0));
+    fmt::print("  {:<8} T_{}: {} {:6.2f} ms, engine {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
+               target, c.target_ms, c.fitted_ms, 100.0 * (c.fitted_ms / c.target_ms - 1.0));
   double held = 0, loo = 0;
   for (const auto& h : r.held_out) {
     held += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.held_out.size());
-    fmt::print("  held out {:<8} T_all: paper {:6.2f} ms, predicted {:6.2f} ms ({:+.0f} %), "
+    fmt::print("  held out {:<8} T_all: {} {:6.2f} ms, predicted {:6.2f} ms ({:+.0f} %), "
                "bootstrap 5-95 %: {:.2f} - {:.2f} ms\n",
-               h.row, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1), h.low_ms,
-               h.high_ms);
+               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1),
+               h.low_ms, h.high_ms);
   }
   for (const auto& h : r.leave_one_out) {
     loo += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.leave_one_out.size());
-    fmt::print("  left out {:<8} T_all: paper {:6.2f} ms, predicted from the other rows {:6.2f} ms "
+    fmt::print("  left out {:<8} T_all: {} {:6.2f} ms, predicted from the other rows {:6.2f} ms "
                "({:+.0f} %)\n",
-               h.row, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1));
+               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1));
   }
   if (!r.held_out.empty()) fmt::print("held-out mean |T_all error| {:.0f} %\n", 100 * held);
   if (!r.leave_one_out.empty())
@@ -84,9 +93,14 @@ void register_calibrate(CLI::App& app) {
   auto o = std::make_shared<CalibrateOptions>();
   CLI::App* cmd =
       app.add_subcommand("calibrate", "Fit per-operation costs to named rows of a reference table");
-  cmd->add_option("reference", o->reference,
-                  "reference table (TOML), e.g. scenarios/reference/table2.toml")
-      ->required();
+  CLI::Option* reference = cmd->add_option(
+      "reference", o->reference, "reference table (TOML), e.g. scenarios/reference/table2.toml");
+  CLI::Option* from =
+      cmd->add_option("--from", o->from,
+                      "fit to measured results instead: a results file of build/sortlast-mpi "
+                      "(or of sortlast run), one row per method");
+  reference->excludes(from);
+  from->excludes(reference);
   cmd->add_option("--rows", o->fit.rows, "reference rows to fit (the others stay held out)")
       ->required()
       ->delimiter(',');
@@ -114,7 +128,10 @@ void register_calibrate(CLI::App& app) {
       ->check(CLI::Range(1, 256))
       ->capture_default_str();
   cmd->callback([o, cmd] {
-    std::string command = "sortlast calibrate " + o->reference + " --rows " +
+    if (o->reference.empty() && o->from.empty())
+      throw CLI::RequiredError("calibrate: a reference table or --from RESULTS");
+    std::string command = "sortlast calibrate " +
+                          (o->from.empty() ? o->reference : "--from " + o->from) + " --rows " +
                           fmt::format("{}", fmt::join(o->fit.rows, ","));
     if (o->fit.network) command += " --network";
     if (!o->fit.fit.empty()) command += fmt::format(" --fit {}", fmt::join(o->fit.fit, ","));
