@@ -15,6 +15,13 @@ option(SORTLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SORTLAST_BUILD_BENCH "Build the Google Benchmark binary sortlast-bench" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The SMPI cross-check loads the MPI program as a shared module, once per simulated rank
+# (mpi/CMakeLists.txt): the static libraries it links must be position-independent, and
+# statics defined in headers must not be merged across the ranks' copies (GCC's unique symbols).
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-gnu-unique)
+endif()
 if(SORTLAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   # GCC 12 reports false -Wmaybe-uninitialized in libstdc++ (std::regex, used by CLI11) under ASan
@@ -40,15 +47,12 @@ add_subdirectory(kernels)
 add_subdirectory(sim)
 add_subdirectory(tools)
 
-# The MPI backend (build/sortlast-mpi), when an MPI is installed (tools/setup.sh installs Open MPI).
-option(SORTLAST_MPI "Build the MPI backend when an MPI is found" ON)
+# The MPI backend: build/sortlast-mpi when an MPI is installed (tools/setup.sh installs Open
+# MPI), and build/sortlast-smpi, the same program for SimGrid's SMPI (smpirun).
+option(SORTLAST_MPI "Build the MPI backend (and its SMPI build)" ON)
 if(SORTLAST_MPI)
   find_package(MPI COMPONENTS CXX)
-  if(MPI_CXX_FOUND)
-    add_subdirectory(mpi)
-  else()
-    message(STATUS "sortlast: no MPI found, build/sortlast-mpi is not built")
-  endif()
+  add_subdirectory(mpi)
 endif()
 
 if(SORTLAST_BUILD_BENCH)

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fmt/format.h>
 #include <mpi.h>
 #include <set>
@@ -56,8 +57,6 @@ nlohmann::json machine(MPI_Comm comm) {
   for (int r = 0; r < size && rank == 0; ++r)
     hosts.push_back(
         std::string(names.data() + static_cast<std::size_t>(r) * MPI_MAX_PROCESSOR_NAME));
-  int flag = 0, *global = nullptr;
-  MPI_Comm_get_attr(comm, MPI_WTIME_IS_GLOBAL, &global, &flag);
   return {
       {"platform", "mpi"},
       {"model", "measured"},
@@ -80,18 +79,25 @@ int run(const Options& o) {
   mpi::MpiCaseOptions options;
   options.cache.directory = o.cache_dir;
   options.clock_offset = mpi::clock_offset_to_rank0(comm);
+#ifdef SORTLAST_SMPI
+  // simulated: the work is charged with the scenario machine's cost model, as the S4U
+  // simulator charges it (smpirun's host benchmarking is off: tools/smpi-crosscheck.sh)
+  const app::MachineSpec charged = app::resolve_machine(sc, {});
+  options.costs = charged.calibration.costs;
+  options.host_flops = charged.platform.host_speed_flops;
+#endif
 
   nlohmann::json results;
   if (rank == 0) {
-    results["scenario"] = sc.path;
+    results["scenario"] = std::filesystem::absolute(sc.path).lexically_normal().string();
     results["code_version"] = app::code_version();
     results["machine"] = nlohmann::json::object();
   }
   const nlohmann::json m = machine(comm);
   if (rank == 0) results["machine"] = m;
   app::MachineSpec spec_machine;
-  spec_machine.platform.name = "mpi";
-  spec_machine.model = "measured";
+  spec_machine.platform.name = m.value("platform", "mpi");
+  spec_machine.model = m.value("model", "measured");
   std::vector<std::string> mismatches;
   results["cases"] = nlohmann::json::array();
   for (const std::string& name : methods) {

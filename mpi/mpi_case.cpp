@@ -1,18 +1,18 @@
 #include "mpi_case.hpp"
 
+#include "app/trace_io.hpp"
 #include "compositor.hpp"
 #include "mpi_transport.hpp"
 #include "reference.hpp"
 #include "round_driver.hpp"
-#include "app/trace_io.hpp"
 #include "work_source.hpp"
 
 #include <chrono>
 #include <climits>
 #include <cstring>
-#include <optional>
 #include <filesystem>
 #include <fmt/format.h>
+#include <optional>
 #include <stdexcept>
 
 namespace sortlast::mpi {
@@ -124,14 +124,13 @@ nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& re
   trace.prepare = compositor.prepare(); // before the clock starts, as in the simulator
   trace.final_region = compositor.owned();
   sim::LiveWork work(compositor, trace);
-  const sim::CostModel no_costs; // compute is real here: nothing is charged
 
   MPI_Barrier(comm);
   double origin = MPI_Wtime() + o.clock_offset; // rank 0's reading is everyone's time zero
   MPI_Bcast(&origin, 1, MPI_DOUBLE, 0, comm);
-  MpiTransport transport(comm, method, o.clock_offset, origin);
+  MpiTransport transport(comm, method, o.clock_offset, origin, o.host_flops);
   sim::ActorTimeline timeline;
-  sim::run_rounds(rank, *schedule, work, no_costs, transport, timeline);
+  sim::run_rounds(rank, *schedule, work, o.costs, transport, timeline);
   split_at_partner_posts(comm, transport.posts(), timeline, origin);
 
   // rank 0 gathers: timelines (sums per round), traces, final regions' pixels
@@ -190,7 +189,7 @@ nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& re
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   nlohmann::json doc = case_document(spec, {sim::breakdowns(timelines)}, bytes, ct, false, wall);
-  doc["platform"] = "mpi";
+  doc["platform"] = o.host_flops > 0 ? "smpi" : "mpi";
   doc["wire_bytes_sent_total"] = wire_total;
   const std::string cached = app::trace_file_for(o.cache, key);
   doc["trace_matches_simulator"] = nullptr;

@@ -18,6 +18,9 @@ using app::SceneRenderer;
 struct MpiCaseOptions {
   CacheOptions cache;
   double clock_offset = 0; // clock_offset_to_rank0's
+  // SMPI: charge the work with these costs on a host of this speed (flops/s); 0: real machine
+  sim::CostModel costs;
+  double host_flops = 0;
 };
 
 // Collective over `comm`. Returns, on rank 0, the case document (kCaseSchema) with

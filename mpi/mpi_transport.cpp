@@ -7,6 +7,9 @@
 #include <fmt/format.h>
 #include <map>
 #include <stdexcept>
+#ifdef SORTLAST_SMPI
+#include <smpi/smpi.h>
+#endif
 
 namespace sortlast::mpi {
 
@@ -66,6 +69,17 @@ double clock_offset_to_rank0(MPI_Comm comm) {
     }
   }
   return offset;
+}
+
+double MpiTransport::compute(double seconds) {
+  if (flops_ <= 0 || seconds <= 0) return 0;
+#ifdef SORTLAST_SMPI
+  const double t0 = clock();
+  smpi_execute_flops(seconds * flops_);
+  return clock() - t0;
+#else
+  throw std::logic_error("compute is charged only in the SMPI build");
+#endif
 }
 
 sim::PhaseTimes

@@ -31,12 +31,16 @@ struct PhasePost {
 
 class MpiTransport final : public sim::Transport {
 public:
-  MpiTransport(MPI_Comm comm, const Method& method, double offset, double origin)
-      : comm_(comm), method_(method), offset_(offset), origin_(origin) {}
+  // `flops_per_s` > 0: compute is charged to the MPI runtime as that many flops per modelled
+  // second (SMPI, where MPI_Wtime is simulated time); 0: a real machine, the work has taken its
+  // real time and nothing is charged.
+  MpiTransport(MPI_Comm comm, const Method& method, double offset, double origin,
+               double flops_per_s = 0)
+      : comm_(comm), method_(method), offset_(offset), origin_(origin), flops_(flops_per_s) {}
 
   double clock() const override { return MPI_Wtime() + offset_; }
   double origin() const override { return origin_; }
-  double compute(double) override { return 0; } // the work has taken its real time
+  double compute(double seconds) override;
   sim::PhaseTimes
   exchange_headers(int k, const Round& round, std::vector<sim::PackedStage>& sent,
                    std::vector<std::unique_ptr<sim::PackedStage>>& received) override;
@@ -51,7 +55,7 @@ public:
 private:
   MPI_Comm comm_;
   Method method_;
-  double offset_, origin_;
+  double offset_, origin_, flops_;
   int rank_ = -1;
   // the round in flight: what this rank sent (kept until its payloads have gone) and the
   // headers it received, decoded, waiting for their payloads

@@ -55,6 +55,7 @@ add_executable(sortlast
   cli/sparsity_command.cpp
   cli/sweep_command.cpp
   cli/list_command.cpp
+  cli/platform_xml_command.cpp
   cli/table2_command.cpp
   cli/timeline_command.cpp
   cli/validators.cpp

@@ -27,6 +27,7 @@ int run(int argc, char** argv) {
   sortlast::cli::register_sweep(app);
   sortlast::cli::register_merge(app);
   sortlast::cli::register_list(app);
+  sortlast::cli::register_platform_xml(app);
   sortlast::cli::register_case(app);
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.

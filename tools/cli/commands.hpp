@@ -16,6 +16,7 @@ void register_timeline(CLI::App& app);
 void register_sweep(CLI::App& app);
 void register_merge(CLI::App& app);
 void register_list(CLI::App& app);
+void register_platform_xml(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

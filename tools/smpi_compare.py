@@ -1,0 +1,43 @@
+#!/usr/bin/env python3
+"""The S4U simulator's breakdown beside SMPI's for the same scenario (tools/smpi-crosscheck.sh):
+per method the five parts and T_all of both (ms, mean over processors and views), the relative
+difference of each part, and the wall time per simulated frame of each."""
+import argparse
+import json
+
+PARTS = ["cpy", "syn", "com", "cal", "fin", "all"]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("s4u")
+    p.add_argument("smpi")
+    p.add_argument("--s4u-wall", type=float, required=True, help="seconds of the S4U run")
+    p.add_argument("--smpi-wall", type=float, required=True, help="seconds of the smpirun")
+    a = p.parse_args()
+    s4u = {c["method"]: c for c in json.load(open(a.s4u))["cases"]}
+    smpi_doc = json.load(open(a.smpi))
+    smpi = {c["method"]: c for c in smpi_doc["cases"]}
+    print(f"{'method':<10} {'engine':<6}" + "".join(f" {'T_' + x:>8}" for x in PARTS))
+    frames_s4u = frames_smpi = 0
+    for m, c in smpi.items():
+        if m not in s4u:
+            continue
+        b, r = s4u[m]["breakdown_ms"], c["breakdown_ms"]
+        frames_s4u += s4u[m]["views"]
+        frames_smpi += c["views"]
+        print(f"{m:<10} {'S4U':<6}" + "".join(f" {b[x]:8.2f}" for x in PARTS))
+        print(f"{'':<10} {'SMPI':<6}" + "".join(f" {r[x]:8.2f}" for x in PARTS))
+        print(f"{'':<10} {'diff':<6}" + "".join(
+            f" {(100 * (r[x] / b[x] - 1)) if b[x] > 1e-9 else 0:+7.0f}%" for x in PARTS))
+        same = s4u[m]["stages"] == c["stages"]
+        if not same:
+            print(f"{'':<10} bytes per round differ between the two runs")
+    print(f"wall per simulated frame: S4U {1e3 * a.s4u_wall / max(1, frames_s4u):.0f} ms "
+          f"({frames_s4u} frames replayed from traces in {a.s4u_wall:.1f} s), "
+          f"SMPI {1e3 * a.smpi_wall / max(1, frames_smpi):.0f} ms "
+          f"({frames_smpi} frames, kernels run live, in {a.smpi_wall:.1f} s)")
+
+
+if __name__ == "__main__":
+    main()
