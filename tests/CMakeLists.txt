@@ -150,3 +150,14 @@ if(TARGET sortlast-mpi)
   set_tests_properties(mpi.calibrate_from PROPERTIES DEPENDS mpi.np4 FIXTURES_REQUIRED mpi_traces
                        LABELS mpi PASS_REGULAR_EXPRESSION "held-out mean \\|T_all error\\| [0-9]+ %.*wrote .*mpi-calibration.toml.*wall")
 endif()
+
+# SMPI: the same MPI program under smpirun beside the S4U simulator, on radix-k at n = 8; the
+# bytes per round, T_cpy and T_cal must agree (same counters, same cost model)
+if(TARGET sortlast-smpi)
+  add_test(NAME mpi.smpi_crosscheck
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/mpi-cache
+                   BUILD=${PROJECT_BINARY_DIR} OUT=${CMAKE_CURRENT_BINARY_DIR}/smpi CHECK=1
+                   ${PROJECT_SOURCE_DIR}/tools/smpi-crosscheck.sh
+                   ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml)
+  set_tests_properties(mpi.smpi_crosscheck PROPERTIES LABELS mpi RESOURCE_LOCK mpi TIMEOUT 600)
+endif()

@@ -7,7 +7,9 @@
 # the other.
 #
 #   tools/smpi-crosscheck.sh [SCENARIO.toml]      (default: scenarios/table2.toml, n = 64)
-#   env: BUILD (default build/), OUT (default results/), NP (default: the scenario's largest n)
+#   env: BUILD (default build/), OUT (default results/), NP (default: the scenario's largest n),
+#        SMPI_FLAGS: more smpirun options (e.g. --cfg=smpi/send-is-detached-thresh:0),
+#        CHECK=1: fail unless bytes per round, T_cpy and T_cal agree (the CTest mpi.smpi_crosscheck)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 build=${BUILD:-$root/build}
@@ -43,7 +45,7 @@ start=$(date +%s.%N)
 TMPDIR=$tmp smpirun -platform "$tmp/platform.xml" -hostfile "$tmp/hosts" -np "$np" \
   --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 --cfg=smpi/coll-selector:ompi \
   --cfg=network/model:CM02 --cfg=network/crosstraffic:1 --cfg=surf/precision:1e-15 \
-  --log=root.thres:warning --log=smpi_config.thres:warning \
+  --log=root.thres:warning --log=smpi_config.thres:warning ${SMPI_FLAGS:-} \
   "$build/sortlast-smpi" "$scenario" --quiet --out "$smpi" 2> "$tmp/smpi.err" || true
 smpi_wall=$(echo "$(date +%s.%N) - $start" | bc)
 if [ ! -s "$smpi" ]; then
@@ -52,4 +54,4 @@ if [ ! -s "$smpi" ]; then
   exit 1
 fi
 /usr/bin/python3 "$root/tools/smpi_compare.py" "$s4u" "$smpi" --s4u-wall "$s4u_wall" \
-  --smpi-wall "$smpi_wall"
+  --smpi-wall "$smpi_wall" ${CHECK:+--check}

@@ -14,7 +14,11 @@ def main():
     p.add_argument("smpi")
     p.add_argument("--s4u-wall", type=float, required=True, help="seconds of the S4U run")
     p.add_argument("--smpi-wall", type=float, required=True, help="seconds of the smpirun")
+    p.add_argument("--check", action="store_true",
+                   help="exit 1 unless both ran the same cases with the same bytes per round and "
+                        "the same T_cpy and T_cal (the same cost model on the same counters)")
     a = p.parse_args()
+    failures = []
     s4u = {c["method"]: c for c in json.load(open(a.s4u))["cases"]}
     smpi_doc = json.load(open(a.smpi))
     smpi = {c["method"]: c for c in smpi_doc["cases"]}
@@ -30,13 +34,22 @@ def main():
         print(f"{'':<10} {'SMPI':<6}" + "".join(f" {r[x]:8.2f}" for x in PARTS))
         print(f"{'':<10} {'diff':<6}" + "".join(
             f" {(100 * (r[x] / b[x] - 1)) if b[x] > 1e-9 else 0:+7.0f}%" for x in PARTS))
-        same = s4u[m]["stages"] == c["stages"]
-        if not same:
-            print(f"{'':<10} bytes per round differ between the two runs")
+        if s4u[m]["stages"] != c["stages"]:
+            failures.append(f"{m}: bytes per round differ")
+        for x in ("cpy", "cal"):
+            if abs(r[x] - b[x]) > 1e-9 * max(1.0, abs(b[x])):
+                failures.append(f"{m}: T_{x} {r[x]} ms in SMPI, {b[x]} ms in S4U")
     print(f"wall per simulated frame: S4U {1e3 * a.s4u_wall / max(1, frames_s4u):.0f} ms "
           f"({frames_s4u} frames replayed from traces in {a.s4u_wall:.1f} s), "
           f"SMPI {1e3 * a.smpi_wall / max(1, frames_smpi):.0f} ms "
           f"({frames_smpi} frames, kernels run live, in {a.smpi_wall:.1f} s)")
+    missing = sorted(set(smpi) ^ set(s4u))
+    if missing:
+        failures.append("cases in one run only: " + ", ".join(missing))
+    for f in failures:
+        print("smpi_compare: " + f)
+    if a.check and failures:
+        raise SystemExit(1)
 
 
 if __name__ == "__main__":
