@@ -110,6 +110,16 @@ int run(const Options& o) {
         mismatches.push_back(fmt::format("{} n = {} view {}: {} bytes went to MPI, {} counted",
                                          name, size, v, doc["wire_bytes_sent_total"].dump(),
                                          doc["bytes_counted_total"].dump()));
+      if (o.check_trace) { // every rank's parts tile the frame: T_all is the same on all
+        double lo = 1e300, hi = -1e300;
+        for (const auto& p : doc["breakdown_ms_per_proc"]) {
+          lo = std::min(lo, p["all"].get<double>());
+          hi = std::max(hi, p["all"].get<double>());
+        }
+        if (hi - lo > 1e-9 * std::max(1.0, hi))
+          mismatches.push_back(fmt::format("{} n = {} view {}: T_all from {} to {} ms across ranks",
+                                           name, size, v, lo, hi));
+      }
       if (o.check_trace && doc["trace_matches_simulator"] != true)
         mismatches.push_back(fmt::format(
             "{} n = {} view {}: {}", name, size, v,
@@ -149,6 +159,9 @@ int run(const Options& o) {
 
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);
+  // errors come back as codes (mpi_transport.cpp turns them into exceptions naming the call,
+  // the rank and the round), instead of aborting with the library's own exit code
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
   int rank = 0;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   CLI::App app{"The study's compositing methods on real MPI ranks (n = the number of ranks)"};

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <climits>
+#include <cstdint>
 #include <fmt/format.h>
 #include <map>
 #include <stdexcept>
@@ -30,10 +31,20 @@ void check(int rc, const char* what) {
     throw std::runtime_error(fmt::format("{} failed (MPI error {})", what, rc));
 }
 
-// The largest header a receive can bring: the fixed part plus the geometry of every row.
-std::size_t header_capacity(const Region& region) {
-  return kMessageFixedHeaderBytes + 2 * sizeof(std::int32_t) +
-         static_cast<std::size_t>(std::max(0, region.rows)) * 2 * sizeof(std::int32_t);
+// The largest header a receive can bring (wire.hpp): the fixed part plus the geometry, at most a
+// span per row of the region for an MBR.
+std::size_t header_capacity(const Region& region, RectMode mode) {
+  constexpr std::size_t i32 = sizeof(std::int32_t);
+  switch (mode) {
+  case RectMode::None:
+    return kMessageFixedHeaderBytes;
+  case RectMode::Single:
+    return kMessageFixedHeaderBytes + 4 * i32;
+  case RectMode::Multiple:
+    break;
+  }
+  return kMessageFixedHeaderBytes + 2 * i32 +
+         static_cast<std::size_t>(std::max(0, region.rows)) * 2 * i32;
 }
 } // namespace
 
@@ -41,7 +52,8 @@ double clock_offset_to_rank0(MPI_Comm comm) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
-  constexpr int kTrips = 16, kTag = 1 << 20;
+  // the largest tag MPI guarantees (MPI_TAG_UB >= 32767); rounds use 2k and 2k + 1, far below
+  constexpr int kTrips = 16, kTag = 32767;
   double offset = 0;
   for (int r = 1; r < size; ++r) {
     if (rank == 0) {
@@ -96,7 +108,7 @@ MpiTransport::exchange_headers(int k, const Round& round, std::vector<sim::Packe
     out_headers_[i] = encode_header(*outgoing_[i].message, round.sends[i].region, method_);
   std::vector<std::vector<std::uint8_t>> in(round.receives.size());
   for (std::size_t i = 0; i < in.size(); ++i)
-    in[i].resize(header_capacity(round.receives[i].region));
+    in[i].resize(header_capacity(round.receives[i].region, method_.rect));
 
   sim::PhaseTimes p;
   p.begin = clock();
@@ -161,12 +173,15 @@ bool MpiTransport::exchange_payloads(int k, const sim::PayloadList& sent,
   p = sim::PhaseTimes{};
   p.begin = clock();
   post.posted = p.begin;
+  std::vector<std::size_t> request_of(received.size(), SIZE_MAX); // receive i's request
   for (std::size_t i = 0; i < received.size(); ++i) {
     if (received[i]->payload_bytes == 0) continue;
-    in[i].resize(static_cast<std::size_t>(received[i]->payload_bytes));
+    const int count = count_of(received[i]->payload_bytes); // before allocating what it says
+    in[i].resize(static_cast<std::size_t>(count));
+    request_of[i] = requests.size();
     requests.emplace_back();
-    check(MPI_Irecv(in[i].data(), count_of(in[i].size()), MPI_BYTE, received[i]->from, tag(k, 1),
-                    comm_, &requests.back()),
+    check(MPI_Irecv(in[i].data(), count, MPI_BYTE, received[i]->from, tag(k, 1), comm_,
+                    &requests.back()),
           "MPI_Irecv");
     post.partners.push_back(received[i]->from);
   }
@@ -180,15 +195,18 @@ bool MpiTransport::exchange_payloads(int k, const sim::PayloadList& sent,
     bytes_sent_ += v.size;
     post.partners.push_back(sent[i].first);
   }
+  std::vector<MPI_Status> status(requests.size());
   if (!requests.empty())
-    check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE),
+    check(MPI_Waitall(static_cast<int>(requests.size()), requests.data(), status.data()),
           "MPI_Waitall");
   p.start = p.begin;
   p.finish = clock();
   // every received message is complete now (empty payloads too): hand them to the driver
   for (std::size_t i = 0; i < received.size(); ++i) {
+    int got = 0; // what arrived, which a short message makes less than announced
+    if (request_of[i] != SIZE_MAX) MPI_Get_count(&status[request_of[i]], MPI_BYTE, &got);
     try {
-      decode_payload(in[i].data(), in[i].size(), method_, *incoming_[i]);
+      decode_payload(in[i].data(), static_cast<std::size_t>(got), method_, *incoming_[i]);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error(
           fmt::format("rank {} round {}: from rank {}: {}", rank_, k, received[i]->from, e.what()));
@@ -233,7 +251,11 @@ void split_at_partner_posts(MPI_Comm comm, const std::vector<PhasePost>& mine,
   for (const PhasePost& p : mine) {
     sim::StageTiming& t = timeline.stages.at(static_cast<std::size_t>(p.round - 1));
     // intervals: copy, (wait, transfer) of the headers, (wait, transfer) of the data, composite
-    const std::size_t w = 1 + 2 * static_cast<std::size_t>(p.phase);
+    // (round 1 may open with a wait: the rank started after the common time zero)
+    std::size_t copy = 0;
+    while (copy < t.intervals.size() && t.intervals[copy].phase != sim::Phase::Copy)
+      ++copy;
+    const std::size_t w = copy + 1 + 2 * static_cast<std::size_t>(p.phase);
     if (w + 1 >= t.intervals.size() || t.intervals[w].phase != sim::Phase::Wait)
       throw std::logic_error(
           fmt::format("rank {} round {}: no phase {} in the timeline", rank, p.round, p.phase));
@@ -245,11 +267,16 @@ void split_at_partner_posts(MPI_Comm comm, const std::vector<PhasePost>& mine,
     sim::Interval& wait = t.intervals[w];
     sim::Interval& transfer = t.intervals[w + 1];
     const double split = std::clamp(ready - origin, wait.begin, transfer.end);
-    const double syn = split - wait.begin, com = transfer.end - split;
-    t.syn += syn - (wait.end - wait.begin);
-    t.com += com - (transfer.end - transfer.begin);
     wait.end = split;
     transfer.begin = split;
+  }
+  // the parts from the intervals, so they stay >= 0 and tile each round exactly
+  for (sim::StageTiming& t : timeline.stages) {
+    t.syn = t.com = 0;
+    for (const sim::Interval& i : t.intervals) {
+      if (i.phase == sim::Phase::Wait) t.syn += i.end - i.begin;
+      if (i.phase == sim::Phase::Transfer) t.com += i.end - i.begin;
+    }
   }
 }
 

@@ -25,11 +25,22 @@ void close_phase(StageTiming& t, const PhaseTimes& p, double end, double origin)
 void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
                 Transport& tr, ActorTimeline& timeline) {
   const double origin = tr.origin();
+  double mark = tr.clock(); // where the last interval ended
   for (int k = 1; k <= schedule.rounds(); ++k) {
     const Round round = schedule.round(rank, k);
     StageTiming t;
-    const double copy_begin = tr.clock();
+    // every interval begins where the previous one ended, so a processor's intervals tile
+    // [origin, end] and its parts sum to its end: on a simulator no time passes between them;
+    // on a real machine the bookkeeping between phases (encoding a header, sorting what came)
+    // is counted in the phase that follows
+    const double copy_begin = mark;
     t.start = copy_begin - origin;
+    if (k == 1 && copy_begin > origin) {
+      // a real rank that started after the common time zero (the broadcast reaching it) waited
+      t.syn += copy_begin - origin;
+      t.intervals.push_back({Phase::Wait, 0.0, t.start});
+      t.start = 0.0;
+    }
 
     // the work, then its modelled cost: a simulator charges the cost (the kernels take no
     // simulated time), a real machine has just spent the work's real time (compute is free)
@@ -50,12 +61,20 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
       payloads.emplace_back(m.to, m.payload_bytes);
     }
     std::vector<std::unique_ptr<PackedStage>> theirs;
-    const PhaseTimes head = tr.exchange_headers(k, round, mine.messages, theirs);
-    close_phase(t, head, tr.clock(), origin);
+    PhaseTimes head = tr.exchange_headers(k, round, mine.messages, theirs);
+    head.begin = copy_end;
+    head.start = std::max(head.start, head.begin);
+    double last = tr.clock();
+    close_phase(t, head, last, origin);
 
     // data exchange: only the messages that carry something
     PhaseTimes data;
-    if (tr.exchange_payloads(k, payloads, theirs, data)) close_phase(t, data, tr.clock(), origin);
+    if (tr.exchange_payloads(k, payloads, theirs, data)) {
+      data.begin = last;
+      data.start = std::max(data.start, data.begin);
+      last = tr.clock();
+      close_phase(t, data, last, origin);
+    }
 
     // headers arrive in any order: composite in the schedule's
     std::sort(theirs.begin(), theirs.end(),
@@ -69,14 +88,15 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
             fmt::format("processor {} round {}: no message from {}", rank, k, rc.from));
       ordered.push_back(it->get());
     }
-    const double absorb_begin = tr.clock(), absorb_start = absorb_begin - origin;
+    const double absorb_begin = last, absorb_start = absorb_begin - origin;
     tr.compute(costs.absorb_seconds(work.absorb(k, ordered)));
     const double absorb_end = tr.clock();
     t.cal = absorb_end - absorb_begin;
     t.intervals.push_back({Phase::Composite, absorb_start, absorb_end - origin});
     timeline.stages.push_back(t);
+    mark = absorb_end;
   }
-  timeline.end = tr.clock() - origin;
+  timeline.end = mark - origin;
 }
 
 } // namespace sortlast::sim

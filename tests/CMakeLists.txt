@@ -122,7 +122,7 @@ if(TARGET sortlast-mpi)
   set(mpi_cache ${CMAKE_CURRENT_BINARY_DIR}/mpi-cache)
   add_test(NAME mpi.record_traces
            COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache} sh -c
-                   "$<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-radixk.json")
+                   "$<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-radixk.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-tiny.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-tiny.json")
   set_tests_properties(mpi.record_traces PROPERTIES FIXTURES_SETUP mpi_traces LABELS mpi)
   foreach(np 2 4 8)
     add_test(NAME mpi.np${np}
@@ -140,15 +140,23 @@ if(TARGET sortlast-mpi)
                    --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-8-radixk.json)
   set_tests_properties(mpi.np8.radixk PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
                        RESOURCE_LOCK mpi TIMEOUT 300)
+  add_test(NAME mpi.np8.tiny_screen
+           COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 8
+                   $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-tiny.toml
+                   --cache-dir ${mpi_cache} --check-trace --quiet
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-8-tiny.json)
+  set_tests_properties(mpi.np8.tiny_screen PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
+                       RESOURCE_LOCK mpi TIMEOUT 300)
+  set_tests_properties(mpi.np4 PROPERTIES FIXTURES_SETUP mpi_results_4)
 endif()
 if(TARGET sortlast-mpi)
   # calibrate from a real run: the 4-rank results recorded above, fitted on four methods, the
   # others predicted (held out) and reported; the written file must load as a calibration
   add_test(NAME mpi.calibrate_from
            COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache} sh -c
-                   "$<TARGET_FILE:sortlast> calibrate --from ${CMAKE_CURRENT_BINARY_DIR}/mpi-4.json --rows BS,BSLMBRC,23swap-BR-raw,directsend-none-raw --network --bootstrap 5 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --costs ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-predicted.json")
-  set_tests_properties(mpi.calibrate_from PROPERTIES DEPENDS mpi.np4 FIXTURES_REQUIRED mpi_traces
-                       LABELS mpi PASS_REGULAR_EXPRESSION "held-out mean \\|T_all error\\| [0-9]+ %.*wrote .*mpi-calibration.toml.*wall")
+                   "set -e; $<TARGET_FILE:sortlast> calibrate --from ${CMAKE_CURRENT_BINARY_DIR}/mpi-4.json --rows BS,BSLMBRC,23swap-BR-raw,directsend-none-raw --network --bootstrap 5 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml > ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; cat ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; grep -q 'held-out mean |T_all error| [0-9]* %' ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --costs ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-predicted.json")
+  set_tests_properties(mpi.calibrate_from PROPERTIES FIXTURES_REQUIRED "mpi_traces;mpi_results_4"
+                       LABELS mpi)
 endif()
 
 # SMPI: the same MPI program under smpirun beside the S4U simulator, on radix-k at n = 8; the

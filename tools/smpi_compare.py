@@ -19,22 +19,23 @@ def main():
                         "the same T_cpy and T_cal (the same cost model on the same counters)")
     a = p.parse_args()
     failures = []
-    s4u = {c["method"]: c for c in json.load(open(a.s4u))["cases"]}
-    smpi_doc = json.load(open(a.smpi))
-    smpi = {c["method"]: c for c in smpi_doc["cases"]}
+    # cases by (method, n): a scenario may list several n (the SMPI run covers one)
+    s4u = {(c["method"], c["n"]): c for c in json.load(open(a.s4u))["cases"]}
+    smpi = {(c["method"], c["n"]): c for c in json.load(open(a.smpi))["cases"]}
     print(f"{'method':<10} {'engine':<6}" + "".join(f" {'T_' + x:>8}" for x in PARTS))
     frames_s4u = frames_smpi = 0
-    for m, c in smpi.items():
-        if m not in s4u:
+    for key, c in smpi.items():
+        if key not in s4u:
             continue
-        b, r = s4u[m]["breakdown_ms"], c["breakdown_ms"]
-        frames_s4u += s4u[m]["views"]
+        m = f"{key[0]} n={key[1]}"
+        b, r = s4u[key]["breakdown_ms"], c["breakdown_ms"]
+        frames_s4u += s4u[key]["views"]
         frames_smpi += c["views"]
         print(f"{m:<10} {'S4U':<6}" + "".join(f" {b[x]:8.2f}" for x in PARTS))
         print(f"{'':<10} {'SMPI':<6}" + "".join(f" {r[x]:8.2f}" for x in PARTS))
         print(f"{'':<10} {'diff':<6}" + "".join(
             f" {(100 * (r[x] / b[x] - 1)) if b[x] > 1e-9 else 0:+7.0f}%" for x in PARTS))
-        if s4u[m]["stages"] != c["stages"]:
+        if s4u[key]["stages"] != c["stages"]:
             failures.append(f"{m}: bytes per round differ")
         for x in ("cpy", "cal"):
             if abs(r[x] - b[x]) > 1e-9 * max(1.0, abs(b[x])):
@@ -43,9 +44,8 @@ def main():
           f"({frames_s4u} frames replayed from traces in {a.s4u_wall:.1f} s), "
           f"SMPI {1e3 * a.smpi_wall / max(1, frames_smpi):.0f} ms "
           f"({frames_smpi} frames, kernels run live, in {a.smpi_wall:.1f} s)")
-    missing = sorted(set(smpi) ^ set(s4u))
-    if missing:
-        failures.append("cases in one run only: " + ", ".join(missing))
+    if not any(k in s4u for k in smpi):
+        failures.append("no case in both runs")
     for f in failures:
         print("smpi_compare: " + f)
     if a.check and failures:

@@ -108,7 +108,7 @@ Message decode_header(const std::uint8_t* data, std::size_t size, const Region& 
     if (size < pos + 2 * sizeof(std::int32_t))
       throw bad(fmt::format("{} bytes: no row range", size));
     const int first = get(data, pos), last = get(data, pos);
-    const bool none = last == first - 1;
+    const bool none = static_cast<std::int64_t>(last) == static_cast<std::int64_t>(first) - 1;
     if (!none && (first < 0 || last < first || last >= region.rows))
       throw bad(
           fmt::format("rows [{}, {}] outside the region's {} rows", first, last, region.rows));

@@ -124,6 +124,10 @@ ReferenceTable reference_from_results(const std::string& file) {
         throw fail(key + ".breakdown_ms." + part, "expected a finite number >= 0 (ms)");
       row.part(part) = v.get<double>();
     }
+    const int views = c.value("views", 0);
+    if (t.views != 0 && views != t.views)
+      throw fail(key + ".views", fmt::format("{}, the cases before have {}", views, t.views));
+    t.views = views;
     t.order.push_back(method);
     t.rows[method] = row;
   }

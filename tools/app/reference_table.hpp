@@ -21,6 +21,7 @@ struct ReferenceTable {
   // measured tables: cases left out of the rows (byte-codec methods: the fit has no parameters
   // for their costs, which stay the priors')
   std::vector<std::string> skipped;
+  int views = 0; // measured tables: the views every case was averaged over (0: the scenario's)
 };
 
 // Throws std::runtime_error naming file, line and key.

@@ -5,6 +5,7 @@
 #include "app/calibration_fit.hpp"
 #include "platform.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -20,6 +21,16 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
   const app::ReferenceTable ref =
       o.from.empty() ? app::load_reference(o.reference) : app::reference_from_results(o.from);
   const app::Scenario sc = app::load_scenario(ref.scenario);
+  if (ref.views != 0 && ref.views != sc.scene.sweep.views)
+    throw std::runtime_error(fmt::format(
+        "{}: cases: measured over {} views, the scenario {} has {} (calibrate needs all of them)",
+        ref.file, ref.views, ref.scenario, sc.scene.sweep.views));
+  for (const std::string& row : o.fit.rows)
+    if (std::find(ref.skipped.begin(), ref.skipped.end(), row) != ref.skipped.end())
+      throw std::invalid_argument(fmt::format(
+          "calibrate --rows {}: a byte-codec method, left out of the fit (its costs are not "
+          "calibrated)",
+          row));
   const sim::PlatformSpec platform = sim::load_platform(sc.run.platform, sc.run.platform_dir);
   app::FitOptions fit = o.fit;
   fit.target_description =
