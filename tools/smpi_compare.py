@@ -22,7 +22,7 @@ def main():
     # cases by (method, n): a scenario may list several n (the SMPI run covers one)
     s4u = {(c["method"], c["n"]): c for c in json.load(open(a.s4u))["cases"]}
     smpi = {(c["method"], c["n"]): c for c in json.load(open(a.smpi))["cases"]}
-    print(f"{'method':<10} {'engine':<6}" + "".join(f" {'T_' + x:>8}" for x in PARTS))
+    print(f"{'method':<14} {'engine':<6}" + "".join(f" {'T_' + x:>8}" for x in PARTS))
     frames_s4u = frames_smpi = 0
     for key, c in smpi.items():
         if key not in s4u:
@@ -31,9 +31,9 @@ def main():
         b, r = s4u[key]["breakdown_ms"], c["breakdown_ms"]
         frames_s4u += s4u[key]["views"]
         frames_smpi += c["views"]
-        print(f"{m:<10} {'S4U':<6}" + "".join(f" {b[x]:8.2f}" for x in PARTS))
-        print(f"{'':<10} {'SMPI':<6}" + "".join(f" {r[x]:8.2f}" for x in PARTS))
-        print(f"{'':<10} {'diff':<6}" + "".join(
+        print(f"{m:<14} {'S4U':<6}" + "".join(f" {b[x]:8.2f}" for x in PARTS))
+        print(f"{'':<14} {'SMPI':<6}" + "".join(f" {r[x]:8.2f}" for x in PARTS))
+        print(f"{'':<14} {'diff':<6}" + "".join(
             f" {(100 * (r[x] / b[x] - 1)) if b[x] > 1e-9 else 0:+7.0f}%" for x in PARTS))
         if s4u[key]["stages"] != c["stages"]:
             failures.append(f"{m}: bytes per round differ")
