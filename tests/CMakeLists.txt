@@ -124,29 +124,21 @@ if(TARGET sortlast-mpi)
            COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache} sh -c
                    "$<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-radixk.json && $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-tiny.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-sim-tiny.json")
   set_tests_properties(mpi.record_traces PROPERTIES FIXTURES_SETUP mpi_traces LABELS mpi)
-  foreach(np 2 4 8)
-    add_test(NAME mpi.np${np}
+  # one sortlast-mpi run of a scenario on `np` ranks, checked against the recorded traces
+  function(mpi_case_test name np scenario out)
+    add_test(NAME ${name}
              COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np ${np}
-                     $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml
+                     $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/${scenario}
                      --cache-dir ${mpi_cache} --check-trace --quiet
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-${np}.json)
-    set_tests_properties(mpi.np${np} PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/${out})
+    set_tests_properties(${name} PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
                          RESOURCE_LOCK mpi TIMEOUT 300)
+  endfunction()
+  foreach(np 2 4 8)
+    mpi_case_test(mpi.np${np} ${np} ci-mpi.toml mpi-${np}.json)
   endforeach()
-  add_test(NAME mpi.np8.radixk
-           COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 8
-                   $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml
-                   --cache-dir ${mpi_cache} --check-trace --quiet
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-8-radixk.json)
-  set_tests_properties(mpi.np8.radixk PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
-                       RESOURCE_LOCK mpi TIMEOUT 300)
-  add_test(NAME mpi.np8.tiny_screen
-           COMMAND ${MPIEXEC_PROGRAM} --allow-run-as-root --oversubscribe -np 8
-                   $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-tiny.toml
-                   --cache-dir ${mpi_cache} --check-trace --quiet
-                   --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-8-tiny.json)
-  set_tests_properties(mpi.np8.tiny_screen PROPERTIES FIXTURES_REQUIRED mpi_traces LABELS mpi
-                       RESOURCE_LOCK mpi TIMEOUT 300)
+  mpi_case_test(mpi.np8.radixk 8 ci-mpi-radixk.toml mpi-8-radixk.json)
+  mpi_case_test(mpi.np8.tiny_screen 8 ci-mpi-tiny.toml mpi-8-tiny.json)
   set_tests_properties(mpi.np4 PROPERTIES FIXTURES_SETUP mpi_results_4)
 endif()
 if(TARGET sortlast-mpi)
