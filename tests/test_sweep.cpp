@@ -309,3 +309,31 @@ TEST_CASE("SIGINT and SIGTERM stop a sweep with exit status 130 and 143, its fin
     CHECK(lines_of(out).size() == kept);
   }
 }
+
+TEST_CASE("run: --jobs 1 and --jobs 2, cold and warm cache, give the same results", "[sweep]") {
+  const TempDir dir("determinism");
+  auto run_with = [&](int jobs, const std::string& cache, const std::string& name) {
+    const std::string out = dir.file(name + ".json");
+    REQUIRE(run(fmt::format("run {} --out {} --jobs {} --cache-dir {}", kBase, out, jobs,
+                            dir.file(cache)),
+                out + ".log") == 0);
+    return doc_of(out);
+  };
+  // two cold caches (each renders and records live), then both warm (replay)
+  const auto cold1 = run_with(1, "cache-a", "cold-jobs1"),
+             cold2 = run_with(2, "cache-b", "cold-jobs2");
+  const auto warm1 = run_with(1, "cache-b", "warm-jobs1"),
+             warm2 = run_with(2, "cache-a", "warm-jobs2");
+  REQUIRE(cold1["cases"].size() == 7);
+  CHECK(cold1["cases"][0]["views_replayed"] == 0);
+  CHECK(warm1["cases"][0]["views_replayed"] == 4);
+  CHECK(cold1 == cold2);
+  CHECK(warm1 == warm2);
+  // cold and warm differ only in saying where each view's work came from
+  auto provenance_aside = [](nlohmann::json j) {
+    for (auto& c : j["cases"])
+      c.erase("views_replayed");
+    return j;
+  };
+  CHECK(provenance_aside(cold1) == provenance_aside(warm1));
+}
