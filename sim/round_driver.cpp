@@ -49,7 +49,7 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     const double copy_end = tr.clock();
     t.cpy = copy_end - copy_begin;
     // interval ends are all (clock - origin): consecutive intervals share their ends exactly
-    t.intervals.push_back({Phase::Copy, t.start, copy_end - origin});
+    t.intervals.push_back({Phase::Copy, copy_begin - origin, copy_end - origin});
     if (mine.messages.size() != round.sends.size())
       throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank, k,
                                          mine.messages.size(), round.sends.size()));
