@@ -25,7 +25,19 @@ void close_phase(StageTiming& t, const PhaseTimes& p, double end, double origin)
 void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
                 Transport& tr, ActorTimeline& timeline) {
   const double origin = tr.origin();
-  double mark = tr.clock(); // where the last interval ended
+  // where the last interval ended: never before the time zero (on a real machine a rank's
+  // clock, aligned to rank 0's within the offset estimate's error, may read a little earlier)
+  double mark = std::max(tr.clock(), origin);
+  // a clock reading that ends an interval begun at `begin`: never earlier (a simulator's clock
+  // never goes back; a real one read before the time zero is held at it)
+  auto reading = [&tr](double begin) { return std::max(tr.clock(), begin); };
+  // a phase as the transport saw it, begun where the previous interval ended
+  auto from = [](PhaseTimes p, double begin) {
+    p.begin = begin;
+    p.start = std::max(p.start, p.begin);
+    p.finish = std::max(p.finish, p.start);
+    return p;
+  };
   for (int k = 1; k <= schedule.rounds(); ++k) {
     const Round round = schedule.round(rank, k);
     StageTiming t;
@@ -46,7 +58,7 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     // simulated time), a real machine has just spent the work's real time (compute is free)
     PackedRound mine = work.pack(k);
     tr.compute(costs.pack_seconds(mine.counters));
-    const double copy_end = tr.clock();
+    const double copy_end = reading(copy_begin);
     t.cpy = copy_end - copy_begin;
     // interval ends are all (clock - origin): consecutive intervals share their ends exactly
     t.intervals.push_back({Phase::Copy, copy_begin - origin, copy_end - origin});
@@ -61,18 +73,15 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
       payloads.emplace_back(m.to, m.payload_bytes);
     }
     std::vector<std::unique_ptr<PackedStage>> theirs;
-    PhaseTimes head = tr.exchange_headers(k, round, mine.messages, theirs);
-    head.begin = copy_end;
-    head.start = std::max(head.start, head.begin);
-    double last = tr.clock();
+    const PhaseTimes head = from(tr.exchange_headers(k, round, mine.messages, theirs), copy_end);
+    double last = reading(head.begin);
     close_phase(t, head, last, origin);
 
     // data exchange: only the messages that carry something
     PhaseTimes data;
     if (tr.exchange_payloads(k, payloads, theirs, data)) {
-      data.begin = last;
-      data.start = std::max(data.start, data.begin);
-      last = tr.clock();
+      data = from(data, last);
+      last = reading(data.begin);
       close_phase(t, data, last, origin);
     }
 
@@ -90,7 +99,7 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     }
     const double absorb_begin = last, absorb_start = absorb_begin - origin;
     tr.compute(costs.absorb_seconds(work.absorb(k, ordered)));
-    const double absorb_end = tr.clock();
+    const double absorb_end = reading(absorb_begin);
     t.cal = absorb_end - absorb_begin;
     t.intervals.push_back({Phase::Composite, absorb_start, absorb_end - origin});
     timeline.stages.push_back(t);

@@ -12,6 +12,7 @@ add_executable(sortlast-tests
   test_rle.cpp
   test_codecs.cpp
   test_wire.cpp
+  test_round_driver.cpp
   test_schedule.cpp
   test_schedules.cpp
   test_methods.cpp
