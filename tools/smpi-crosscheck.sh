@@ -22,6 +22,10 @@ for program in "$build/sortlast" "$build/sortlast-smpi"; do
 done
 command -v smpirun > /dev/null || { echo "smpi-crosscheck: smpirun not found (libsimgrid-dev)" >&2; exit 1; }
 tmp=$(mktemp -d)
+seconds_since() { # wall seconds since a `date +%s%N` reading, to the millisecond
+  local ms=$((($(date +%s%N) - $1) / 1000000))
+  printf '%d.%03d' $((ms / 1000)) $((ms % 1000))
+}
 trap 'rm -rf "$tmp"' EXIT
 
 "$build/sortlast" platform-xml --scenario "$scenario" --out "$tmp/platform.xml"
@@ -35,19 +39,19 @@ rm -f "$smpi"
 echo "== S4U simulator: sortlast run $scenario"
 "$build/sortlast" run "$scenario" --out "$s4u" > "$tmp/s4u.log"
 # the cached traces are what the S4U run replays; a second run measures replay alone
-start=$(date +%s.%N)
+start=$(date +%s%N)
 "$build/sortlast" run "$scenario" --out "$s4u" > "$tmp/s4u.log"
-s4u_wall=$(echo "$(date +%s.%N) - $start" | bc)
+s4u_wall=$(seconds_since "$start")
 
 echo "== SMPI: smpirun -np $np build/sortlast-smpi $scenario"
-start=$(date +%s.%N)
+start=$(date +%s%N)
 # smpirun exits 0 even when a rank calls MPI_Abort: success is the results file
 TMPDIR=$tmp smpirun -platform "$tmp/platform.xml" -hostfile "$tmp/hosts" -np "$np" \
   --cfg=smpi/simulate-computation:no --cfg=smpi/wtime:0 --cfg=smpi/coll-selector:ompi \
   --cfg=network/model:CM02 --cfg=network/crosstraffic:1 --cfg=surf/precision:1e-15 \
   --log=root.thres:warning --log=smpi_config.thres:warning ${SMPI_FLAGS:-} \
   "$build/sortlast-smpi" "$scenario" --quiet --out "$smpi" 2> "$tmp/smpi.err" || true
-smpi_wall=$(echo "$(date +%s.%N) - $start" | bc)
+smpi_wall=$(seconds_since "$start")
 if [ ! -s "$smpi" ]; then
   echo "smpi-crosscheck: smpirun wrote no results; its errors:" >&2
   cat "$tmp/smpi.err" >&2
