@@ -23,21 +23,11 @@ using namespace sortlast;
 
 namespace {
 struct Options {
-  std::string scenario, out, methods, cache_dir = app::default_cache_directory();
-  int views = 0; // 0: the scenario's
+  std::string scenario, out, cache_dir = app::default_cache_directory();
+  std::vector<std::string> methods; // empty: the scenario's
+  int views = 0;                    // 0: the scenario's
   bool check_trace = false, quiet = false;
 };
-
-std::vector<std::string> split(const std::string& list) {
-  std::vector<std::string> out;
-  std::size_t at = 0;
-  while (at <= list.size()) {
-    const std::size_t comma = std::min(list.find(',', at), list.size());
-    if (comma > at) out.push_back(list.substr(at, comma - at));
-    at = comma + 1;
-  }
-  return out;
-}
 
 nlohmann::json machine(MPI_Comm comm) {
   int rank = 0, size = 1, len = 0;
@@ -74,7 +64,7 @@ int run(const Options& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const app::Scenario sc = app::load_scenario(o.scenario);
   app::SceneRenderer renderer(sc.scene, app::CacheOptions{true, o.cache_dir});
-  std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : split(o.methods);
+  const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
   const int views = o.views > 0 ? std::min(o.views, sc.scene.sweep.views) : sc.scene.sweep.views;
   mpi::MpiCaseOptions options;
   options.cache.directory = o.cache_dir;
@@ -91,7 +81,6 @@ int run(const Options& o) {
   if (rank == 0) {
     results["scenario"] = std::filesystem::absolute(sc.path).lexically_normal().string();
     results["code_version"] = app::code_version();
-    results["machine"] = nlohmann::json::object();
   }
   const nlohmann::json m = machine(comm);
   if (rank == 0) results["machine"] = m;
@@ -168,7 +157,8 @@ int main(int argc, char** argv) {
   Options o;
   app.add_option("scenario", o.scenario, "scenario file (TOML)")->required();
   app.add_option("--out", o.out, "results file (default: the scenario's [output] json)");
-  app.add_option("--methods", o.methods, "comma-separated methods (default: the scenario's)");
+  app.add_option("--methods", o.methods, "comma-separated methods (default: the scenario's)")
+      ->delimiter(',');
   app.add_option("--views", o.views, "the first N views only (default: all)")
       ->check(CLI::PositiveNumber);
   app.add_option("--cache-dir", o.cache_dir, "subimage and work-trace cache");
