@@ -14,6 +14,7 @@
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 #include <fstream>
+#include <iterator>
 #include <lz4.h>
 #include <nlohmann/json.hpp>
 #include <zlib.h>
@@ -297,4 +298,39 @@ TEST_CASE("the codecs' what-if runs the Table 2 scene with the four MBR methods"
   REQUIRE(w.run.n == t.run.n);
   REQUIRE(w.run.methods ==
           std::vector<std::string>{"BSLMBR", "BSLMBRC", "BSLMBR-zlib", "BSLMBR-LZ4"});
+}
+
+TEST_CASE("a work trace with a byte changed or cut or added is refused as damaged",
+          "[trace][cache]") {
+  const TempDir dir("trace-damage");
+  app::CaseTrace t;
+  t.key = "k";
+  t.processors.resize(2);
+  t.processors[0].final_region = {0, 4};
+  t.image_max_abs_error = 0.25;
+  const std::string path = dir.file("t.json");
+  app::write_trace(path, t);
+  std::ifstream in(path, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  REQUIRE(app::read_trace(path).image_max_abs_error == 0.25);
+  // every digit changed to another digit still parses: only the checksum can tell
+  std::size_t digits = 0;
+  // (the schema's digit is left alone: a changed schema is refused by its number)
+  bool in_string = true; // the loop starts inside the key "image_max_abs_error"
+  for (std::size_t i = text.find("image_max"); i < text.find("\"schema\""); ++i) {
+    if (text[i] == '"') in_string = !in_string;
+    if (in_string || text[i] < '0' || text[i] > '9') continue; // numbers only, not names
+    std::string bad = text;
+    bad[i] = text[i] == '9' ? '8' : char(text[i] + 1);
+    std::ofstream(dir.file("bad.json"), std::ios::binary) << bad;
+    INFO("digit at byte " << i);
+    REQUIRE_THROWS_WITH(app::read_trace(dir.file("bad.json")), Contains("checksum mismatch"));
+    ++digits;
+  }
+  REQUIRE(digits >= 5);
+  std::ofstream(dir.file("cut.json"), std::ios::binary) << text.substr(0, text.size() / 2);
+  REQUIRE_THROWS_WITH(app::read_trace(dir.file("cut.json")), Contains("malformed work trace"));
+  std::ofstream(dir.file("extra.json"), std::ios::binary)
+      << text.substr(0, text.size() - 2) << " }\n";
+  REQUIRE_THROWS_WITH(app::read_trace(dir.file("extra.json")), Contains("checksum mismatch"));
 }

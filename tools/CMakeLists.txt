@@ -12,6 +12,7 @@ add_custom_target(sortlast_code_version
 add_library(sortlast_io STATIC
   app/atomic_file.cpp
   app/case_setup.cpp
+  app/checked_file.cpp
   app/png_writer.cpp
   app/scenario.cpp
   app/scene.cpp
@@ -22,7 +23,7 @@ add_dependencies(sortlast_io sortlast_code_version)
 target_include_directories(sortlast_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sortlast_io PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sortlast_io PUBLIC sortlast_kernels sortlast_model tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt)
+                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt ZLIB::ZLIB)
 
 # The commands' engines: simulated cases, fork pools, sweeps, accuracy, calibration.
 add_library(sortlast_app STATIC

@@ -147,6 +147,7 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
   LadderPrediction p;
   for (int n : c.sc.run.n)
     for (const std::string& method : c.methods) {
+      StopOnSignal::throw_if_received();
       const auto tc = clock::now();
       nlohmann::json critical;
       const sim::Breakdown b = model(method, n, critical);
@@ -238,6 +239,7 @@ const LadderModel& ladder_model(const std::string& name) {
 }
 
 nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
+  const StopOnSignal stop; // a signal stops the ladder between two steps (fork_pool.hpp)
   const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
   std::vector<const LadderModel*> models;
   for (const std::string& m : names)
@@ -261,6 +263,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   if (o.reference) out["reference"] = o.reference->file;
   nlohmann::json rows = nlohmann::json::array();
   for (const LadderModel* model : models) {
+    StopOnSignal::throw_if_received();
     nlohmann::json row;
     row["model"] = model->name;
     const auto t0 = clock::now();

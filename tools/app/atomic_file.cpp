@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <stdexcept>
+#include <csignal>
+#include <pthread.h>
 #include <unistd.h>
 
 namespace sortlast::app {
@@ -17,6 +19,26 @@ std::string temporary_for(const std::string& path) {
   host[sizeof host - 1] = '\0';
   return fmt::format("{}.tmp.{}.{}", path, host, static_cast<long>(::getpid()));
 }
+// Holds SIGINT, SIGTERM and SIGHUP back while a file is written and renamed: a process that dies
+// of one (a forked case's child keeps their default action) then dies before or after the whole
+// write, never between, so no temporary is left behind. A held signal is delivered at the end.
+class SignalsHeld {
+public:
+  SignalsHeld() {
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    sigaddset(&stop, SIGHUP);
+    ::pthread_sigmask(SIG_BLOCK, &stop, &saved_);
+  }
+  ~SignalsHeld() { ::pthread_sigmask(SIG_SETMASK, &saved_, nullptr); }
+  SignalsHeld(const SignalsHeld&) = delete;
+  SignalsHeld& operator=(const SignalsHeld&) = delete;
+
+private:
+  sigset_t saved_{};
+};
 } // namespace
 
 void write_atomically_via_path(const std::string& path,
@@ -24,6 +46,7 @@ void write_atomically_via_path(const std::string& path,
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   const std::string tmp = temporary_for(path);
+  const SignalsHeld held;
   try {
     write_to(tmp);
     std::filesystem::rename(tmp, path);

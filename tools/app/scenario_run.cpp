@@ -78,6 +78,9 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
 } // namespace
 
 nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
+  // Ctrl-C or SIGTERM at any phase (rendering, preparing, simulating) stops the run between two
+  // steps with Interrupted: no result is written, every finished cache entry stays usable
+  const StopOnSignal stop;
   const auto t0 = std::chrono::steady_clock::now();
   const MachineSpec machine = resolve_machine(sc, o.overrides);
   const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
@@ -98,6 +101,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
         if (!shapes.insert(tree.shape()).second) continue;
         for (int v = 0; v < views; ++v) {
           const RenderedView rv = renderer.render(tree, v);
+          StopOnSignal::throw_if_received();
           if (!o.quiet && !rv.cache_hit)
             fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
                        rv.volume_wall_s + rv.render_wall_s);
@@ -122,8 +126,10 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
     std::vector<PreparedCase> cases;
     for (int n : sc.run.n)
       for (const std::string& m : methods)
-        for (int v = 0; v < views; ++v)
+        for (int v = 0; v < views; ++v) {
           cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache));
+          StopOnSignal::throw_if_received();
+        }
     total = cases.size();
     std::vector<nlohmann::json> docs(cases.size());
     ForkJobs jobs;

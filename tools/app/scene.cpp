@@ -1,6 +1,6 @@
 #include "scene.hpp"
 
-#include "atomic_file.hpp"
+#include "checked_file.hpp"
 #include "phantoms.hpp"
 #include "volume_io.hpp"
 
@@ -27,7 +27,8 @@ std::string default_cache_directory() {
 }
 
 namespace {
-constexpr const char* kCacheMagic = "SORTLAST-SUBIMAGES 1";
+// 2: the body carries its size and CRC-32 (checked_file.hpp)
+constexpr const char* kCacheMagic = "SORTLAST-SUBIMAGES 2";
 const RenderSettings kSettings{}; // defaults; step comes from the scene
 
 std::string file_content_hash(const std::string& file) {
@@ -182,22 +183,25 @@ RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
   const std::string key = cache_key(tree, view);
   const std::string hash = fmt::format("{:016x}", fnv1a64(key.data(), key.size()));
   out.cache_file = (std::filesystem::path(cache_.directory) / (hash + ".subimages")).string();
-  if (cache_.enabled && std::filesystem::exists(out.cache_file)) {
-    try {
-      std::ifstream in(out.cache_file, std::ios::binary);
-      std::string magic, stored_key;
-      std::getline(in, magic);
-      std::getline(in, stored_key);
-      if (magic == kCacheMagic && stored_key == key) {
+  if (cache_.enabled) {
+    CheckedEntry entry = open_checked(out.cache_file, kCacheMagic, key);
+    if (entry.state == CheckedEntry::State::Intact) {
+      try {
         for (int r = 0; r < n; ++r)
-          out.subimages.push_back(SparseSubimage::read(in));
+          out.subimages.push_back(SparseSubimage::read(entry.body));
+        if (entry.body.peek() != std::char_traits<char>::eof())
+          throw std::runtime_error("bytes after the last subimage");
         out.cache_hit = true;
         return out;
+      } catch (const std::exception& e) {
+        entry.problem = e.what();
+        entry.state = CheckedEntry::State::Damaged;
       }
-    } catch (const std::exception& e) {
-      fmt::print(stderr, "sortlast: warning: {}: unreadable cache entry ({}), rendering again\n",
-                 out.cache_file, e.what());
     }
+    if (entry.state != CheckedEntry::State::Missing)
+      fmt::print(stderr, "sortlast: warning: {}: {} cache entry ({}), rendering again\n",
+                 out.cache_file, entry.state == CheckedEntry::State::Stale ? "stale" : "damaged",
+                 entry.problem);
     out.subimages.clear();
   }
 
@@ -212,8 +216,7 @@ RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
   out.volume_wall_s = std::chrono::duration<double>(t1 - t0).count();
   out.render_wall_s = std::chrono::duration<double>(clock::now() - t1).count();
   if (cache_.enabled)
-    write_atomically(out.cache_file, [&](std::ostream& os) {
-      os << kCacheMagic << '\n' << key << '\n';
+    write_checked(out.cache_file, kCacheMagic, key, [&](std::ostream& os) {
       for (const SparseSubimage& s : out.subimages)
         s.write(os);
     });

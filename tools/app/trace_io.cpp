@@ -1,9 +1,12 @@
 #include "trace_io.hpp"
 
 #include "atomic_file.hpp"
+#include "checked_file.hpp"
 
+#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 namespace sortlast {
@@ -83,6 +86,29 @@ void from_json(const nlohmann::json& j, ProcessorTrace& p) {
 
 namespace app {
 
+namespace {
+// The checksum is the object's first key (nlohmann orders keys): {"checksum":"xxxxxxxx",REST
+// where "{" + REST is the object without it, byte for byte as dump() wrote it.
+constexpr const char* kChecksumPrefix = "{\"checksum\":\"";
+constexpr std::size_t kChecksumAt = 13;           // length of kChecksumPrefix
+constexpr std::size_t kRestAt = kChecksumAt + 10; // 8 hex digits, '"' and ','
+
+// Throws unless `text` carries a checksum that matches the bytes after it.
+void verify_checksum(const std::string& path, const std::string& text) {
+  if (text.compare(0, kChecksumAt, kChecksumPrefix) != 0 || text.size() < kRestAt + 1 ||
+      text.compare(kChecksumAt + 8, 2, "\",") != 0)
+    throw std::runtime_error(fmt::format("{}: work trace without its checksum", path));
+  unsigned long stored = 0;
+  if (std::sscanf(text.c_str() + kChecksumAt, "%8lx", &stored) != 1)
+    throw std::runtime_error(fmt::format("{}: work trace checksum is not hexadecimal", path));
+  std::string body = "{" + text.substr(kRestAt);
+  while (!body.empty() && body.back() == '\n')
+    body.pop_back();
+  if (crc32_of(body.data(), body.size()) != stored)
+    throw std::runtime_error(fmt::format("{}: damaged work trace (checksum mismatch)", path));
+}
+} // namespace
+
 void write_trace(const std::string& path, const CaseTrace& t) {
   const nlohmann::json j = {{"schema", kTraceSchema},
                             {"key", t.key},
@@ -90,14 +116,21 @@ void write_trace(const std::string& path, const CaseTrace& t) {
                             {"nonblank_final", t.nonblank_final},
                             {"nonblank_p0_mean", t.nonblank_p0_mean},
                             {"processors", t.processors}};
-  write_atomically(path, [&](std::ostream& os) { os << j.dump() << '\n'; });
+  const std::string body = j.dump();
+  const unsigned long crc = crc32_of(body.data(), body.size());
+  write_atomically(path, [&](std::ostream& os) {
+    os << fmt::format("{}{:08x}\",", kChecksumPrefix, crc);
+    os.write(body.data() + 1, static_cast<std::streamsize>(body.size() - 1));
+    os << '\n';
+  });
 }
 
 CaseTrace read_trace(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open work trace", path));
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   try {
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json j = nlohmann::json::parse(text);
     CaseTrace t;
     if (j.at("schema") != kTraceSchema)
       throw std::runtime_error(fmt::format("{}: work trace schema {}, this program reads {}", path,
@@ -107,6 +140,7 @@ CaseTrace read_trace(const std::string& path) {
     t.nonblank_final = j.at("nonblank_final");
     t.nonblank_p0_mean = j.at("nonblank_p0_mean");
     t.processors = j.at("processors").get<std::vector<ProcessorTrace>>();
+    verify_checksum(path, text); // last: a hand-edited file is told which field it lacks first
     return t;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, e.what()));

@@ -20,9 +20,10 @@ namespace sortlast::app {
 
 // Version of the trace file's layout (named fields; schema 1 had positional arrays and one
 // partner per stage; 3 adds the byte codecs' counters zlib_compressed, zlib_decompressed,
-// lz4_compressed, lz4_decompressed). Part of the cache key: a layout change never reads an old
-// file.
-constexpr int kTraceSchema = 3;
+// lz4_compressed, lz4_decompressed; 4 adds "checksum", the CRC-32 of the file's bytes after that
+// field, so a damaged cache entry is recorded again instead of replayed). Part of the cache key: a
+// layout change never reads an old file.
+constexpr int kTraceSchema = 4;
 
 struct CaseTrace {
   std::string key; // what the trace was recorded for
