@@ -22,10 +22,25 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   add_compile_options(-fno-gnu-unique)
 endif()
+# libFuzzer targets (tests/fuzz/): clang only; they need the sanitizers, and every library built
+# with coverage instrumentation (fuzzer-no-link) so the fuzzer sees the readers' branches.
+option(SORTLAST_FUZZ "Build the libFuzzer targets in tests/fuzz (clang; implies SORTLAST_SANITIZE)" OFF)
+if(SORTLAST_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SORTLAST_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(SORTLAST_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(SORTLAST_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  # GCC 12 reports false -Wmaybe-uninitialized in libstdc++ (std::regex, used by CLI11) under ASan
-  add_compile_options(-Wno-maybe-uninitialized)
+  # The sanitizer pass checks memory and UB, not speed: -O1 (what ASan's documentation suggests)
+  # with assertions on compiles in a fraction of -O3's time.
+  set(CMAKE_CXX_FLAGS_RELEASE "-O1")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports false -Wmaybe-uninitialized in libstdc++ (std::regex, used by CLI11) under ASan
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -51,9 +51,10 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
 
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
 catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
-# Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method): label `heavy`.
+# Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in three cases of a few
+# GiB each, so two can run at once): label `heavy`.
 catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
-                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900 RUN_SERIAL TRUE)
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900)
 # Real CT volumes from ../shared/data (not part of the project; the tests skip where absent).
 catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS realdata TIMEOUT 600)
@@ -162,4 +163,9 @@ if(TARGET sortlast-smpi)
                    ${PROJECT_SOURCE_DIR}/tools/smpi-crosscheck.sh
                    ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi-radixk.toml)
   set_tests_properties(mpi.smpi_crosscheck PROPERTIES LABELS mpi RESOURCE_LOCK mpi TIMEOUT 600)
+endif()
+
+# libFuzzer targets (clang, -DSORTLAST_FUZZ=ON): label `fuzz`
+if(SORTLAST_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iterator>
 #include <lz4.h>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <zlib.h>
 
@@ -204,10 +205,16 @@ TEST_CASE("the cost model charges the codecs' per-byte costs on the side that do
   // 500 x 11 + 8000 x 17 + 1600 x 23 = 5500 + 136000 + 36800 ns
   REQUIRE(m.absorb_seconds(absorb) == Approx(178300e-9).epsilon(1e-12));
   // the codecs' costs are not fitted: outside the fit's names, inside the file's
+  // and each name reads its own field (the values set above, by name)
+  const std::map<std::string, double> set_above = {{"zlib_compress_per_byte", 13e-9},
+                                                   {"zlib_decompress_per_byte", 17e-9},
+                                                   {"lz4_compress_per_byte", 19e-9},
+                                                   {"lz4_decompress_per_byte", 23e-9}};
   const auto& fit = sim::cost_parameter_names();
+  REQUIRE(sim::codec_cost_parameter_names().size() == set_above.size());
   for (const std::string& name : sim::codec_cost_parameter_names()) {
     REQUIRE(std::find(fit.begin(), fit.end(), name) == fit.end());
-    REQUIRE(&sim::cost_parameter(m, name) != nullptr);
+    REQUIRE(sim::cost_parameter(m, name) == set_above.at(name));
   }
   REQUIRE(sim::all_cost_parameter_names().size() == 10);
   REQUIRE(sim::cost_parameter(m, "lz4_decompress_per_byte") == 23e-9);

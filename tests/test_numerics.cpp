@@ -198,21 +198,42 @@ TEST_CASE("a 4096x4096 screen composites correctly at n = 2", "[numerics][large]
   check_against_exact(scene, {study("BS"), study("BSLMBRC")}, VisibilityOrder::uniform(1, false));
 }
 
-TEST_CASE("a 4096x4096 screen at n = 64, every method", "[numerics][heavy]") {
-  // 64 screens of 256 MiB: images cost memory only where pixels are written (pixel_buffer.hpp),
-  // and the scene is generated again for each method instead of copied.
+namespace {
+// 64 screens of 256 MiB: images cost memory only where pixels are written (pixel_buffer.hpp),
+// and the scene is generated again for each method instead of copied. Split into three test
+// cases so that `ctest -j2` runs them on both cores.
+void check_4096_at_64(std::initializer_list<const char*> methods) {
   const int n = 64;
   const VisibilityOrder order = VisibilityOrder::uniform(6, true);
   const auto ftb = order.front_to_back(n);
   const ImageD exact = composite_reference_double(random_blob_scene(4096, 4096, n, 64), ftb);
   const double bound = tree_composite_bound(n).max_abs();
-  for (const Method& m : all_methods()) {
-    const InProcessResult r = run_in_process(m, random_blob_scene(4096, 4096, n, 64), order);
+  for (const char* name : methods) {
+    const InProcessResult r =
+        run_in_process(method_by_name(name), random_blob_scene(4096, 4096, n, 64), order);
     const double err = max_abs_difference(r.final_image, exact);
-    INFO(m.name << ": error " << err << ", bound " << bound);
+    INFO(name << ": error " << err << ", bound " << bound);
     REQUIRE(err <= bound);
     REQUIRE(r.final_image.count_nonblank() > 4096u * 4096u / 4);
   }
+}
+} // namespace
+
+// (the three cases together run every method of all_methods(): checked by the first)
+TEST_CASE("a 4096x4096 screen at n = 64: BS and BSBRC and BSLC", "[numerics][heavy]") {
+  std::vector<std::string> covered = {"BS",     "BSBRC",  "BSLC",   "BSLBR",
+                                      "BSLBRC", "BSLMBR", "BSLMBRC"};
+  std::vector<std::string> all;
+  for (const Method& m : all_methods())
+    all.push_back(m.name);
+  REQUIRE(all == covered);
+  check_4096_at_64({"BS", "BSBRC", "BSLC"});
+}
+TEST_CASE("a 4096x4096 screen at n = 64: BSLBR and BSLBRC", "[numerics][heavy]") {
+  check_4096_at_64({"BSLBR", "BSLBRC"});
+}
+TEST_CASE("a 4096x4096 screen at n = 64: BSLMBR and BSLMBRC", "[numerics][heavy]") {
+  check_4096_at_64({"BSLMBR", "BSLMBRC"});
 }
 
 TEST_CASE("all-blank, all-dense, single-pixel and alternating images", "[numerics]") {

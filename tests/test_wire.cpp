@@ -9,6 +9,7 @@
 
 #include <catch2/catch.hpp>
 #include <cstring>
+#include <limits>
 
 using namespace sortlast;
 
@@ -164,4 +165,32 @@ TEST_CASE("corrupt headers are refused, naming what is wrong", "[wire]") {
   refuse(with(8, 3), "pixels announced");                 // pixel count
   refuse(with(12, 2 | (2 << 16)), "codec");               // zlib, not RLE
   refuse(with(28, 0), "begin or end with an empty span"); // the first row's span emptied
+}
+
+// Found by fuzz_wire (tests/fuzz/corpus/wire/regress-br-x1-overflow): a BR whose x1 was
+// 2^31 - 1 overflowed the row search (signed overflow, UB) before it was found not to fit.
+TEST_CASE("a bounding rectangle outside the region is refused before any arithmetic on it",
+          "[wire]") {
+  const Method method = method_by_name("BSLBR");
+  const Region region{2, 14, 1, 2, 6}; // rows 1, 3, ..., 11; columns [2, 14)
+  Image img(16, 16);
+  img.at(5, 3) = Pixel{0.5f, 0.5f, 0.5f, 0.5f};
+  WorkCounters c;
+  Message m;
+  m.footprint = make_footprint(region, RectMode::Single, compute_br(img, region, c), RowSpans{});
+  m.payload_bytes = m.footprint.pixels * kPixelBytes;
+  m.header_bytes = kMessageFixedHeaderBytes + geometry_bytes(RectMode::Single, m.footprint);
+  const std::vector<std::uint8_t> good = encode_header(m, region, method);
+  REQUIRE(good.size() == 16 + 16);
+  REQUIRE(decode_header(good.data(), good.size(), region, method).footprint.pixels == 1);
+  const std::int32_t big = std::numeric_limits<std::int32_t>::max();
+  // x0, y0, x1, y1 at bytes 16, 20, 24, 28: each pushed out of [2, 14) x [1, 12) in turn
+  for (const auto& [at, v] : std::vector<std::pair<std::size_t, std::int32_t>>{
+           {16, 1}, {20, 0}, {24, 15}, {28, 13}, {24, big}, {28, big}, {16, -big}, {20, -big}}) {
+    std::vector<std::uint8_t> b = good;
+    std::memcpy(b.data() + at, &v, sizeof v);
+    INFO("byte " << at << " = " << v);
+    CHECK_THROWS_WITH(decode_header(b.data(), b.size(), region, method),
+                      Catch::Contains("not inside the region"));
+  }
 }

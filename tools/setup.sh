@@ -5,6 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config git
+  clang libclang-rt-14-dev  # the sanitizer pass and the libFuzzer targets (tools/test.sh)
   libsimgrid-dev          # SimGrid 3.32: the discrete-event engine (found via pkg-config)
   libfmt-dev              # formatting
   libboost-graph-dev      # task-graph model (dag)

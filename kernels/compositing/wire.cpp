@@ -100,6 +100,14 @@ Message decode_header(const std::uint8_t* data, std::size_t size, const Region& 
     b.y0 = get(data, pos);
     b.x1 = get(data, pos);
     b.y1 = get(data, pos);
+    // the empty rectangle as encode_header writes it, or one inside the region's bounds: checked
+    // before any arithmetic on it (a hostile x1 = 2^31 - 1 must not overflow the row search)
+    const Rect hull = region.bounds();
+    if (!(b == Rect{}) &&
+        (b.empty() || b.x0 < hull.x0 || b.x1 > hull.x1 || b.y0 < hull.y0 || b.y1 > hull.y1))
+      throw bad(fmt::format("rectangle [{}, {}) x [{}, {}) is not inside the region's [{}, {}) x "
+                            "[{}, {})",
+                            b.x0, b.x1, b.y0, b.y1, hull.x0, hull.x1, hull.y0, hull.y1));
     m.footprint = make_footprint(region, RectMode::Single, b, RowSpans{});
     if (!(m.footprint.bounds == b))
       throw bad(fmt::format("rectangle [{}, {}) x [{}, {}) is not a footprint of the region", b.x0,
