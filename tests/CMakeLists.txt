@@ -16,6 +16,7 @@ add_executable(sortlast-tests
   test_schedule.cpp
   test_schedules.cpp
   test_methods.cpp
+  test_naive_packer.cpp
   test_numerics.cpp
   test_bad_input.cpp
   test_render.cpp
