@@ -1,6 +1,7 @@
 #include "naive.hpp"
 #include "over.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 
@@ -33,20 +34,28 @@ TEST_CASE("over_span matches the plain formula on random premultiplied pixels", 
 }
 
 TEST_CASE("composite_span honours the depth order", "[over]") {
+  // Oracle: the formula out = front + (1 - front.a) back in double, pixel by pixel, with the
+  // received pixel in front or behind as asked; not the kernel's over().
   const std::size_t n = 257;
   const auto local0 = random_pixels(n, 3), received = random_pixels(n, 4);
   auto in_front = local0, behind = local0;
   composite_span(in_front.data(), received.data(), n, Depth::ReceivedInFront);
   composite_span(behind.data(), received.data(), n, Depth::ReceivedBehind);
+  std::size_t far_apart = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    REQUIRE(in_front[i] == over(received[i], local0[i]));
-    REQUIRE(behind[i] == over(local0[i], received[i]));
+    const PixelD l = naive::to_d(local0[i]), r = naive::to_d(received[i]);
+    const PixelD want_front = naive::over_d(r, l), want_behind = naive::over_d(l, r);
+    for (int c = 0; c < 4; ++c) {
+      REQUIRE(std::fabs(naive::to_d(in_front[i])[c] - want_front[c]) <= kOneOverTolerance);
+      REQUIRE(std::fabs(naive::to_d(behind[i])[c] - want_behind[c]) <= kOneOverTolerance);
+    }
+    // over is not commutative: the two orders are told apart well beyond the rounding
+    double d = 0;
+    for (int c = 0; c < 4; ++c)
+      d = std::max(d, std::fabs(want_front[c] - want_behind[c]));
+    far_apart += d > 100 * kOneOverTolerance;
   }
-  // over is not commutative: the two orders must differ somewhere
-  std::size_t differing = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    differing += in_front[i] != behind[i];
-  REQUIRE(differing > n / 2);
+  REQUIRE(far_apart > n / 2);
 }
 
 TEST_CASE("an opaque front hides the back exactly", "[over][numerics]") {
