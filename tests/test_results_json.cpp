@@ -3,10 +3,13 @@
 #include "app/accuracy.hpp"
 #include "app/case_runner.hpp"
 #include "app/scenario_run.hpp"
+#include "app/scene.hpp"
 #include "method.hpp"
+#include "naive_packer.hpp"
 #include "schedules/registry.hpp"
 #include "temp_dir.hpp"
 
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -137,7 +140,14 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   REQUIRE(c["stages"][1]["bytes_max"].get<double>() == Approx(100)); // (50 + 150) / 2
   REQUIRE(c["stages"][1]["bytes_mean"].get<double>() == Approx(75));
   REQUIRE(c["stages"][1]["bytes_std"].get<double>() == Approx(25));
+  // both views' simulated and counted totals agree (500 and 500) ...
   REQUIRE(c["bytes_match_counters"].get<bool>());
+  // ... and one view that disagrees makes the case say so
+  nlohmann::json off_by_one = second_view;
+  off_by_one["bytes_counted_total"] = 499;
+  REQUIRE_FALSE(
+      app::aggregate_case(sc, machine, {two_processor_case(), off_by_one})["bytes_match_counters"]
+          .get<bool>());
   REQUIRE(c["image_max_abs_error"].get<double>() == Approx(0.001));
   REQUIRE(c["wall_s"].get<double>() == Approx(1.0));
   // the spread over seeds: sample standard deviation of the per-seed means (same keys)
@@ -147,17 +157,49 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   REQUIRE(c["breakdown_ms_std"]["all"].get<double>() == Approx(std::sqrt(0.5)));
 }
 
+namespace {
+// `sortlast case` on a small blob scene; the scenario's platform is written by the test (no MPI
+// protocol, no cross traffic), so that its times follow the physics of the numbers given here.
+constexpr double kLatency = 2e-5, kBandwidth = 5e7; // the TCP window bound is far above it
+std::string case_scenario(const TempDir& dir, int n, const std::string& method) {
+  const std::string platform = dir.write(
+      "net.toml",
+      fmt::format("[platform]\nmax_nodes = 8\ncores_per_node = 2\nhost_speed_flops = 1e9\n"
+                  "calibration = \"{}/platforms/piii-1ghz.toml\"\n[network]\nbandwidth_Bps = {}\n"
+                  "latency_s = {}\nloopback_bandwidth_Bps = 1e9\nloopback_latency_s = 1e-6\n",
+                  SORTLAST_SOURCE_DIR, kBandwidth, kLatency));
+  return dir.write(fmt::format("tiny{}.toml", n),
+                   fmt::format("[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, "
+                               "48]\nviews = 1\n[run]\nn = [{}]\nmethods = [\"{}\"]\nplatform = "
+                               "\"{}\"\ncrosstraffic = false\n",
+                               n, method, platform));
+}
+nlohmann::json run_case(const TempDir& dir, const std::string& toml, int n,
+                        const std::string& method) {
+  const std::string out = dir.file(fmt::format("case{}.json", n));
+  const std::string cmd =
+      fmt::format("{} case {} --method {} --n {} --view 0 --out {} --cache-dir {} > {}.log 2>&1",
+                  SORTLAST_PROGRAM, toml, method, n, out, dir.file("cache"), out);
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return app::read_case_result(out);
+}
+// The naive packer's sizes of the case's subimages, as rendered into the case's cache.
+sortlast::naive::PackerResult naive_sizes(const TempDir& dir, const std::string& toml, int n,
+                                          const std::string& method) {
+  const app::Scenario sc = app::load_scenario(toml);
+  app::SceneRenderer renderer(sc.scene, {true, dir.file("cache")});
+  const app::RenderedView v = renderer.render(n, 0);
+  std::vector<sortlast::Image> dense;
+  for (const auto& s : v.subimages)
+    dense.push_back(s.to_dense());
+  return sortlast::naive::pack_binary_swap(sortlast::method_by_name(method), dense);
+}
+} // namespace
+
 TEST_CASE("case file: what sortlast case writes reads back with named fields", "[sim]") {
   const TempDir dir("case-roundtrip");
-  const std::string toml =
-      dir.write("tiny.toml", "[scene]\nvolume = \"blobs\"\nsize = [32, 32, 32]\nscreen = [48, 48]\n"
-                             "views = 1\n[run]\nn = [4]\nmethods = [\"BSLMBRC\"]\n");
-  const std::string out = dir.file("case.json");
-  const std::string cmd =
-      fmt::format("{} case {} --method BSLMBRC --n 4 --view 0 --out {} --cache-dir {} > {} 2>&1",
-                  SORTLAST_PROGRAM, toml, out, dir.file("cache"), dir.file("case.log"));
-  REQUIRE(std::system(cmd.c_str()) == 0);
-  const nlohmann::json j = app::read_case_result(out);
+  const std::string toml = case_scenario(dir, 4, "BSLMBRC");
+  const nlohmann::json j = run_case(dir, toml, 4, "BSLMBRC");
   INFO(j.dump(1));
   REQUIRE(j["schema"] == app::kCaseSchema);
   REQUIRE(j["method"] == "BSLMBRC");
@@ -169,38 +211,83 @@ TEST_CASE("case file: what sortlast case writes reads back with named fields", "
   for (const auto& p : procs) {
     REQUIRE(p.is_object());
     REQUIRE(p.size() == 6);
-    const double sum = p["cpy"].get<double>() + p["syn"].get<double>() + p["com"].get<double>() +
-                       p["cal"].get<double>() + p["fin"].get<double>();
-    REQUIRE(sum == Approx(p["all"].get<double>()).epsilon(1e-12));
     REQUIRE(p["all"].get<double>() > 0);
     if (last_all >= 0) REQUIRE(p["all"].get<double>() == Approx(last_all)); // T_fin evens out
     last_all = p["all"].get<double>();
   }
-  const app::Scenario sc = app::load_scenario(toml);
-  const int rounds =
-      sortlast::make_schedule(sortlast::method_by_name("BSLMBRC").schedule,
-                              {sc.scene.width, sc.scene.height, 4, sortlast::rank_order()})
-          ->rounds();
+  // the bytes of every processor and round against the naive packer on the same subimages
+  const auto naive = naive_sizes(dir, toml, 4, "BSLMBRC");
   const auto& bytes = j["bytes_per_round_per_proc"];
-  REQUIRE(bytes.size() == static_cast<std::size_t>(rounds));
+  REQUIRE(bytes.size() == 2); // log2 4 rounds
   double total = 0;
-  for (const auto& round : bytes) {
-    REQUIRE(round.size() == 4);
-    for (const auto& x : round)
-      total += x.get<double>();
+  for (std::size_t k = 0; k < bytes.size(); ++k) {
+    REQUIRE(bytes[k].size() == 4);
+    for (std::size_t r = 0; r < 4; ++r) {
+      INFO("round " << k + 1 << " processor " << r);
+      REQUIRE(bytes[k][r].get<std::uint64_t>() ==
+              naive.sent[r][k].header + naive.sent[r][k].payload);
+      total += bytes[k][r].get<double>();
+    }
   }
-  REQUIRE(total > 0);
   REQUIRE(total == j["bytes_sent_total"].get<double>());
-  REQUIRE(j["bytes_sent_total"] == j["bytes_counted_total"]);
+  REQUIRE(j["bytes_counted_total"].get<double>() == total);
 
   // and `sortlast run`'s aggregation of it
+  const app::Scenario sc = app::load_scenario(toml);
   const nlohmann::json c = app::aggregate_case(sc, app::resolve_machine(sc, {}), {j});
-  REQUIRE(c["stages"].size() == static_cast<std::size_t>(rounds));
-  double mean_total = 0;
-  for (const auto& s : c["stages"])
-    mean_total += 4 * s["bytes_mean"].get<double>();
-  REQUIRE(mean_total == Approx(total));
+  REQUIRE(c["stages"].size() == 2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    double mean = 0, max = 0;
+    for (std::size_t r = 0; r < 4; ++r) {
+      const double b = double(naive.sent[r][k].header + naive.sent[r][k].payload);
+      mean += b / 4;
+      max = std::max(max, b);
+    }
+    REQUIRE(c["stages"][k]["bytes_mean"].get<double>() == Approx(mean).epsilon(1e-12));
+    REQUIRE(c["stages"][k]["bytes_max"].get<double>() == max);
+  }
+  REQUIRE(c["bytes_match_counters"].get<bool>());
   REQUIRE(c["breakdown_ms"]["all"].get<double>() == Approx(last_all));
+}
+
+TEST_CASE("case file: two processors' times follow latency + bytes / bandwidth", "[sim]") {
+  // Oracle: the physics of one exchange between two nodes with nothing else on the wire. Both
+  // processors post their header when both have packed (the later one sets the start), each
+  // direction takes L + size / B, then the data likewise; the one that packed first waited the
+  // difference. Sizes from the naive packer, L and B from the platform file written above.
+  const TempDir dir("case-physics");
+  for (const std::string method : {"BS", "BSLMBRC", "BSBRC"}) {
+    INFO(method);
+    const std::string toml = case_scenario(dir, 2, method);
+    const nlohmann::json j = run_case(dir, toml, 2, method);
+    const auto naive = naive_sizes(dir, toml, 2, method);
+    const auto& a = naive.sent[0][0];
+    const auto& b = naive.sent[1][0];
+    const double header = double(std::max(a.header, b.header)),
+                 payload = double(std::max(a.payload, b.payload));
+    REQUIRE(payload > 0); // the blobs are not blank
+    const double com_ms =
+        1e3 * ((kLatency + header / kBandwidth) + (kLatency + payload / kBandwidth));
+    const auto& p = j["breakdown_ms_per_proc"];
+    const double t_all = std::max(p[0]["all"].get<double>(), p[1]["all"].get<double>());
+    const double start = std::max(p[0]["cpy"].get<double>(), p[1]["cpy"].get<double>());
+    double max_cal = 0;
+    for (int r = 0; r < 2; ++r)
+      max_cal = std::max(max_cal, p[r]["cal"].get<double>());
+    for (int r = 0; r < 2; ++r) {
+      INFO("processor " << r << ": " << p[r].dump());
+      REQUIRE(p[r]["com"].get<double>() == Approx(com_ms).epsilon(1e-9));
+      // the wait is the partner's extra packing time, nothing else
+      REQUIRE(p[r]["syn"].get<double>() ==
+              Approx(start - p[r]["cpy"].get<double>()).margin(1e-9 * t_all));
+      // the end: both start the exchange together, the slower composite sets T_all
+      REQUIRE(p[r]["all"].get<double>() == Approx(start + com_ms + max_cal).epsilon(1e-9));
+      REQUIRE(p[r]["fin"].get<double>() ==
+              Approx(max_cal - p[r]["cal"].get<double>()).margin(1e-9 * t_all));
+    }
+    REQUIRE(j["bytes_per_round_per_proc"][0][0].get<double>() == double(a.header + a.payload));
+    REQUIRE(j["bytes_per_round_per_proc"][0][1].get<double>() == double(b.header + b.payload));
+  }
 }
 
 TEST_CASE("accuracy: the registry is the ladder and rejects unknown names", "[results]") {
