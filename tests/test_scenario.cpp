@@ -5,11 +5,58 @@
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
+#include <cstdlib>
+#include <fstream>
+#include <string>
 
 using namespace sortlast;
 using namespace sortlast::app;
 using Catch::Matchers::Contains;
 using sortlast::testing::TempDir;
+
+namespace {
+// What a shipped file says, by a plain line scan (not the TOML loader under test): the value of
+// `key = ...` in table [section], or, with `row`, of `key = ...` inside the inline table on the
+// line `row = { ... }`. Quotes are stripped; a missing key fails the test.
+std::string text_value(const std::string& path, const std::string& section, const std::string& key,
+                       const std::string& row = "") {
+  std::ifstream in(path);
+  REQUIRE(in.good());
+  std::string line, table;
+  while (std::getline(in, line)) {
+    const std::string code = line.substr(0, line.find('#'));
+    if (code.rfind('[', 0) == 0) {
+      table = code.substr(1, code.find(']') - 1);
+      continue;
+    }
+    if (table != section) continue;
+    std::string rest = code;
+    if (!row.empty()) {
+      if (code.compare(0, row.size() + 1, row + " ") != 0) continue;
+      const std::size_t at = code.find(key + " =");
+      if (at == std::string::npos) continue;
+      rest = code.substr(at);
+    } else if (code.compare(0, key.size() + 1, key + " ") != 0) {
+      continue;
+    }
+    std::string v = rest.substr(rest.find('=') + 1);
+    v = v.substr(0, v.find_first_of(",}"));
+    v.erase(0, v.find_first_not_of(" \t'\""));
+    v.erase(v.find_last_not_of(" \t'\"") + 1);
+    return v;
+  }
+  FAIL(path << ": no " << key << " in [" << section << "] " << row);
+  return "";
+}
+double number_value(const std::string& path, const std::string& section, const std::string& key,
+                    const std::string& row = "") {
+  const std::string v = text_value(path, section, key, row);
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  REQUIRE(*end == '\0');
+  return x;
+}
+} // namespace
 
 TEST_CASE("a minimal scenario gets the study's defaults", "[scenario]") {
   const TempDir dir("scenario-min");
@@ -163,11 +210,23 @@ TEST_CASE("a calibration's network override applies to its own platform only",
   RunOverrides fe;
   fe.platform = "fastethernet";
   const MachineSpec eth = resolve_machine(s, fe);
+  const std::string platforms = std::string(SORTLAST_SOURCE_DIR) + "/platforms/";
   REQUIRE(eth.platform.name == "fastethernet");
-  REQUIRE(eth.platform.bandwidth_Bps == 11e6); // platforms/fastethernet.toml, untouched
+  // fastethernet's own numbers, untouched by the Myrinet calibration's override
+  REQUIRE(eth.platform.bandwidth_Bps ==
+          number_value(platforms + "fastethernet.toml", "network", "bandwidth_Bps"));
+  REQUIRE(eth.platform.latency_s ==
+          number_value(platforms + "fastethernet.toml", "network", "latency_s"));
   REQUIRE(eth.calibration.costs.copy_per_pixel == myri.calibration.costs.copy_per_pixel);
-  if (myri.calibration.network)
-    REQUIRE(myri.platform.bandwidth_Bps == myri.calibration.network->bandwidth_Bps);
+  // the shipped calibration (table2.toml's platform's) carries a network override for
+  // myrinet2000: it must be there, and it replaces the platform file's prior
+  const std::string calibration = platforms + "piii-1ghz.toml";
+  REQUIRE(text_value(calibration, "network_override", "platform") == "myrinet2000");
+  REQUIRE(myri.calibration.network.has_value());
+  const double fitted = number_value(calibration, "network_override", "bandwidth_Bps");
+  REQUIRE(myri.platform.bandwidth_Bps == fitted);
+  REQUIRE(myri.platform.latency_s == number_value(calibration, "network_override", "latency_s"));
+  REQUIRE(fitted != number_value(platforms + "myrinet2000.toml", "network", "bandwidth_Bps"));
   RunOverrides bad_model;
   bad_model.model = "NS9";
   REQUIRE_THROWS_WITH(resolve_machine(s, bad_model), Contains("network model 'NS9'"));
@@ -179,6 +238,17 @@ TEST_CASE("a reference table keeps its rows in the file's order", "[scenario]") 
   // the study's Table 2 order, which is not alphabetical (BSLC comes before BSLBR)
   REQUIRE(t.order ==
           std::vector<std::string>{"BS", "BSBRC", "BSLC", "BSLBR", "BSLBRC", "BSLMBR", "BSLMBRC"});
-  REQUIRE(t.n == 64);
-  REQUIRE(t.rows.at("BSLC").cpy == 14.4);
+  const std::string file = SORTLAST_SOURCE_DIR "/scenarios/reference/table2.toml";
+  REQUIRE(t.n == static_cast<int>(number_value(file, "", "n")));
+  // every number of every row is the file's, by a line scan of its inline tables
+  for (const std::string& name : t.order) {
+    INFO(name);
+    const ReferenceRow& row = t.rows.at(name);
+    REQUIRE(row.cpy == number_value(file, "rows", "cpy", name));
+    REQUIRE(row.syn == number_value(file, "rows", "syn", name));
+    REQUIRE(row.com == number_value(file, "rows", "com", name));
+    REQUIRE(row.cal == number_value(file, "rows", "cal", name));
+    REQUIRE(row.fin == number_value(file, "rows", "fin", name));
+    REQUIRE(row.all == number_value(file, "rows", "all", name));
+  }
 }
