@@ -89,8 +89,10 @@ expect_bad_file(directory "data: is a directory, expected a scenario file"
 add_test(NAME cli.list COMMAND sortlast list)
 set_tests_properties(cli.list PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "BSLMBR-LZ4 +bswap-interleaved-MBR-LZ4.*23swap.*codecs: raw RLE zlib LZ4.*fat-tree-1024-4to1 .*infiniband-hdr .*torus.*dag.*skull-v3.*ct-soft-tissue.*topology.KEY")
-add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
-set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
+add_test(NAME cli.demo
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> -DWIDTH=64 -DHEIGHT=48
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo.cmake)
+set_tests_properties(cli.demo PROPERTIES LABELS unit)
 
 # A truncated volume file: exit code 1, one line on stderr, nothing rendered.
 add_test(NAME cli.bad_volume
