@@ -36,8 +36,8 @@ target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT
 add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp
   test_topology.cpp
   test_results_json.cpp
-  test_cli_small_runs.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp)
-target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
+  test_cli_small_runs.cpp test_render_png.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp)
+target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG::PNG) # PNG: decoding render's output
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(sortlast-sim-tests sortlast)

@@ -1,6 +1,10 @@
 // Small end-to-end runs of the program: `sortlast sparsity` on a doughnut (a hole inside its
 // bounding rectangle, which MBR skips) and a box seen face on (a filled rectangle: nothing to
 // skip); `sortlast run` and `sortlast accuracy` at n = 1 and n = 2.
+#include "app/scenario.hpp"
+#include "app/scene.hpp"
+#include "method.hpp"
+#include "naive_packer.hpp"
 #include "temp_dir.hpp"
 
 #include <algorithm>
@@ -50,11 +54,37 @@ TEST_CASE("sparsity signature: blank pixels inside BR and MBR, and the bytes the
   REQUIRE(torus["blank_fraction_in_mbr"].get<double>() <
           torus["blank_fraction_in_br"].get<double>());
   REQUIRE(torus["bytes_ratios"]["BSLMBR/BSLBR"].get<double>() < 0.95); // MBR skips the hole
-  double stages = 0;
-  for (double b : torus["bytes_per_proc_per_stage"]["BSLBR"])
-    stages += b;
-  REQUIRE(stages == Approx(torus["bytes_per_proc"]["BSLBR"].get<double>()));
-  REQUIRE(torus["bytes_per_proc_per_stage"]["BSLBR"].size() == 3); // log2 8 stages
+  // every method's bytes per processor and stage, over the views, against the naive packer on
+  // the same subimages (rendered into the command's cache)
+  {
+    const sortlast::app::Scenario sc = sortlast::app::load_scenario(dir.file("torus.toml"));
+    sortlast::app::SceneRenderer renderer(sc.scene, {true, dir.file("cache")});
+    std::vector<std::vector<sortlast::Image>> views;
+    for (int v = 0; v < 2; ++v) {
+      views.emplace_back();
+      for (const auto& s : renderer.render(8, v).subimages)
+        views.back().push_back(s.to_dense());
+    }
+    REQUIRE(torus["bytes_per_proc_per_stage"].size() >= 7);
+    for (const auto& [name, per_stage] : torus["bytes_per_proc_per_stage"].items()) {
+      const sortlast::Method m = sortlast::method_by_name(name);
+      if (m.codec != sortlast::Codec::None && m.codec != sortlast::Codec::Rle) continue;
+      INFO(name);
+      REQUIRE(per_stage.size() == 3); // log2 8 stages
+      double total = 0;
+      for (std::size_t k = 0; k < 3; ++k) {
+        double want = 0;
+        for (const auto& scene : views) {
+          const auto p = sortlast::naive::pack_binary_swap(m, scene);
+          for (const auto& rounds : p.sent)
+            want += double(rounds[k].header + rounds[k].payload) / (8 * 2);
+        }
+        REQUIRE(per_stage[k].get<double>() == Approx(want).epsilon(1e-12));
+        total += want;
+      }
+      REQUIRE(torus["bytes_per_proc"][name].get<double>() == Approx(total).epsilon(1e-12));
+    }
+  }
   // a box seen face on fills its rectangles: nothing blank inside, MBR sends what BR sends
   INFO(box.dump(1));
   REQUIRE(box["blank_fraction_in_br"].get<double>() == 0.0);
