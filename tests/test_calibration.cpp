@@ -104,7 +104,11 @@ TEST_CASE("calibrate recovers the parameters that generated its rows, through th
   const toml::table priors = toml::parse_file(kPriors);
   CHECK(fit["costs"]["scan_per_pixel"].value_or(-1.0) ==
         priors["costs"]["scan_per_pixel"].value_or(-2.0));
-  CHECK(fit["network_override"]["latency_s"].value_or(0.0) == 7.5e-6);
+  // (latency is not fitted: the platform file's, as the file says it)
+  const toml::table platform = toml::parse_file(SORTLAST_SOURCE_DIR "/platforms/myrinet2000.toml");
+  REQUIRE(platform["network"]["latency_s"].value<double>());
+  CHECK(fit["network_override"]["latency_s"].value_or(0.0) ==
+        *platform["network"]["latency_s"].value<double>());
   // and the file says how far the surrogate was from the engine, and where the cells landed
   CHECK(fit["calibration"]["engine_discrepancy"].value_or(1.0) <= 0.005);
   const toml::array* bs = fit["fit"]["BS_com"].as_array();
