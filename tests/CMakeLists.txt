@@ -16,6 +16,7 @@ add_executable(sortlast-tests
   test_schedule.cpp
   test_schedules.cpp
   test_methods.cpp
+  test_naive_packer.cpp
   test_numerics.cpp
   test_bad_input.cpp
   test_render.cpp
@@ -35,9 +36,9 @@ target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT
 add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp
   test_topology.cpp
   test_results_json.cpp
-  test_cli_small_runs.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp
+  test_cli_small_runs.cpp test_render_png.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp
   test_cache_safety.cpp)
-target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2)
+target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG::PNG) # PNG: decoding render's output
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(sortlast-sim-tests sortlast)
@@ -90,8 +91,10 @@ expect_bad_file(directory "data: is a directory, expected a scenario file"
 add_test(NAME cli.list COMMAND sortlast list)
 set_tests_properties(cli.list PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "BSLMBR-LZ4 +bswap-interleaved-MBR-LZ4.*23swap.*codecs: raw RLE zlib LZ4.*fat-tree-1024-4to1 .*infiniband-hdr .*torus.*dag.*skull-v3.*ct-soft-tissue.*topology.KEY")
-add_test(NAME cli.demo COMMAND sortlast demo --n 8 --width 64 --height 48)
-set_tests_properties(cli.demo PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "BSLMBRC")
+add_test(NAME cli.demo
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> -DWIDTH=64 -DHEIGHT=48
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo.cmake)
+set_tests_properties(cli.demo PROPERTIES LABELS unit)
 
 # A truncated volume file: exit code 1, one line on stderr, nothing rendered.
 add_test(NAME cli.bad_volume
