@@ -14,6 +14,7 @@ add_library(sortlast_compositing STATIC
   compositing/footprint.cpp
   compositing/image.cpp
   compositing/inprocess.cpp
+  compositing/memory_estimate.cpp
   compositing/method.cpp
   compositing/reference.cpp
   compositing/region.cpp

@@ -18,6 +18,7 @@ add_executable(sortlast-tests
   test_methods.cpp
   test_numerics.cpp
   test_bad_input.cpp
+  test_memory_estimate.cpp
   test_render.cpp
   test_scenario.cpp
   test_scene.cpp
