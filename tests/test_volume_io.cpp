@@ -307,16 +307,20 @@ TEST_CASE("bad sizes: wrong byte count, overflowing or oversized dimensions",
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("big.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2048 2048 "
                                       "1024\nencoding: gzip\n\nabc")),
-      Contains("big.nrrd: sizes 2048 x 2048 x 1024: more than 2^31 voxels"));
+      Contains("big.nrrd: sizes 2048 x 2048 x 1024") &&
+          (Contains(": more than 2^31 voxels") || Contains("needs about 12.0 GiB")));
   // under the voxel limit, but far more than 3 compressed bytes could ever hold
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("ratio.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 1024 1024 "
                                         "1024\nencoding: gzip\n\nabc")),
-      Contains("ratio.nrrd: 3 bytes of compressed data cannot hold"));
+      Contains("ratio.nrrd: 3 bytes of compressed data cannot hold") ||
+          Contains("ratio.nrrd: sizes 1024 x 1024 x 1024 of float32 voxels: reading it needs about "
+                   "10.0 GiB")); // on a machine with less memory
   REQUIRE_THROWS_WITH(
       load_metaimage(dir.write("o.mha", "NDims = 3\nDimSize = 65536 65536 65536\nElementType = "
                                         "MET_UCHAR\nElementDataFile = LOCAL\nabc")),
-      Contains("o.mha: DimSize 65536 x 65536 x 65536: more than 2^31 voxels"));
+      Contains("o.mha: DimSize 65536 x 65536 x 65536 of uint8 voxels: reading it needs about "
+               "768.0 TiB, more than"));
   REQUIRE_THROWS_WITH(
       load_metaimage(dir.write("neg.mha", "NDims = 3\nDimSize = 2 0 2\nElementType = "
                                           "MET_UCHAR\nElementDataFile = LOCAL\nabc")),

@@ -108,7 +108,7 @@ Volume load_metaimage(const std::string& file, float value_max) {
       throw std::runtime_error(
           fmt::format("{}: DimSize '{}': expected 3 positive integers", file, get("dimsize")));
   }
-  const auto dims = detail::checked_dims(file, "DimSize", sizes);
+  const auto dims = detail::checked_dims(file, "DimSize", sizes, vt);
 
   Spacing spacing{1.0f, 1.0f, 1.0f};
   const std::string sp_key = !get("elementspacing").empty() ? "elementspacing" : "elementsize";

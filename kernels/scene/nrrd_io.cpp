@@ -143,7 +143,7 @@ Volume load_nrrd(const std::string& file, float value_max) {
     throw std::runtime_error(fmt::format("{}: dimension is {}, expected 3", file, dimension));
   if (sizes.empty()) throw std::runtime_error(fmt::format("{}: no 'sizes' field", file));
   const VoxelType vt = nrrd_type(file, type);
-  const auto dims = detail::checked_dims(file, "sizes", parse_sizes(file, sizes));
+  const auto dims = detail::checked_dims(file, "sizes", parse_sizes(file, sizes), vt);
   bool gzip = false;
   if (encoding == "gzip" || encoding == "gz")
     gzip = true;

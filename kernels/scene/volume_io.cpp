@@ -41,8 +41,8 @@ Endian parse_endian(const std::string& name) {
 }
 
 Volume load_raw(const RawSpec& spec) {
-  const auto dims =
-      detail::checked_dims(spec.file, "dims", {spec.dims[0], spec.dims[1], spec.dims[2]});
+  const auto dims = detail::checked_dims(spec.file, "dims",
+                                         {spec.dims[0], spec.dims[1], spec.dims[2]}, spec.type);
   const std::uint64_t size = detail::regular_file_size(spec.file);
   std::ifstream in(spec.file, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", spec.file));

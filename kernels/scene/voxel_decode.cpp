@@ -1,6 +1,7 @@
 #include "voxel_decode.hpp"
 
 #include "inflate.hpp"
+#include "memory_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -43,11 +44,19 @@ std::uint64_t bytes_per_voxel(VoxelType type) {
 }
 
 std::array<int, 3> checked_dims(const std::string& file, const std::string& field,
-                                const std::array<long long, 3>& d) {
+                                const std::array<long long, 3>& d, VoxelType type) {
   for (long long v : d)
     if (v < 1 || v > kMaxVoxels)
       throw std::runtime_error(fmt::format("{}: {} {} x {} x {}: each extent must be in [1, 2^31]",
                                            file, field, d[0], d[1], d[2]));
+  // before the 2^31 limit, so that a request the machine cannot hold says how much it needs:
+  // the stored uint16 voxels, the file's bytes and (float32) the decoded floats
+  const std::uint64_t input = bytes_per_voxel(type) + (type == VoxelType::F32 ? 4 : 0);
+  const std::string refusal = memory_refusal(
+      volume_bytes(std::uint64_t(d[0]), std::uint64_t(d[1]), std::uint64_t(d[2]), input));
+  if (!refusal.empty())
+    throw std::runtime_error(fmt::format("{}: {} {} x {} x {} of {} voxels: reading it {}", file,
+                                         field, d[0], d[1], d[2], voxel_type_name(type), refusal));
   // each factor <= 2^31, so the partial product cannot overflow before it is checked
   const long long xy = d[0] * d[1];
   if (xy > kMaxVoxels || xy * d[2] > kMaxVoxels)

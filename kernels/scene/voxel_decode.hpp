@@ -13,10 +13,12 @@ namespace sortlast::detail {
 
 std::uint64_t bytes_per_voxel(VoxelType type);
 
-// The grid of a file, checked: each extent in [1, 2^31] and at most 2^31 voxels, else a
-// runtime_error naming the file and `field` (e.g. "sizes", "DimSize").
+// The grid of a file of `type` voxels, checked before anything is allocated: each extent in
+// [1, 2^31], an estimate of the memory reading it takes within the machine's (with the
+// estimate in the message; memory_estimate.hpp), at most 2^31 voxels; else a runtime_error
+// naming the file and `field` (e.g. "sizes", "DimSize").
 std::array<int, 3> checked_dims(const std::string& file, const std::string& field,
-                                const std::array<long long, 3>& dims);
+                                const std::array<long long, 3>& dims, VoxelType type);
 // "256 x 256 x 108 int16 voxels"
 std::string describe(const std::array<int, 3>& dims, VoxelType type);
 
