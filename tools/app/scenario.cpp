@@ -1,6 +1,7 @@
 #include "scenario.hpp"
 
 #include "image.hpp"
+#include "memory_estimate.hpp"
 #include "method.hpp"
 #include "phantoms.hpp"
 #include "platform.hpp"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <limits>
 #include <set>
 #include <toml++/toml.h>
 
@@ -45,7 +47,7 @@ public:
     } else if constexpr (std::is_floating_point_v<T>) {
       if (n->is_number()) return static_cast<T>(*n->value<double>());
     } else {
-      if (n->is_integer()) return static_cast<T>(*n->value<std::int64_t>());
+      if (n->is_integer()) return checked_integer<T>(n, key, expected);
     }
     fail(n, key, fmt::format("expected {}", expected));
   }
@@ -62,10 +64,20 @@ public:
         out.push_back(static_cast<T>(*e.value<double>()));
       } else {
         if (!e.is_integer()) fail(&e, key, fmt::format("expected {}", expected));
-        out.push_back(static_cast<T>(*e.value<std::int64_t>()));
+        out.push_back(checked_integer<T>(&e, key, expected));
       }
     }
     return out;
+  }
+  // An integer that T holds: a value that would wrap (4294967297 read as 1) is refused.
+  template <class T>
+  T checked_integer(const toml::node* n, const std::string& key, const char* expected) const {
+    const std::int64_t v = *n->value<std::int64_t>();
+    if constexpr (sizeof(T) < sizeof(std::int64_t))
+      if (v < std::int64_t(std::numeric_limits<T>::min()) ||
+          v > std::int64_t(std::numeric_limits<T>::max()))
+        fail(n, key, fmt::format("expected {} (got {}, out of range)", expected, v));
+    return static_cast<T>(v);
   }
   const toml::table* subtable(const std::string& key) {
     const toml::node* n = node(key);
@@ -120,7 +132,8 @@ std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t,
     if (!p || p->size() != 5) r.fail(&e, "points", "expected [value, r, g, b, alpha]");
     float f[5];
     for (std::size_t i = 0; i < 5; ++i) {
-      if (!(*p)[i].is_number()) r.fail(&e, "points", "expected numbers in [value, r, g, b, alpha]");
+      if (!(*p)[i].is_number() || !std::isfinite(*(*p)[i].value<double>()))
+        r.fail(&e, "points", "expected finite numbers in [value, r, g, b, alpha]");
       f[i] = static_cast<float>(*(*p)[i].value<double>());
     }
     pts.push_back({f[0], f[1], f[2], f[3], f[4]});
@@ -155,6 +168,13 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
             phantom ? "expected [nx, ny, nz] of positive integers"
                     : "only phantoms take a size (volumes from files have their own)");
     s.size = {size[0], size[1], size[2]};
+    // before the phantom is generated: a size the machine cannot hold is refused with its
+    // estimate (the stored uint16 voxels)
+    const std::string refusal = memory_refusal(
+        volume_bytes(std::uint64_t(size[0]), std::uint64_t(size[1]), std::uint64_t(size[2]), 0));
+    if (!refusal.empty())
+      r.fail(r.node("size"), "size",
+             fmt::format("a {} x {} x {} phantom {}", size[0], size[1], size[2], refusal));
   }
   if (auto seed = r.get<std::int64_t>("seed", "an integer"))
     s.seed = static_cast<std::uint64_t>(*seed);
@@ -174,7 +194,10 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     require(r, "elevation_deg", *e > -90.0f && *e < 90.0f, "expected a number in (-90, 90)");
     s.sweep.elevation_deg = *e;
   }
-  if (auto a = r.get<float>("azimuth_offset_deg", "a number")) s.sweep.azimuth_offset_deg = *a;
+  if (auto a = r.get<float>("azimuth_offset_deg", "a number")) {
+    require(r, "azimuth_offset_deg", std::isfinite(*a), "expected a finite number of degrees");
+    s.sweep.azimuth_offset_deg = *a;
+  }
   if (auto path = r.get<std::string>("view_path", "\"orbit\" or \"elevation\"")) {
     require(r, "view_path", *path == "orbit" || *path == "elevation",
             fmt::format("'{}': expected \"orbit\" (azimuth sweep) or \"elevation\"", *path));
@@ -195,7 +218,8 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   }
   s.pixel_size = s.volume == "cube" ? 1.0f : 0.0f; // the study's cube is small on screen
   if (auto ps = r.get<float>("pixel_size", "a number (0 fits the volume)")) {
-    require(r, "pixel_size", *ps >= 0.0f, "expected a number >= 0 (0 fits the volume)");
+    require(r, "pixel_size", std::isfinite(*ps) && *ps >= 0.0f,
+            "expected a finite number >= 0 (0 fits the volume)");
     s.pixel_size = *ps;
   }
   if (auto st = r.get<float>("step", "a number")) {
@@ -211,7 +235,7 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     s.background = {bg[0], bg[1], bg[2]};
   }
   if (auto vm = r.get<float>("value_max", "a positive number")) {
-    require(r, "value_max", *vm > 0.0f, "expected a positive number");
+    require(r, "value_max", std::isfinite(*vm) && *vm > 0.0f, "expected a finite positive number");
     s.value_max = *vm;
   }
   if (auto rs = r.get_list<double>("rescale", "[slope, intercept]", 2); !rs.empty()) {
@@ -298,7 +322,8 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   return s;
 }
 
-RunSpec read_run(const std::string& file, const toml::table& t, const toml::table* platform_patch) {
+RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec& scene,
+                 const toml::table* platform_patch) {
   Reader r(file, t, "run");
   RunSpec run;
   const auto dir = std::filesystem::path(file).parent_path();
@@ -391,6 +416,10 @@ RunSpec read_run(const std::string& file, const toml::table& t, const toml::tabl
     if (dynamic_cast<const ScenarioError*>(&err)) throw;
     r.fail(r.node("platform"), "platform", err.what());
   }
+  // before anything is rendered: a frame the machine cannot hold is refused with its estimate
+  for (int n : run.n)
+    if (const std::string refusal = frame_refusal(scene, n); !refusal.empty())
+      r.fail(r.node("n"), "n", refusal);
   return run;
 }
 
@@ -403,6 +432,14 @@ std::string read_output(const std::string& file, const toml::table& t) {
 }
 
 } // namespace
+
+std::string frame_refusal(const SceneSpec& scene, int n) {
+  const std::string refusal = memory_refusal(
+      frame_bytes(std::uint64_t(scene.width), std::uint64_t(scene.height), std::uint64_t(n)),
+      " of subimages and compositing buffers");
+  if (refusal.empty()) return {};
+  return fmt::format("screen {} x {} at n = {} {}", scene.width, scene.height, n, refusal);
+}
 
 void apply_transfer_function_preset(SceneSpec& scene, const std::string& name) {
   const TransferFunction preset = transfer_function_preset(name);
@@ -434,7 +471,7 @@ Scenario load_scenario(const std::string& path, const toml::table* patch,
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);
   if (run) {
-    sc.run = read_run(path, *run, platform_patch);
+    sc.run = read_run(path, *run, sc.scene, platform_patch);
   } else {
     sc.run.platform_dir = default_platform_dir(path);
   }

@@ -61,6 +61,11 @@ struct Scenario {
   RunSpec run;
 };
 
+// Empty when a frame of the scene's screen at n processors fits in memory, else "screen W x H
+// at n = N needs about X of subimages and compositing buffers, more than this machine's Y"
+// (memory_estimate.hpp): checked for the file's n as it is read, and for an --n that overrides.
+std::string frame_refusal(const SceneSpec& scene, int n);
+
 // Sets the scene's transfer function to a named HU preset (its name, points and units);
 // throws std::invalid_argument for an unknown name.
 void apply_transfer_function_preset(SceneSpec& scene, const std::string& name);

@@ -3,6 +3,7 @@
 #include "commands.hpp"
 
 #include "inprocess.hpp"
+#include "memory_estimate.hpp"
 #include "reference.hpp"
 #include "synthetic.hpp"
 
@@ -81,7 +82,17 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--width", opts->width, "screen width")->check(CLI::Range(1, kMaxImageSide));
   cmd->add_option("--height", opts->height, "screen height")->check(CLI::Range(1, kMaxImageSide));
   cmd->add_option("--seed", opts->seed, "scene seed");
-  cmd->callback([opts] { run_demo(*opts); });
+  cmd->callback([opts] {
+    // the demo's subimages are dense screens (random blobs anywhere), plus the reference in
+    // double precision: refused before they are allocated when the machine cannot hold them
+    const auto w = std::uint64_t(opts->width), h = std::uint64_t(opts->height);
+    const auto bytes = checked_product({w, h, 16, std::uint64_t(opts->n) + 2});
+    const std::string refusal = memory_refusal(bytes, " of subimages");
+    if (!refusal.empty())
+      throw CLI::ValidationError("--n", fmt::format("screen {} x {} at n = {} {}", opts->width,
+                                                    opts->height, opts->n, refusal));
+    run_demo(*opts);
+  });
 }
 
 } // namespace sortlast::cli

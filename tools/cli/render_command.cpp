@@ -37,6 +37,8 @@ void run_render(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const app::Scenario sc = app::load_scenario(o.scenario);
   const int n = o.n > 0 ? o.n : sc.run.n.front();
+  if (const std::string refusal = app::frame_refusal(sc.scene, n); !refusal.empty())
+    throw CLI::ValidationError("--n", refusal);
   if (o.view >= sc.scene.sweep.views)
     throw app::ScenarioError(fmt::format("--view {}: the scenario {} has views 0..{}", o.view,
                                          o.scenario, sc.scene.sweep.views - 1));

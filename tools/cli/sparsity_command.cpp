@@ -70,6 +70,9 @@ void run_sparsity(const SparsityOptions& o) {
   if (!o.preset.empty()) // the same scene through another preset (one signature per preset)
     app::apply_transfer_function_preset(sc.scene, o.preset);
   const std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : o.methods;
+  for (int n : o.n) // before the first rendering
+    if (const std::string refusal = app::frame_refusal(sc.scene, n); !refusal.empty())
+      throw CLI::ValidationError("--n", refusal);
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const int views = sc.scene.sweep.views;
   nlohmann::json j;

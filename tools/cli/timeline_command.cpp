@@ -80,6 +80,8 @@ void register_timeline(CLI::App& app) {
   o->json = "timeline.json";
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
+    if (const std::string refusal = app::frame_refusal(sc.scene, o->spec.n); !refusal.empty())
+      throw CLI::ValidationError("--n", refusal);
     if (o->spec.view >= sc.scene.sweep.views)
       throw app::ScenarioError(fmt::format("--view {}: the scenario {} has views 0..{}",
                                            o->spec.view, o->scenario, sc.scene.sweep.views - 1));
