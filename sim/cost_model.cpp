@@ -3,6 +3,7 @@
 #include "toml_file.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <stdexcept>
@@ -61,7 +62,7 @@ Calibration load_calibration(const std::string& file) {
     if (std::find(names.begin(), names.end(), std::string(k.str())) == names.end())
       throw std::runtime_error(fmt::format("{}:{}: costs.{}: unknown cost parameter", file,
                                            v.source().begin.line, k.str()));
-    if (!v.is_number() || *v.value<double>() < 0.0)
+    if (!v.is_number() || !std::isfinite(*v.value<double>()) || *v.value<double>() < 0.0)
       throw std::runtime_error(fmt::format("{}:{}: costs.{}: expected seconds >= 0", file,
                                            v.source().begin.line, k.str()));
   }

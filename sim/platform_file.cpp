@@ -27,18 +27,35 @@ double positive(const toml::table& t, const std::string& file, const char* secti
                                            t.source().begin.line, section, key));
     return 0.0;
   }
-  if (!n->is_number() || !(*n->value<double>() > 0.0))
+  // finite: an infinite rate would reach SimGrid, which aborts on it after the rendering
+  if (!n->is_number() || !(*n->value<double>() > 0.0) || !std::isfinite(*n->value<double>()))
     throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a positive number", file,
                                          n->source().begin.line, section, key));
   return *n->value<double>();
 }
 
+// A count (nodes, cores): a whole number in [1, kMaxTopologyHosts], so that it cannot wrap when
+// it is stored as an int; 0 when it is absent and not required.
+int count(const toml::table& t, const std::string& file, const char* section, const char* key,
+          bool required = true) {
+  const double v = positive(t, file, section, key, required);
+  if (v != 0.0 && (v != std::floor(v) || v > double(kMaxTopologyHosts)))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a whole number in [1, {}]", file,
+                                         t.get(key)->source().begin.line, section, key,
+                                         kMaxTopologyHosts));
+  return static_cast<int>(v);
+}
+
 void reject_unknown(const toml::table& t, const std::string& file, const char* section,
                     const std::vector<std::string>& known) {
   for (auto&& [k, v] : t)
-    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
+    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
+      // a key patched in by a sweep has no line in this file (its own file names it)
+      const auto line = v.source().begin.line;
       throw std::runtime_error(
-          fmt::format("{}:{}: {}.{}: unknown key", file, v.source().begin.line, section, k.str()));
+          fmt::format("{}{}: {}{}: unknown key", file, line ? fmt::format(":{}", line) : "",
+                      std::string(section) == "(top)" ? "" : std::string(section) + ".", k.str()));
+    }
 }
 double non_negative(const toml::table& t, const std::string& file, const char* section,
                     const char* key) {
@@ -353,11 +370,11 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.name = (*p)["name"].value_or(std::filesystem::path(file).stem().string());
   if (const toml::node* t = root.get("topology")) s.topology = read_topology(t, file);
   if (s.topology.star()) {
-    s.max_nodes = static_cast<int>(positive(*p, file, "platform", "max_nodes"));
+    s.max_nodes = count(*p, file, "platform", "max_nodes");
   } else {
     // the topology's hosts are the limit; a max_nodes beside it must say the same
     s.max_nodes = s.topology.hosts();
-    const double given = positive(*p, file, "platform", "max_nodes", false);
+    const double given = count(*p, file, "platform", "max_nodes", false);
     if (given > 0 && given != s.max_nodes)
       throw std::runtime_error(fmt::format(
           "{}:{}: platform.max_nodes: expected {}, the hosts of the {} topology (or leave it out)",
@@ -368,7 +385,7 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
             "{}:{}: network.{}: expected only with the star topology (the {} has no backbone)",
             file, line_of(*n, key), key, s.topology.kind));
   }
-  s.cores_per_node = static_cast<int>(positive(*p, file, "platform", "cores_per_node"));
+  s.cores_per_node = count(*p, file, "platform", "cores_per_node");
   s.host_speed_flops = positive(*p, file, "platform", "host_speed_flops");
   s.calibration = (*p)["calibration"].value_or(std::string());
   if (!s.calibration.empty())
@@ -379,7 +396,8 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.backbone = (*n)["backbone"].value_or(std::string("FATPIPE"));
   if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
     throw std::runtime_error(
-        fmt::format("{}: network.backbone: '{}', expected FATPIPE or SHARED", file, s.backbone));
+        fmt::format("{}:{}: network.backbone: '{}', expected FATPIPE or SHARED", file,
+                    line_of(*n, "backbone"), s.backbone));
   s.backbone_bandwidth_Bps = positive(*n, file, "network", "backbone_bandwidth_Bps", false);
   if (s.backbone_bandwidth_Bps == 0) s.backbone_bandwidth_Bps = s.bandwidth_Bps;
   if (!s.topology.star()) s.backbone = "none"; // results show it: the zone has no backbone
