@@ -5,9 +5,12 @@
 #include "toml_file.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -33,14 +36,30 @@ ReferenceTable load_reference(const std::string& file) {
   const toml::table root = sim::parse_toml_file(file, "reference file");
   ReferenceTable t;
   t.file = file;
-  const auto scenario = root["scenario"].value<std::string>();
-  if (!scenario)
-    throw std::runtime_error(fmt::format("{}: scenario: missing (path of the scenario)", file));
-  t.scenario = (std::filesystem::path(file).parent_path() / *scenario).lexically_normal().string();
-  t.n = root["n"].value_or(0);
-  const toml::table* rows = root["rows"].as_table();
-  if (!rows || rows->empty())
-    throw std::runtime_error(fmt::format("{}: rows: missing table of method rows", file));
+  auto fail = [&](const toml::node* node, const std::string& key, const std::string& what) {
+    const auto line = node ? node->source().begin.line : root.source().begin.line;
+    return std::runtime_error(fmt::format("{}:{}: {}: {}", file, line, key, what));
+  };
+  for (auto&& [k, v] : root) // a misspelt key would otherwise be ignored
+    if (k != "scenario" && k != "n" && k != "rows")
+      throw fail(&v, std::string(k.str()), "unknown key (expected scenario, n and [rows])");
+  const toml::node* scenario = root.get("scenario");
+  if (!scenario || !scenario->is_string())
+    throw fail(scenario, "scenario", "missing (path of the scenario, a string)");
+  t.scenario = (std::filesystem::path(file).parent_path() / *scenario->value<std::string>())
+                   .lexically_normal()
+                   .string();
+  if (const toml::node* n = root.get("n")) {
+    const auto v = n->value<std::int64_t>();
+    if (!n->is_integer() || *v < 1 || *v > 4096)
+      throw fail(n, "n", "expected the processor count of the rows, in [1, 4096]");
+    t.n = static_cast<int>(*v);
+    t.n_line = n->source().begin.line;
+  }
+  const toml::node* rows_node = root.get("rows");
+  const toml::table* rows = rows_node ? rows_node->as_table() : nullptr;
+  if (!rows || rows->empty()) throw fail(rows_node, "rows", "missing table of method rows");
+  static const char* const parts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
   std::vector<std::pair<std::uint32_t, std::string>> in_file_order; // TOML tables sort by key
   for (auto&& [k, v] : *rows) {
     const std::string name(k.str());
@@ -48,18 +67,19 @@ ReferenceTable load_reference(const std::string& file) {
     try {
       method_by_name(name);
     } catch (const std::invalid_argument& e) {
-      throw std::runtime_error(fmt::format("{}:{}: rows.{}: {}", file, line, name, e.what()));
+      throw fail(&v, "rows." + name, e.what());
     }
     const toml::table* r = v.as_table();
-    if (!r)
-      throw std::runtime_error(
-          fmt::format("{}:{}: rows.{}: expected {{ cpy = ..., ... }}", file, line, name));
+    if (!r) throw fail(&v, "rows." + name, "expected { cpy = ..., ... }");
+    for (auto&& [pk, pv] : *r)
+      if (std::find(std::begin(parts), std::end(parts), pk.str()) == std::end(parts))
+        throw fail(&v, "rows." + name + "." + std::string(pk.str()),
+                   "unknown key (expected cpy, syn, com, cal, fin and all)");
     ReferenceRow row;
-    for (const char* part : {"cpy", "syn", "com", "cal", "fin", "all"}) {
+    for (const char* part : parts) {
       const auto x = (*r)[part].value<double>();
-      if (!x || *x < 0)
-        throw std::runtime_error(
-            fmt::format("{}:{}: rows.{}.{}: expected milliseconds >= 0", file, line, name, part));
+      if (!x || !std::isfinite(*x) || *x < 0)
+        throw fail(&v, "rows." + name + "." + part, "expected milliseconds >= 0");
       row.part(part) = *x;
     }
     in_file_order.emplace_back(line, name);
@@ -71,11 +91,26 @@ ReferenceTable load_reference(const std::string& file) {
   return t;
 }
 
+void check_reference_scenario(const ReferenceTable& ref, const std::vector<int>& scenario_n,
+                              const std::string& scenario) {
+  if (ref.n != 0 && std::find(scenario_n.begin(), scenario_n.end(), ref.n) == scenario_n.end())
+    throw std::runtime_error(fmt::format(
+        "{}{}: n: the reference is for n = {}, the scenario {} runs n = {} (a reference table "
+        "for another scenario)",
+        ref.file, ref.n_line ? fmt::format(":{}", ref.n_line) : "", ref.n, scenario,
+        fmt::join(scenario_n, ", ")));
+}
+
 ReferenceTable reference_from_results(const std::string& file) {
+  if (!std::filesystem::exists(file))
+    throw std::runtime_error(fmt::format("{}: no such results file", file));
   if (std::filesystem::is_directory(file))
-    throw std::runtime_error(fmt::format("{}: a directory, not a results file", file));
+    throw std::runtime_error(
+        fmt::format("{}: is a directory, expected a results file (JSON)", file));
   std::ifstream in(file);
-  if (!in) throw std::runtime_error(fmt::format("{}: no such results file", file));
+  if (!in)
+    throw std::runtime_error(
+        fmt::format("{}: cannot read results file: {}", file, std::strerror(errno)));
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
@@ -102,7 +137,11 @@ ReferenceTable reference_from_results(const std::string& file) {
         !c["n"].is_number_integer() || !c.contains("breakdown_ms") ||
         !c["breakdown_ms"].is_object())
       throw fail(key, "expected method, n and breakdown_ms");
-    const int n = c["n"].get<int>();
+    // read as 64 bits and range-checked: get<int> would wrap 2^32 + 8 to 8
+    const long long n_read = c["n"].get<long long>();
+    if (n_read < 1 || n_read > 4096)
+      throw fail(key + ".n", fmt::format("{} is not a processor count in [1, 4096]", n_read));
+    const int n = static_cast<int>(n_read);
     if (t.n != 0 && n != t.n)
       throw fail(key + ".n",
                  fmt::format("{}, the cases before have n = {} (one n per table)", n, t.n));
@@ -124,7 +163,11 @@ ReferenceTable reference_from_results(const std::string& file) {
         throw fail(key + ".breakdown_ms." + part, "expected a finite number >= 0 (ms)");
       row.part(part) = v.get<double>();
     }
-    const int views = c.value("views", 0);
+    if (c.contains("views") &&
+        (!c["views"].is_number_integer() || c["views"].get<long long>() < 1 ||
+         c["views"].get<long long>() > 1000000))
+      throw fail(key + ".views", "expected the number of views averaged, a positive integer");
+    const int views = c.contains("views") ? c["views"].get<int>() : 0;
     if (t.views != 0 && views != t.views)
       throw fail(key + ".views", fmt::format("{}, the cases before have {}", views, t.views));
     t.views = views;

@@ -1,5 +1,6 @@
 #pragma once
 // A published breakdown table (e.g. the study's Table 2) kept as data in the repository.
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@ struct ReferenceTable {
   std::string file;
   std::string scenario; // resolved path of the scenario reproducing the set-up
   int n = 0;
+  std::uint32_t n_line = 0;       // where the file gives n (0: not from a TOML file)
   std::vector<std::string> order; // row names in file order
   std::map<std::string, ReferenceRow> rows;
   // measured tables: cases left out of the rows (byte-codec methods: the fit has no parameters
@@ -26,6 +28,11 @@ struct ReferenceTable {
 
 // Throws std::runtime_error naming file, line and key.
 ReferenceTable load_reference(const std::string& file);
+
+// Throws std::runtime_error naming the reference's file, line and n unless the scenario runs
+// the reference's n (a table for another scenario would compare unlike cases).
+void check_reference_scenario(const ReferenceTable& ref, const std::vector<int>& scenario_n,
+                              const std::string& scenario);
 
 // A measured table: the results file of `sortlast run` or of build/sortlast-mpi (a real
 // machine's breakdown), one row per case (method), all at one n. Its scenario is the one the

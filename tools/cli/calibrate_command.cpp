@@ -21,6 +21,7 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
   const app::ReferenceTable ref =
       o.from.empty() ? app::load_reference(o.reference) : app::reference_from_results(o.from);
   const app::Scenario sc = app::load_scenario(ref.scenario);
+  app::check_reference_scenario(ref, sc.run.n, sc.path);
   if (ref.views != 0 && ref.views != sc.scene.sweep.views)
     throw std::runtime_error(fmt::format(
         "{}: cases: measured over {} views, the scenario {} has {} (calibrate needs all of them)",

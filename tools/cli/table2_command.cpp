@@ -36,10 +36,7 @@ void register_table2(CLI::App& app) {
       o->reference = app::source_tree_path(o->reference);
     const app::ReferenceTable ref = app::load_reference(o->reference);
     const app::Scenario sc = app::load_scenario(o->scenario.empty() ? ref.scenario : o->scenario);
-    if (std::find(sc.run.n.begin(), sc.run.n.end(), ref.n) == sc.run.n.end())
-      throw std::runtime_error(
-          fmt::format("{}: the reference is for n = {}, the scenario {} does not run it", ref.file,
-                      ref.n, sc.path));
+    app::check_reference_scenario(ref, sc.run.n, sc.path);
     app::RunOptions run = o->run;
     run.methods = ref.order;
     nlohmann::json results = app::run_scenario(sc, run);
