@@ -1,7 +1,10 @@
 #include "toml_file.hpp"
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fstream>
 #include <stdexcept>
 
 namespace sortlast::sim {
@@ -11,6 +14,9 @@ toml::table parse_toml_file(const std::string& file, const std::string& what) {
     throw std::runtime_error(fmt::format("{}: no such {}", file, what));
   if (std::filesystem::is_directory(file))
     throw std::runtime_error(fmt::format("{}: is a directory, expected a {} (TOML)", file, what));
+  if (!std::ifstream(file)) // toml++ would say "File could not be opened", without the reason
+    throw std::runtime_error(
+        fmt::format("{}: cannot read {}: {}", file, what, std::strerror(errno)));
   try {
     return toml::parse_file(file);
   } catch (const toml::parse_error& e) {

@@ -4,8 +4,10 @@
 #include "phantoms.hpp"
 #include "volume_io.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -32,7 +34,10 @@ const RenderSettings kSettings{}; // defaults; step comes from the scene
 
 std::string file_content_hash(const std::string& file) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", file));
+  if (!in) // worded as the volume readers word it (voxel_decode.hpp)
+    throw std::runtime_error(
+        fmt::format("{}: cannot open volume file ({})", file,
+                    std::filesystem::exists(file) ? std::strerror(errno) : "no such file"));
   std::vector<char> buf(1 << 20);
   std::uint64_t h = 1469598103934665603ull;
   while (in) {

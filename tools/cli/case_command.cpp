@@ -23,7 +23,7 @@ void register_case(CLI::App& app) {
   cmd->add_option("scenario", o->scenario)->required();
   cmd->add_option("--method", o->spec.method)->required();
   cmd->add_option("--n", o->spec.n)->required()->check(CLI::Range(1, 4096));
-  cmd->add_option("--view", o->spec.view)->required()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--view", o->spec.view)->required()->check(view_index());
   cmd->add_option("--out", o->out)->required();
   cmd->add_option("--cache-dir", o->cache.directory);
   add_machine_options(cmd, o->overrides);

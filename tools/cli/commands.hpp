@@ -20,6 +20,8 @@ void register_platform_xml(CLI::App& app);
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();
+// A view index, 0 .. INT_MAX (CLI::NonNegativeNumber would print its range up to DBL_MAX).
+CLI::Validator view_index();
 // Rejects names that are not one of the methods (kernels/compositing/method.hpp), at parse time.
 CLI::Validator method_name();
 

@@ -12,8 +12,8 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
                   "network model: CM02, LV08, SMPI or ns-3 (overrides the scenario)")
       ->check(CLI::IsMember({"CM02", "LV08", "SMPI", "ns-3"}));
   cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
-  cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)")
-      ->check(CLI::ExistingFile);
+  // no CLI::ExistingFile: a missing file is a bad file (exit 1, named by the reader), not misuse
+  cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)");
   cmd->add_option("--noise", o.noise,
                   "the platform's system noise: on or off (overrides the scenario's run.noise)")
       ->check(CLI::IsMember({"on", "off"}));

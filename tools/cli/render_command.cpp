@@ -22,7 +22,7 @@ struct RenderOptions {
   int view = 0;
   std::string png, json;
   bool no_cache = false;
-  std::string cache_dir = ".cache/sortlast";
+  std::string cache_dir = app::default_cache_directory(); // as every command (README)
 };
 
 std::vector<Image> dense(const std::vector<SparseSubimage>& subs) {
@@ -99,7 +99,7 @@ void register_render(CLI::App& app) {
   cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--n", opts->n, "processors (overrides the scenario)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--view", opts->view, "view index in the sweep")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--view", opts->view, "view index in the sweep")->check(view_index());
   cmd->add_option("--png", opts->png, "write the composited image as PNG");
   cmd->add_option("--json", opts->json, "write the sparsity report as JSON");
   cmd->add_flag("--no-cache", opts->no_cache,

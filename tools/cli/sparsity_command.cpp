@@ -28,7 +28,7 @@ struct SparsityOptions {
   std::string preset;               // a transfer-function preset instead of the scenario's
   std::string json;
   bool no_cache = false;
-  std::string cache_dir = ".cache/sortlast";
+  std::string cache_dir = app::default_cache_directory(); // as every command (README)
 };
 
 // What one n measures, summed over views and processors (means are taken at the end).

@@ -67,7 +67,7 @@ void register_timeline(CLI::App& app) {
       ->check(method_name());
   cmd->add_option("--n", o->spec.n, "processors (default 32, as the study's figure)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(view_index());
   cmd->add_option("--json", o->json, "write the intervals as JSON (default: timeline.json)");
   cmd->add_option("--png", o->png, "also draw them (tools/plot.py timeline, python3-matplotlib)");
   cmd->add_option("--paje", o->overrides.paje,

@@ -3,6 +3,7 @@
 #include "method.hpp"
 #include "schedule.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -18,6 +19,10 @@ CLI::Validator power_of_two() {
         return "binary swap needs a power of two, got " + value;
       },
       "POWER_OF_TWO");
+}
+
+CLI::Validator view_index() {
+  return CLI::Range(0, std::numeric_limits<int>::max()).name("VIEW");
 }
 
 CLI::Validator method_name() {
