@@ -226,6 +226,12 @@ SweepFile load_sweep(const std::string& path) {
   const auto scenario = (*head)["scenario"].value<std::string>();
   const auto dir = std::filesystem::path(path).parent_path();
   if (scenario) sw.scenario_path = (dir / *scenario).lexically_normal().string();
+  // named here, at its line, rather than through the first point that reads it
+  if (scenario && !std::filesystem::is_regular_file(sw.scenario_path))
+    fail(path, (*head)["scenario"].node()->source().begin.line, "sweep.scenario",
+         fmt::format("{}: {}", sw.scenario_path,
+                     std::filesystem::exists(sw.scenario_path) ? "is not a scenario file"
+                                                               : "no such scenario file"));
   const std::string combine = (*head)["combine"].value_or(std::string("product"));
   if (combine != "product" && combine != "zip")
     fail(path, (*head)["combine"].node()->source().begin.line, "sweep.combine",

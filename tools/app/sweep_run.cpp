@@ -50,6 +50,10 @@ struct SweepRecords {
 };
 
 SweepRecords read_records(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    throw std::runtime_error(fmt::format("{}: no such sweep results file", path));
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(fmt::format("{}: is a directory, expected sweep results", path));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("{}: cannot read the sweep results", path));
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
