@@ -84,6 +84,8 @@ expect_bad_file(table2 "/no/such.toml: no such reference file" table2 --referenc
 expect_bad_file(calibrate "/no/such.toml: no such reference file" calibrate /no/such.toml --rows BS)
 expect_bad_file(directory "data: is a directory, expected a scenario file"
                 run ${CMAKE_CURRENT_SOURCE_DIR}/data)
+# The bad-input corpus (tests/bad/README.md): one test per malformed input or bad flag.
+add_subdirectory(bad)
 # `sortlast list` names every kind it knows (methods, schedules, codecs, platforms, topologies,
 # models, volumes, presets), each read from its registry or folder
 add_test(NAME cli.list COMMAND sortlast list)
