@@ -171,6 +171,11 @@ foreach(c
   bad_case(platform.${name} EXIT 1 TEXT "${text}"
            ARGS run @BAD@/platform/${name}.toml --out @OUT@/r.json)
 endforeach()
+bad_case(platform.xml_bandwidth_negative EXIT 1
+         TEXT "bandwidth_negative.plat.toml:9: network.bandwidth_Bps: expected a positive number"
+         ARGS platform-xml @BAD@/platform/bandwidth_negative.plat.toml --nodes 8 --out @OUT@/p.xml)
+bad_case(platform.xml_missing EXIT 1 TEXT "no-such.toml"
+         ARGS platform-xml @BAD@/platform/no-such.toml --nodes 8 --out @OUT@/p.xml)
 bad_case(platform.flag_unknown_name EXIT 1 TEXT "platform 'no-such-cluster': no file"
          ARGS run @BAD@/costs/scenario.toml --platform no-such-cluster --out @OUT@/r.json)
 bad_case(platform.flag_directory EXIT 1 TEXT "bad/platform: is a directory"
@@ -222,6 +227,13 @@ bad_case(reference.missing EXIT 1 TEXT "reference/no-such.toml: no such referenc
          ARGS table2 --reference @BAD@/reference/no-such.toml --out @OUT@/r.json)
 bad_case(reference.calibrate_part_nan EXIT 1 TEXT "part_nan.toml:6: rows.BSLMBRC.fin: expected"
          ARGS calibrate @BAD@/reference/part_nan.toml --rows BS --out @OUT@/c.toml)
+bad_case(reference.accuracy_part_nan EXIT 1 TEXT "part_nan.toml:6: rows.BSLMBRC.fin: expected"
+         ARGS accuracy @BAD@/reference/scenario.toml --reference @BAD@/reference/part_nan.toml
+              --out @OUT@/a.json)
+bad_case(reference.accuracy_other_scenario EXIT 1
+         TEXT "other_scenario.toml:2: n: the reference is for n = 64"
+         ARGS accuracy @BAD@/reference/scenario.toml --reference @BAD@/reference/other_scenario.toml
+              --out @OUT@/a.json)
 bad_case(reference.calibrate_other_scenario EXIT 1
          TEXT "other_scenario.toml:2: n: the reference is for n = 64"
          ARGS calibrate @BAD@/reference/other_scenario.toml --rows BS --out @OUT@/c.toml)

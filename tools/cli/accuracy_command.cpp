@@ -45,7 +45,10 @@ void register_accuracy(CLI::App& app) {
     const std::string reference = !o->reference.empty() ? o->reference
                                   : same_machine        ? sc.run.reference
                                                         : std::string();
-    if (!reference.empty()) a.reference = app::load_reference(reference);
+    if (!reference.empty()) {
+      a.reference = app::load_reference(reference);
+      app::check_reference_scenario(*a.reference, sc.run.n, sc.path);
+    }
     const nlohmann::json j = app::run_accuracy(sc, a);
     if (!o->out.empty())
       app::write_atomically(o->out, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
