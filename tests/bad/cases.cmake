@@ -248,6 +248,7 @@ foreach(c
     "n_wrong_type.json|n_wrong_type.json: cases[0]: expected method, n and breakdown_ms"
     "n_wraps_int.json|n_wraps_int.json: cases[0].n: "
     "method_twice.json|method_twice.json: cases[1].method: BS appears twice"
+    "views_wrong_type.json|views_wrong_type.json: cases[0].views: expected the number of views"
     "not_object.json|not_object.json: scenario: missing"
     "garbage.json|garbage.json: not JSON"
     "dir.json|dir.json: is a directory"
