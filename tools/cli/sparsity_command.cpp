@@ -28,7 +28,7 @@ struct SparsityOptions {
   std::string preset;               // a transfer-function preset instead of the scenario's
   std::string json;
   bool no_cache = false;
-  std::string cache_dir = ".cache/sortlast";
+  std::string cache_dir = app::default_cache_directory(); // as every command (README)
 };
 
 // What one n measures, summed over views and processors (means are taken at the end).
@@ -70,6 +70,9 @@ void run_sparsity(const SparsityOptions& o) {
   if (!o.preset.empty()) // the same scene through another preset (one signature per preset)
     app::apply_transfer_function_preset(sc.scene, o.preset);
   const std::vector<std::string> methods = o.methods.empty() ? sc.run.methods : o.methods;
+  for (int n : o.n) // before the first rendering
+    if (const std::string refusal = app::frame_refusal(sc.scene, n); !refusal.empty())
+      throw CLI::ValidationError("--n", refusal);
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const int views = sc.scene.sweep.views;
   nlohmann::json j;

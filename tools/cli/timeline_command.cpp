@@ -67,7 +67,7 @@ void register_timeline(CLI::App& app) {
       ->check(method_name());
   cmd->add_option("--n", o->spec.n, "processors (default 32, as the study's figure)")
       ->check(CLI::Range(1, 4096));
-  cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(view_index());
   cmd->add_option("--json", o->json, "write the intervals as JSON (default: timeline.json)");
   cmd->add_option("--png", o->png, "also draw them (tools/plot.py timeline, python3-matplotlib)");
   cmd->add_option("--paje", o->overrides.paje,
@@ -80,6 +80,8 @@ void register_timeline(CLI::App& app) {
   o->json = "timeline.json";
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
+    if (const std::string refusal = app::frame_refusal(sc.scene, o->spec.n); !refusal.empty())
+      throw CLI::ValidationError("--n", refusal);
     if (o->spec.view >= sc.scene.sweep.views)
       throw app::ScenarioError(fmt::format("--view {}: the scenario {} has views 0..{}",
                                            o->spec.view, o->scenario, sc.scene.sweep.views - 1));
