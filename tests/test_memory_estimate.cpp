@@ -1,5 +1,6 @@
 // The memory estimates that refuse requests before anything is allocated (memory_estimate.hpp).
 #include "memory_estimate.hpp"
+#include "memory_limit.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>
@@ -8,13 +9,7 @@
 using namespace sortlast;
 using Catch::Matchers::Contains;
 
-namespace {
-// sets SORTLAST_MEMORY_LIMIT for one scope, so the tests do not depend on this machine
-struct MemoryLimit {
-  explicit MemoryLimit(const char* value) { setenv("SORTLAST_MEMORY_LIMIT", value, 1); }
-  ~MemoryLimit() { unsetenv("SORTLAST_MEMORY_LIMIT"); }
-};
-} // namespace
+using sortlast::testing::MemoryLimit;
 
 TEST_CASE("checked products never wrap", "[memory]") {
   REQUIRE(checked_product({16384, 16384, 16384}) == std::uint64_t(1) << 42);

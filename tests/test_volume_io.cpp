@@ -2,6 +2,7 @@
 // MetaImage .mha/.mhd (compressed and not), spacing, and the bad inputs a real data set can
 // bring (truncated or corrupt gzip, wrong sizes, absurd dimensions, unknown types, missing
 // files, directories). Every error must be one line naming the file and the problem.
+#include "memory_limit.hpp"
 #include "temp_dir.hpp"
 #include "volume_io.hpp"
 
@@ -287,6 +288,9 @@ TEST_CASE("bad compressed data: truncated, corrupt, wrong size", "[volume-io][ba
 TEST_CASE("bad sizes: wrong byte count, overflowing or oversized dimensions",
           "[volume-io][bad-input]") {
   const TempDir dir("vio-bad-size");
+  // the same messages on every machine: 64 GiB holds the 12 and 10 GiB volumes below, so the
+  // voxel and compression-ratio limits are what refuses them
+  const sortlast::testing::MemoryLimit limit("64G");
   const std::string data = encode(VoxelType::U16, Endian::Little);
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("w.nrrd",
@@ -307,15 +311,12 @@ TEST_CASE("bad sizes: wrong byte count, overflowing or oversized dimensions",
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("big.nrrd", "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2048 2048 "
                                       "1024\nencoding: gzip\n\nabc")),
-      Contains("big.nrrd: sizes 2048 x 2048 x 1024") &&
-          (Contains(": more than 2^31 voxels") || Contains("needs about 12.0 GiB")));
+      Contains("big.nrrd: sizes 2048 x 2048 x 1024") && Contains(": more than 2^31 voxels"));
   // under the voxel limit, but far more than 3 compressed bytes could ever hold
   REQUIRE_THROWS_WITH(
       load_nrrd(dir.write("ratio.nrrd", "NRRD0004\ntype: float\ndimension: 3\nsizes: 1024 1024 "
                                         "1024\nencoding: gzip\n\nabc")),
-      Contains("ratio.nrrd: 3 bytes of compressed data cannot hold") ||
-          Contains("ratio.nrrd: sizes 1024 x 1024 x 1024 of float32 voxels: reading it needs about "
-                   "10.0 GiB")); // on a machine with less memory
+      Contains("ratio.nrrd: 3 bytes of compressed data cannot hold"));
   REQUIRE_THROWS_WITH(
       load_metaimage(dir.write("o.mha", "NDims = 3\nDimSize = 65536 65536 65536\nElementType = "
                                         "MET_UCHAR\nElementDataFile = LOCAL\nabc")),

@@ -64,10 +64,11 @@ inline bool operator==(const Region& a, const Region& b) {
 
 inline void Region::row_range(int y0, int y1, int& j0, int& j1) const {
   // first j with row_y(j) >= y0, first j with row_y(j) >= y1 (ceil divisions, clamped)
+  // (in 64 bits: y may be any int a caller was handed, y_first + y_step - 1 must not overflow)
   auto first_at_or_after = [&](int y) {
     if (y <= y_first) return 0;
-    const int j = (y - y_first + y_step - 1) / y_step;
-    return std::min(j, rows);
+    const std::int64_t j = (std::int64_t(y) - y_first + y_step - 1) / y_step;
+    return static_cast<int>(std::min<std::int64_t>(j, rows));
   };
   j0 = first_at_or_after(y0);
   j1 = std::max(j0, first_at_or_after(y1));

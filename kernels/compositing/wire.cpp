@@ -102,8 +102,10 @@ Message decode_header(const std::uint8_t* data, std::size_t size, const Region& 
     b.y1 = get(data, pos);
     // the empty rectangle as encode_header writes it, or one inside the region's bounds: checked
     // before any arithmetic on it (a hostile x1 = 2^31 - 1 must not overflow the row search)
+    // (field by field: Rect's == calls any two empty rectangles equal)
     const Rect hull = region.bounds();
-    if (!(b == Rect{}) &&
+    const bool zero = b.x0 == 0 && b.y0 == 0 && b.x1 == 0 && b.y1 == 0;
+    if (!zero &&
         (b.empty() || b.x0 < hull.x0 || b.x1 > hull.x1 || b.y0 < hull.y0 || b.y1 > hull.y1))
       throw bad(fmt::format("rectangle [{}, {}) x [{}, {}) is not inside the region's [{}, {}) x "
                             "[{}, {})",

@@ -52,7 +52,8 @@ endif()
 string(REPLACE "|" ";" args "${ARGS}")
 substitute(args)
 substitute(EXPECT_TEXT)
-execute_process(COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${cache} ${PROGRAM} ${args}
+# a fixed memory limit: the refusals of oversized requests must not depend on this machine
+execute_process(COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${cache} SORTLAST_MEMORY_LIMIT=16G ${PROGRAM} ${args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE stdout ERROR_VARIABLE stderr
                 WORKING_DIRECTORY ${WORK} TIMEOUT 20)
 if(SETUP STREQUAL "unreadable")

@@ -82,6 +82,7 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
   for (int n : o.fig11_n) {
     double sent = 0, bytes = 0, p = 0, p0 = 0;
     for (int v = 0; v < views; ++v) {
+      StopOnSignal::throw_if_received();
       const RenderedView rv = renderer.render(schedule_tree(m.schedule, n), v);
       std::vector<Image> dense;
       for (const SparseSubimage& s : rv.subimages) {
@@ -330,6 +331,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   }
   out["models"] = rows;
   out["fig11"] = fig11(sc, o);
+  StopOnSignal::throw_if_received(); // a signal in the last step still stops the command
   return out;
 }
 

@@ -29,7 +29,11 @@ EngineCells::EngineCells(const Scenario& sc, const std::vector<std::string>& met
       if (!std::filesystem::exists(file))
         throw MissingTrace(fmt::format(
             "{} n = {} view {}: no work trace in {} (run the scenario first)", m, n, v, file));
-      c.trace = read_trace(file);
+      try {
+        c.trace = read_trace(file);
+      } catch (const std::runtime_error& e) { // damaged: recorded again, like a missing one
+        throw MissingTrace(fmt::format("{} n = {} view {}: {}", m, n, v, e.what()));
+      }
       if (c.trace.processors.size() != static_cast<std::size_t>(n))
         throw std::runtime_error(fmt::format("{}: a trace of {} processors, expected {}", file,
                                              c.trace.processors.size(), n));

@@ -1,5 +1,9 @@
 #include "process_pool.hpp"
 
+#include "fork_pool.hpp"
+
+#include <cerrno>
+#include <csignal>
 #include <fmt/format.h>
 #include <map>
 #include <stdexcept>
@@ -39,7 +43,20 @@ void run_children(const std::vector<ChildJob>& jobs, int parallel,
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
+    const pid_t pid = StopOnSignal::received() != 0 ? -1 : ::waitpid(-1, &status, 0);
+    if (StopOnSignal::received() != 0) {
+      // a stop signal (StopOnSignal records it; waitpid returns EINTR): the running children are
+      // told to stop and reaped, then Interrupted
+      for (const auto& [child, index] : running)
+        ::kill(child, SIGTERM);
+      for (const auto& [child, index] : running) {
+        int ignored = 0;
+        while (::waitpid(child, &ignored, 0) < 0 && errno == EINTR) {
+        }
+      }
+      StopOnSignal::throw_if_received();
+    }
+    if (pid < 0 && errno == EINTR) continue;
     if (pid < 0) throw std::runtime_error("waitpid failed");
     const auto it = running.find(pid);
     if (it == running.end()) continue;

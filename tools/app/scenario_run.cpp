@@ -211,6 +211,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
     for (const std::string& m : methods)
       r["cases"].push_back(aggregate_case(sc, machine, grouped[{n, m}]));
   r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  StopOnSignal::throw_if_received(); // a signal in the last step still stops the command
   return r;
 }
 
