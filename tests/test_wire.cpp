@@ -193,4 +193,15 @@ TEST_CASE("a bounding rectangle outside the region is refused before any arithme
     CHECK_THROWS_WITH(decode_header(b.data(), b.size(), region, method),
                       Catch::Contains("not inside the region"));
   }
+  // an empty rectangle other than the all-zero one encode_header writes (empty rectangles
+  // compare equal, so it once passed as "no pixels" into the row search): [0, 0) x [0, 2^31 - 1)
+  std::vector<std::uint8_t> empty = good;
+  const std::int32_t hostile[4] = {0, 0, 0, big};
+  std::memcpy(empty.data() + 16, hostile, sizeof hostile);
+  const std::uint32_t no_pixels = 0;
+  std::memcpy(empty.data() + 8, &no_pixels, sizeof no_pixels);
+  const std::uint64_t no_bytes = 0;
+  std::memcpy(empty.data(), &no_bytes, sizeof no_bytes);
+  CHECK_THROWS_WITH(decode_header(empty.data(), empty.size(), region, method),
+                    Catch::Contains("not inside the region"));
 }

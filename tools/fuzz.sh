@@ -35,7 +35,7 @@ run_one() {
 
 export -f run_one
 export build out budget
-printf '%s\n' "${targets[@]}" | xargs -P "${JOBS:-1}" -I{} bash -c 'run_one {}'
+printf '%s\n' "${targets[@]}" | xargs -P "${JOBS:-1}" -I{} bash -c 'run_one {}' || true # the table says
 
 status=0
 printf '%-12s %12s %9s %8s %s\n' target executions "exec/s" corpus result

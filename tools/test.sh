@@ -17,8 +17,9 @@ cmake -S . -B build
 cmake --build build -j"$jobs"
 ctest --test-dir build --output-on-failure -j"$jobs"
 
-CC=clang CXX=clang++ cmake -S . -B build-asan -DSORTLAST_FUZZ=ON -DSORTLAST_BUILD_BENCH=OFF \
-  -DSORTLAST_MPI=OFF
+# (the compiler on the command line: a build-asan configured with GCC before is reconfigured)
+cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DSORTLAST_FUZZ=ON \
+  -DSORTLAST_BUILD_BENCH=OFF -DSORTLAST_MPI=OFF
 cmake --build build-asan -j"$jobs"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
   ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "unit|fuzz"

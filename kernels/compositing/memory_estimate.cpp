@@ -1,8 +1,10 @@
 #include "memory_estimate.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fmt/format.h>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 #include <unistd.h>
@@ -14,11 +16,23 @@ constexpr const char* kLimitVariable = "SORTLAST_MEMORY_LIMIT";
 constexpr std::uint64_t kPixelBytes = 16; // premultiplied float32 RGBA (pixel.hpp)
 constexpr std::uint64_t kVoxelBytes = 2;  // a Volume stores uint16 (volume.hpp)
 
+// A container's limit (cgroup v2 memory.max, or v1's limit_in_bytes) where it is below the
+// machine's memory: past it the process is killed, not refused.
+std::uint64_t cgroup_limit() {
+  for (const char* file :
+       {"/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"}) {
+    std::ifstream in(file);
+    unsigned long long v = 0;
+    if (in >> v) return v; // "max" (no limit) does not parse
+  }
+  return std::numeric_limits<std::uint64_t>::max();
+}
+
 std::uint64_t physical_memory() {
   const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGESIZE);
-  if (pages <= 0 || page <= 0) return std::numeric_limits<std::uint64_t>::max(); // unknown
-  return checked_product({std::uint64_t(pages), std::uint64_t(page)})
-      .value_or(std::numeric_limits<std::uint64_t>::max());
+  if (pages <= 0 || page <= 0) return cgroup_limit(); // unknown
+  return std::min(cgroup_limit(), checked_product({std::uint64_t(pages), std::uint64_t(page)})
+                                      .value_or(std::numeric_limits<std::uint64_t>::max()));
 }
 
 std::uint64_t parse_limit(const std::string& text) {

@@ -170,6 +170,16 @@ SparseSubimage SparseSubimage::read(std::istream& in) {
   }
   if (get<std::uint64_t>(in) != total)
     throw std::runtime_error("sparse subimage: pixel count disagrees with spans");
+  // a seekable stream must hold the pixels before they are allocated (a hostile header may
+  // announce gigabytes in a few bytes)
+  const std::streampos here = in.tellg();
+  if (here != std::streampos(-1)) {
+    in.seekg(0, std::ios::end);
+    const std::streampos end = in.tellg();
+    in.seekg(here);
+    if (end != std::streampos(-1) && std::uint64_t(end - here) < total * sizeof(Pixel))
+      throw std::runtime_error("sparse subimage: fewer bytes left than its pixels need");
+  }
   s.pixels_.resize(total);
   if (!in.read(reinterpret_cast<char*>(s.pixels_.data()),
                static_cast<std::streamsize>(total * sizeof(Pixel))))

@@ -89,16 +89,19 @@ CheckedEntry open_checked(const std::string& path, const std::string& magic,
   std::getline(e.body, line);
   unsigned long long size = 0;
   unsigned long crc = 0;
-  if (line.size() != kLineBytes ||
+  if (!e.body.good() || line.size() != kLineBytes ||
       std::sscanf(line.c_str(), "body %16llx crc32 %8lx", &size, &crc) != 2) {
     e.problem = "no size and checksum line";
     return e;
   }
+  // the size of the file opened (not of the path: another process may rename a new entry there)
   const std::streamoff body_at = e.body.tellg();
-  const auto file_size = std::filesystem::file_size(path, ec);
-  if (ec || file_size != static_cast<std::uintmax_t>(body_at) + size) {
+  e.body.seekg(0, std::ios::end);
+  const std::streamoff end = e.body.tellg();
+  e.body.seekg(body_at);
+  if (body_at < 0 || end < body_at || static_cast<std::uint64_t>(end - body_at) != size) {
     e.problem = fmt::format("{} body bytes on disk, the entry says {}",
-                            ec ? 0 : file_size - static_cast<std::uintmax_t>(body_at), size);
+                            end >= body_at ? end - body_at : 0, size);
     return e;
   }
   try {
