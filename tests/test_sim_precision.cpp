@@ -210,8 +210,10 @@ std::vector<ProcessorTrace> busy_trace() {
 }
 } // namespace
 
+// label `heavy` (25 s in Release, 110 s under the sanitizers: the CI's sanitizer pass skips it,
+// its Release pass runs it)
 TEST_CASE("a case after 10^5 earlier cases in one engine gives its t = 0 times to 1e-12 s",
-          "[sim][numerics]") {
+          "[sim][numerics][heavy]") {
   const SimulationConfig cfg = test_config();
   const auto trace = busy_trace();
   const auto fresh = in_child([&] { return late_case(cfg, trace, 0, trace); });
