@@ -3,6 +3,7 @@
 // sharing one cache folder at once both succeed and leave it consistent; SIGINT and SIGTERM stop
 // `run` and `accuracy` with 130 and 143, leave no result file, and the next run reuses what was
 // finished.
+#include "json_fields.hpp"
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
@@ -33,16 +34,8 @@ void spit(const std::string& path, const std::string& bytes) {
 // The results without what legitimately changes between runs: wall times, the code version, and
 // where each view's work came from (rendered and recorded, or read from the cache).
 nlohmann::json comparable(nlohmann::json j) {
-  if (j.is_object()) {
-    for (const char* k : {"wall_s", "code_version", "views_replayed"})
-      j.erase(k);
-    for (auto& [k, v] : j.items())
-      v = comparable(v);
-  } else if (j.is_array()) {
-    for (auto& v : j)
-      v = comparable(v);
-  }
-  return j;
+  return sortlast::testing::without_keys(std::move(j),
+                                         {"wall_s", "code_version", "views_replayed"});
 }
 nlohmann::json doc_of(const std::string& path) {
   return nlohmann::json::parse(slurp(path));

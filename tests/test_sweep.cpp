@@ -2,6 +2,7 @@
 // anything runs (naming file, line and key), an interrupted sweep resumes to the file an
 // uninterrupted one writes, shards merge to it, and forked cases equal per-process ones.
 #include "app/sweep_file.hpp"
+#include "json_fields.hpp"
 #include "temp_dir.hpp"
 
 #include <catch2/catch.hpp>
@@ -18,6 +19,7 @@
 using sortlast::app::load_sweep;
 using sortlast::app::ScenarioError;
 using sortlast::testing::TempDir;
+using sortlast::testing::without_keys;
 
 namespace {
 const std::string kBase = std::string(SORTLAST_SOURCE_DIR) + "/tests/data/small_belly.toml";
@@ -28,15 +30,7 @@ std::string sweep_text(const std::string& body) {
 
 // The JSON documents of a file (one per line for JSON Lines), without wall-clock fields.
 nlohmann::json without_wall(nlohmann::json j) {
-  if (j.is_object()) {
-    j.erase("wall_s");
-    for (auto& [k, v] : j.items())
-      v = without_wall(v);
-  } else if (j.is_array()) {
-    for (auto& v : j)
-      v = without_wall(v);
-  }
-  return j;
+  return without_keys(std::move(j), {"wall_s"});
 }
 std::vector<nlohmann::json> lines_of(const std::string& path) {
   std::ifstream in(path);
