@@ -41,8 +41,8 @@ status=0
 printf '%-12s %12s %9s %8s %s\n' target executions "exec/s" corpus result
 for t in "${targets[@]}"; do
   log="$out/$t.log"
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  speed=$(grep -o 'stat::average_exec_per_sec: [0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+  execs=$(grep -oE 'stat::number_of_executed_units: +[0-9]+' "$log" | grep -o '[0-9]*$' || echo "?")
+  speed=$(grep -oE 'stat::average_exec_per_sec: +[0-9]+' "$log" | grep -o '[0-9]*$' || echo "?")
   corpus=$(find "$out/corpus-$t" -type f | wc -l)
   rc=$(cat "$out/$t.rc" 2>/dev/null || echo 1)
   result="ok"

@@ -50,8 +50,9 @@ ReferenceTable load_reference(const std::string& file) {
                    .lexically_normal()
                    .string();
   if (const toml::node* n = root.get("n")) {
-    const auto v = n->value<std::int64_t>();
-    if (!n->is_integer() || *v < 1 || *v > 4096)
+    // integers only: toml++ converts a float to int64 unchecked (n = 6.4e48 was UB, fuzz_reference)
+    const auto v = n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
+    if (!v || *v < 1 || *v > 4096)
       throw fail(n, "n", "expected the processor count of the rows, in [1, 4096]");
     t.n = static_cast<int>(*v);
     t.n_line = n->source().begin.line;
