@@ -15,6 +15,7 @@ public:
   void Finalize() override;
 
 private:
+  void print_levels() const;
   struct Row {
     std::string name;
     double bytes_per_second;

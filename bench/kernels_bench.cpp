@@ -4,6 +4,7 @@
 // Bytes counted per kernel are the bytes it must move at least (16 B per pixel read or
 // written), so "fraction of bandwidth" says how close a kernel runs to the memory system.
 #include "bandwidth_report.hpp"
+#include "memory_levels.hpp"
 
 #include "bounding.hpp"
 #include "footprint.hpp"
@@ -154,6 +155,10 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 2;
   register_all();
+  sortlast::bench::register_memory_level_benchmarks();
+  for (const auto& level : sortlast::bench::memory_levels())
+    fmt::print("mem/{}: {} x {} images ({:.1f} MiB each): {}\n", level.name, level.side, level.side,
+               double(level.side) * level.side * 16 / 1048576.0, level.why);
   fmt::print("sparse test images: 512^2 {:.1f} % non-blank, 2048^2 {:.1f} % non-blank\n",
              100.0 * double(test_image(512, false).count_nonblank()) / (512.0 * 512.0),
              100.0 * double(test_image(2048, false).count_nonblank()) / (2048.0 * 2048.0));
