@@ -109,6 +109,24 @@ TEST_CASE("the star is built as before: NIC up, backbone, NIC down, and a loopba
   REQUIRE(j["arrivals"][0].get<double>() == Approx(kLat + B / 5e7).epsilon(1e-9));
 }
 
+TEST_CASE("a FATPIPE backbone that cannot bind is left out of the star's routes", "[topology]") {
+  // At or above the NICs' bandwidth a FATPIPE backbone never limits a flow (each is capped
+  // alone, and crosses two NICs first): the route is NIC up, NIC down, and two flows into one
+  // receiver still share its NIC, which a backbone would not change.
+  PlatformSpec p = test_platform();
+  p.backbone = "FATPIPE";
+  p.backbone_bandwidth_Bps = kBw; // equal: not a bottleneck
+  const double B = 1e6;
+  const auto j = in_child([&] { return probe(p, {{0, 1}}, {{0, 1}}, B); });
+  REQUIRE_FALSE(j.contains("error"));
+  REQUIRE(j["routes"][0]["links"] == nlohmann::json({"nic-0_UP", "nic-1_DOWN"}));
+  REQUIRE(j["arrivals"][0].get<double>() == Approx(kLat + B / kBw).epsilon(1e-9));
+  // a SHARED backbone at the same bandwidth is a bottleneck for flows between other pairs: kept
+  p.backbone = "SHARED";
+  const auto k = in_child([&] { return probe(p, {{0, 1}}, {{0, 1}}, B); });
+  REQUIRE(k["routes"][0]["links"] == nlohmann::json({"nic-0_UP", "backbone", "nic-1_DOWN"}));
+}
+
 TEST_CASE("fat tree: two links inside a leaf switch, four through a spine", "[topology]") {
   // down = [4, 2], up = [1, 2]: 2 leaf switches of 4 hosts (0-3, 4-7), 2 spines; every link
   // carries L / 2
