@@ -291,3 +291,41 @@ TEST_CASE("an image gives back the pages outside the region it keeps, and keeps 
   REQUIRE(small.discard_outside(Region{0, 4, 0, 1, 4}) == 0);
   REQUIRE(small.at(15, 15) == full);
 }
+
+TEST_CASE("told which rows were written an image gives back the same written pages and skips the "
+          "rest",
+          "[schedules][memory]") {
+  const Pixel full{0.25f, 0.25f, 0.25f, 0.5f};
+  // rows 300..499 written (a subimage's BR), columns 0..1023: 64 rows of it fill 1 MiB
+  Image im(1024, 1024);
+  for (int y = 300; y < 500; ++y)
+    std::fill(im.row(y), im.row(y) + 1024, full);
+  std::vector<std::uint8_t> written(1024, 0);
+  for (int y = 300; y < 500; ++y)
+    written[static_cast<std::size_t>(y)] = 1;
+  const Region keep{0, 1024, 7, 8, 100}; // every 8th row from 7: gaps of 7 rows (112 KiB)
+  Image plain = im, told = im;
+  const std::size_t given_plain = plain.discard_outside(keep);
+  const std::size_t given_told = told.discard_outside(keep, written);
+  // the plain form also "gives back" pages of rows never written (they held no memory)
+  REQUIRE(given_told > 0);
+  REQUIRE(given_told < given_plain);
+  // Rows are 16 KiB, four whole pages. Given back: the 24 gaps of 7 rows between kept rows 303
+  // and 495, and rows 496..499 (64 KiB, the minimum); not rows 300..302, 48 KiB of written
+  // stretch in the gap 296..302, under the 64 KiB a system call must give back.
+  REQUIRE(given_told == (24 * 7 + 4) * 1024 * 16);
+  bool same_kept = true;
+  for (int y = 0; y < 1024; ++y)
+    for (int x = 0; x < 1024; ++x)
+      if (keep.contains(x, y)) same_kept = same_kept && told.at(x, y) == plain.at(x, y);
+  REQUIRE(same_kept);
+  for (int y = 0; y < 1024; ++y) {
+    const bool still = (y >= 300 && y < 303) || (keep.contains_row(y) && y >= 300 && y < 500);
+    REQUIRE(written[static_cast<std::size_t>(y)] == still);
+    if (!still) REQUIRE(is_blank(told.at(512, y)));
+  }
+  // again with nothing written since: no page to give back, no call made
+  REQUIRE(told.discard_outside(keep, written) == 0);
+  std::vector<std::uint8_t> wrong(10, 1);
+  REQUIRE_THROWS_WITH(told.discard_outside(keep, wrong), Contains("10 row flags for 1024 rows"));
+}

@@ -19,6 +19,10 @@ ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& s
     : ProcessorCompositor(
           method, schedule, rank,
           (subimage.validate(fmt::format("subimage {}", rank)), subimage.to_dense()), Validated{}) {
+  // to_dense wrote the rows of the subimage's BR only
+  std::fill(written_rows_.begin(), written_rows_.end(), std::uint8_t{0});
+  for (int y = std::max(0, subimage.br().y0); y < std::min(image_.height(), subimage.br().y1); ++y)
+    written_rows_[static_cast<std::size_t>(y)] = 1;
   if (method.rect != RectMode::None) {
     prescan_mbr_ = subimage.scan_mbr(prescan_counters_);
     prescanned_ = true;
@@ -28,6 +32,7 @@ ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& s
 ProcessorCompositor::ProcessorCompositor(const Method& method, const Schedule& schedule, int rank,
                                          Image subimage, Validated)
     : method_(method), schedule_(schedule), rank_(rank), image_(std::move(subimage)),
+      written_rows_(static_cast<std::size_t>(image_.height()), 1),
       owned_(Region::whole(schedule.width(), schedule.height())), br_(owned_.bounds()), mbr_(0) {
   if (image_.width() != schedule.width() || image_.height() != schedule.height())
     throw std::invalid_argument(fmt::format("subimage {}: size {} x {}, the screen is {} x {}",
@@ -121,9 +126,13 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
             rank_, k, s.y, s.x0, s.x1));
     }
     if (rc.replaces) // pixels this processor never owned: its own there are stale
-      for (int j = 0; j < rc.region.rows; ++j)
+      for (int j = 0; j < rc.region.rows; ++j) {
         std::fill(image_.row(rc.region.row_y(j)) + rc.region.x0,
                   image_.row(rc.region.row_y(j)) + rc.region.x1, Pixel{});
+        written_rows_[static_cast<std::size_t>(rc.region.row_y(j))] = 1;
+      }
+    for (const RowSegment& s : message.footprint.segments) // where the message is composited
+      written_rows_[static_cast<std::size_t>(s.y)] = 1;
     if (method_.codec == Codec::Rle) {
       rle_decode_composite(message.rle, message.footprint, image_, rc.depth, counters);
     } else {
@@ -163,7 +172,7 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
   update_rectangles(rd.kept, received, rectangles);
   if (!received.empty()) counters += rectangles;
   // what I gave away is never read again: its memory goes back (whole pages only)
-  if (!(rd.kept == owned_)) image_.discard_outside(rd.kept);
+  if (!(rd.kept == owned_)) image_.discard_outside(rd.kept, written_rows_);
   owned_ = rd.kept;
 }
 

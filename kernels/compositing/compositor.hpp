@@ -59,6 +59,9 @@ private:
   const Schedule& schedule_;
   int rank_;
   Image image_;
+  // Rows that may hold written pixels (the subimage's, then received ones): what
+  // discard_outside needs to skip gaps with nothing resident.
+  std::vector<std::uint8_t> written_rows_;
   Region owned_;
   Rect br_;
   RowSpans mbr_;

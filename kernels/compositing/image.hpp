@@ -5,7 +5,9 @@
 #include "region.hpp"
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 namespace sortlast {
 
@@ -32,6 +34,13 @@ public:
   // Gives back the memory of the whole pages that hold no pixel of `keep` (they read as blank
   // afterwards); returns the bytes given back. A compositor calls it when its region shrinks.
   std::size_t discard_outside(const Region& keep);
+  // The same, told which rows may hold written pixels (`written`: a flag a row, kept by the
+  // caller, who sets it wherever it writes): only a gap's written stretch, widened to whole
+  // pages, is given back, so a gap with no flagged row costs no system call; rows given back
+  // whole are cleared. The resident memory given back is the same (pages of unwritten rows are
+  // not resident), except written stretches under discard()'s minimum. A 1024-processor frame
+  // calls this about a million times, mostly on gaps with nothing in them (docs/performance.md).
+  std::size_t discard_outside(const Region& keep, std::vector<std::uint8_t>& written);
 
 private:
   std::size_t index(int x, int y) const {

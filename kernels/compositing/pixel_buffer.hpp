@@ -71,6 +71,12 @@ public:
     return b - a;
   }
 
+  // Pixels a page, for a buffer whose pages discard() can give back (a mapping, page-aligned);
+  // 0 for one from calloc.
+  std::size_t page_pixels() const {
+    if (data_.get_deleter().bytes == 0) return 0;
+    return static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) / sizeof(Pixel);
+  }
   friend bool operator==(const PixelBuffer& a, const PixelBuffer& b) {
     return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
   }
