@@ -1,5 +1,7 @@
 # Speed is measured here, not in unit tests (timed tests flake on shared machines).
 add_executable(sortlast-bench kernels_bench.cpp render_bench.cpp codec_bench.cpp
                bandwidth_report.cpp)
-target_link_libraries(sortlast-bench PRIVATE sortlast_kernels benchmark::benchmark fmt::fmt)
+# sortlast_io: render_bench reads its scenes from the scenario files, as the program does
+target_link_libraries(sortlast-bench PRIVATE sortlast_kernels sortlast_io benchmark::benchmark
+                      fmt::fmt)
 set_target_properties(sortlast-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,46 +1,169 @@
-// Rendering phase: all 64 subimages of the full-size belly (512 x 512 x 730) at 512 x 512 for
-// one view, on every core, with the samples per second the ray caster sustains.
-#include "decomposition.hpp"
-#include "phantoms.hpp"
+// Rendering phase (issue 14): samples per second of the segmented ray caster on 2 threads, for
+// view 0 of each scene at n = 64 on its scenario's screen, with what empty-space skipping and
+// early ray termination each save. Every scene is read from its scenario file through the
+// program's own reader and SceneRenderer, so the volume, transfer function, camera, step and
+// decomposition are exactly what `sortlast` renders; only the switch under test changes.
+//
+//   render/<scene>/all             the renderer's defaults
+//   render/<scene>/no-skip         skip_empty = false (every brick sampled)
+//   render/<scene>/no-termination  termination above 1 (never reached)
+//
+// At exit a table per scene gives Msamples/s of `all` and the wall-time and sample ratios of
+// the two variants to it (printed from a static destructor, so that main() needs no change).
+#include "app/scenario.hpp"
+#include "app/scene.hpp"
 #include "raycast.hpp"
 
 #include <benchmark/benchmark.h>
+#include <chrono>
+#include <fmt/format.h>
+#include <limits>
+#include <map>
 #include <memory>
+#include <string>
+#include <utility>
 
 namespace {
 using namespace sortlast;
 
-struct BellyScene {
-  Volume volume = make_phantom("belly", phantom_default_dims("belly"));
-  TransferFunction tf = default_transfer_function("belly");
-  SegmentedRayCaster caster{volume, tf, RenderSettings{}};
+constexpr int kProcessors = 64;
+constexpr int kView = 0;
+constexpr int kThreads = 2; // the issue's figure: samples/s on 2 threads
+
+// Scene name -> scenario file, in the order they are run and reported.
+const std::pair<const char*, const char*> kScenes[] = {
+    {"belly", "scenarios/table2.toml"},
+    {"skull", "scenarios/skull.toml"},
+    {"cube", "scenarios/cube.toml"},
+    {"chest-ct", "scenarios/chest-ct.toml"},
+    {"cranium-ct", "scenarios/cranium-ct.toml"},
+};
+const char* const kVariants[] = {"all", "no-skip", "no-termination"};
+
+struct LoadedScene {
+  std::string name;
+  std::unique_ptr<app::SceneRenderer> renderer; // owns the volume
+  Camera camera;
+  std::unique_ptr<KdDecomposition> kd;
 };
 
-const BellyScene& belly() {
-  static const auto scene = std::make_unique<BellyScene>(); // built once, outside the timing
-  return *scene;
+// One scene held at a time (the belly is 380 MB): the benchmarks run in registration order, so
+// each volume is built or loaded once, outside the timing, and dropped when the next scene starts.
+const LoadedScene& scene(const std::string& name, const std::string& scenario_file) {
+  static std::unique_ptr<LoadedScene> current;
+  if (!current || current->name != name) {
+    current.reset();
+    auto s = std::make_unique<LoadedScene>();
+    s->name = name;
+    const app::Scenario scenario = app::load_scenario(app::source_tree_path(scenario_file));
+    s->renderer =
+        std::make_unique<app::SceneRenderer>(scenario.scene, app::CacheOptions{false, ""});
+    s->renderer->volume(); // throws here if a volume file is missing
+    s->camera = s->renderer->camera(kView);
+    s->kd = std::make_unique<KdDecomposition>(
+        s->renderer->decomposition(CompositingTree::standard(kProcessors)));
+    current = std::move(s);
+  }
+  return *current;
 }
 
-void render_belly_64(benchmark::State& state) {
-  const BellyScene& s = belly();
-  const Camera cam = orbit_camera(s.volume.bounds(), ViewSweep{12, 0.0f, 0.0f},
-                                  static_cast<int>(state.range(0)), 512, 512, 0.0f);
-  const KdDecomposition kd(s.volume.bounds(), 64);
+RenderSettings variant_settings(const app::SceneRenderer& r, const std::string& variant) {
+  RenderSettings settings = r.render_settings();
+  settings.threads = kThreads;
+  if (variant == "no-skip") settings.skip_empty = false;
+  if (variant == "no-termination") settings.termination = std::numeric_limits<float>::infinity();
+  return settings;
+}
+
+// Best wall time per scene and variant, for the summary.
+struct Measured {
+  double wall_s = 0;
+  double samples = 0;
+  double rays = 0;
+  double terminated = 0; // segments stopped early (what no-termination gives back)
+};
+
+class Summary {
+public:
+  void record(const std::string& scene, const std::string& variant, const Measured& m) {
+    Measured& best = rows_[scene][variant];
+    if (best.wall_s == 0 || m.wall_s < best.wall_s) best = m;
+  }
+  ~Summary() {
+    if (rows_.empty()) return; // render/ filtered out
+    fmt::print("\nRendering, view 0, n = {}, {} threads (speed-up: wall time of the variant over "
+               "`all`; samples: the variant's over `all`)\n",
+               kProcessors, kThreads);
+    fmt::print("{:<12} {:>11} {:>8} {:>11} {:>8} {:>8} {:>8} {:>11}\n", "scene", "Msamples/s",
+               "all ms", "terminated", "skip x", "samples", "term. x", "samples");
+    for (const auto& [name, file] : kScenes) {
+      const auto it = rows_.find(name);
+      if (it == rows_.end()) continue;
+      const auto& v = it->second;
+      const auto all = v.find("all");
+      if (all == v.end()) continue;
+      const Measured& a = all->second;
+      auto ratios = [&](const char* variant) -> std::pair<std::string, std::string> {
+        const auto o = v.find(variant);
+        if (o == v.end() || a.samples == 0) return {"-", "-"};
+        return {fmt::format("{:.2f}", o->second.wall_s / a.wall_s),
+                fmt::format("{:.2f}", o->second.samples / a.samples)};
+      };
+      const auto [skip_x, skip_samples] = ratios("no-skip");
+      const auto [term_x, term_samples] = ratios("no-termination");
+      fmt::print("{:<12} {:>11.1f} {:>8.0f} {:>10.0f}% {:>8} {:>8} {:>8} {:>11}\n", name,
+                 a.samples / a.wall_s / 1e6, a.wall_s * 1e3,
+                 a.rays > 0 ? 100 * a.terminated / a.rays : 0.0, skip_x, skip_samples, term_x,
+                 term_samples);
+    }
+  }
+
+private:
+  std::map<std::string, std::map<std::string, Measured>> rows_;
+};
+Summary summary;
+
+void render_scene(benchmark::State& state, const std::string& name, const std::string& file,
+                  const std::string& variant) {
+  const LoadedScene* s = nullptr;
+  std::unique_ptr<SegmentedRayCaster> caster;
+  try {
+    s = &scene(name, file);
+    caster = std::make_unique<SegmentedRayCaster>(s->renderer->volume(),
+                                                  s->renderer->transfer_function(),
+                                                  variant_settings(*s->renderer, variant));
+  } catch (const std::exception& e) { // e.g. a real CT volume absent from ../shared/data
+    state.SkipWithError(fmt::format("{}: skipped: {}", name, e.what()).c_str());
+    return;
+  }
   RenderStats stats;
+  double best_s = 0;
   for (auto _ : state) {
     stats = {};
-    benchmark::DoNotOptimize(s.caster.render(cam, kd, &stats));
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(caster->render(s->camera, *s->kd, &stats));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (best_s == 0 || wall < best_s) best_s = wall;
   }
   state.counters["samples_per_s"] =
       benchmark::Counter(double(stats.samples), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["samples"] = double(stats.samples);
   state.counters["rays"] = double(stats.rays);
+  state.counters["terminated"] = double(stats.terminated);
+  summary.record(name, variant,
+                 {best_s, double(stats.samples), double(stats.rays), double(stats.terminated)});
 }
-} // namespace
 
-BENCHMARK(render_belly_64)
-    ->Arg(0)
-    ->Arg(3)
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(3);
+// Registered at static initialisation like BENCHMARK(), but with one name per scene and variant.
+const bool registered = [] {
+  for (const auto& [name, file] : kScenes)
+    for (const char* variant : kVariants)
+      benchmark::RegisterBenchmark(fmt::format("render/{}/{}", name, variant).c_str(), render_scene,
+                                   std::string(name), std::string(file), std::string(variant))
+          ->Unit(benchmark::kMillisecond)
+          ->UseRealTime()
+          ->Iterations(3);
+  return true;
+}();
+} // namespace

@@ -72,6 +72,30 @@ TEST_CASE("empty-space skipping and brick shrinking change no pixel", "[render]"
   }
 }
 
+TEST_CASE("a termination opacity above 1 never stops a segment; 0 and NaN are refused",
+          "[render]") {
+  // (what bench/render_bench's no-termination variant relies on) Nearly opaque blobs, so that
+  // the default threshold does stop segments.
+  const Volume vol = make_phantom("blobs", {48, 48, 48}, 3);
+  const TransferFunction opaque(
+      {{0.0f, 0, 0, 0, 0}, {0.05f, 1, 1, 1, 0.9f}, {1.0f, 1, 1, 1, 0.9f}});
+  RenderSettings never;
+  never.termination = 2.0f;
+  const Camera cam = orbit_camera(vol.bounds(), ViewSweep{4, 30.0f, 10.0f}, 1, 64, 64, 0.0f);
+  const KdDecomposition kd(vol.bounds(), 8);
+  RenderStats stopped, full;
+  SegmentedRayCaster(vol, opaque, RenderSettings{}).render(cam, kd, &stopped);
+  SegmentedRayCaster(vol, opaque, never).render(cam, kd, &full);
+  REQUIRE(stopped.terminated > 0);
+  REQUIRE(full.terminated == 0);
+  REQUIRE(full.samples > stopped.samples);
+  for (const float bad : {0.0f, -1.0f, std::nanf("")}) {
+    RenderSettings s;
+    s.termination = bad;
+    REQUIRE_THROWS_AS(SegmentedRayCaster(vol, opaque, s), std::invalid_argument);
+  }
+}
+
 TEST_CASE("the wrong visibility order is caught by the same comparison", "[render]") {
   const Volume vol = make_phantom("blobs", {48, 48, 48}, 3);
   const SegmentedRayCaster caster(vol, default_transfer_function("blobs"), RenderSettings{});

@@ -13,8 +13,8 @@ SegmentedRayCaster::SegmentedRayCaster(const Volume& volume, const TransferFunct
     : volume_(volume), settings_(settings),
       table_(tf, settings.step, volume.value_max(), volume.to_value()) {
   if (settings_.brick < 1) throw std::invalid_argument("render: brick size must be >= 1");
-  if (!(settings_.termination > 0.0f && settings_.termination <= 1.0f))
-    throw std::invalid_argument("render: termination opacity must be in (0, 1]");
+  if (!(settings_.termination > 0.0f)) // (above 1: never reached, no early termination)
+    throw std::invalid_argument("render: termination opacity must be > 0");
   const int B = settings_.brick;
   for (std::size_t a = 0; a < 3; ++a)
     bricks_[a] = (volume.dims()[a] + B - 1) / B;

@@ -24,6 +24,8 @@ namespace sortlast {
 struct RenderSettings {
   float step = 1.0f; // sample spacing along a ray, physical units (voxels for unit spacing)
   int brick = 16;    // empty-space skipping granularity, voxels
+  // Segment opacity at which a ray stops. 1 stops only at exactly full opacity (exact); above 1
+  // never (no early termination: bench/render_bench measures what termination saves).
   float termination = 1.0f - 1.0f / 1048576.0f;
   int threads = 0;        // 0: all cores
   bool skip_empty = true; // empty-space skipping (off only to test that it is exact)

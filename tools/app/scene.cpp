@@ -66,6 +66,16 @@ TransferFunction SceneRenderer::transfer_function() const {
   return default_transfer_function(scene_.volume);
 }
 
+RenderSettings SceneRenderer::render_settings() const {
+  RenderSettings settings = kSettings;
+  settings.step = scene_.step;
+  return settings;
+}
+
+KdDecomposition SceneRenderer::decomposition(const CompositingTree& tree) {
+  return KdDecomposition(bounds(), tree);
+}
+
 bool SceneRenderer::from_file() const {
   return scene_.volume == "raw" || scene_.volume == "nrrd" || scene_.volume == "metaimage";
 }
@@ -173,16 +183,14 @@ Box3 SceneRenderer::bounds() {
 }
 
 VisibilityOrder SceneRenderer::visibility(const CompositingTree& tree, int view) {
-  const Box3 b = bounds();
-  return KdDecomposition(b, tree).visibility(camera(view).direction);
+  return decomposition(tree).visibility(camera(view).direction);
 }
 
 RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
-  const Box3 volume_bounds = bounds();
   const int n = tree.leaves();
   RenderedView out;
   out.camera = camera(view);
-  const KdDecomposition kd(volume_bounds, tree);
+  const KdDecomposition kd = decomposition(tree);
   out.order = kd.visibility(out.camera.direction);
 
   const std::string key = cache_key(tree, view);
@@ -212,10 +220,9 @@ RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
 
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
-  RenderSettings settings = kSettings;
-  settings.step = scene_.step;
   if (!caster_)
-    caster_ = std::make_unique<SegmentedRayCaster>(volume(), transfer_function(), settings);
+    caster_ =
+        std::make_unique<SegmentedRayCaster>(volume(), transfer_function(), render_settings());
   const auto t1 = clock::now();
   out.subimages = caster_->render(out.camera, kd, &out.stats);
   out.volume_wall_s = std::chrono::duration<double>(t1 - t0).count();

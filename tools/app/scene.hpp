@@ -53,9 +53,14 @@ public:
   // Front/back flags of the k-d decomposition for n processors at a view (no rendering).
   VisibilityOrder visibility(const CompositingTree& tree, int view);
   const Volume& volume(); // built or loaded on first use
+  // What render() casts with, for code that times the ray caster itself (bench/render_bench):
+  // the scene's transfer function, the settings (the renderer's defaults with the scene's step)
+  // and the k-d decomposition that follows `tree`.
+  TransferFunction transfer_function() const;
+  RenderSettings render_settings() const;
+  KdDecomposition decomposition(const CompositingTree& tree);
 
 private:
-  TransferFunction transfer_function() const;
   std::string volume_identity(); // phantom parameters, or the data's content hash, plus spacing,
                                  // voxel type and value map for volumes from files
   Box3 bounds();                 // the volume's extent (loads a NRRD/MetaImage volume)
