@@ -8,14 +8,19 @@
 //   render/<scene>/no-skip         skip_empty = false (every brick sampled)
 //   render/<scene>/no-termination  termination above 1 (never reached)
 //
-// At exit a table per scene gives Msamples/s of `all` and the wall-time and sample ratios of
-// the two variants to it (printed from a static destructor, so that main() needs no change).
+// At exit a table per scene gives Msamples/s of `all` and the time and sample ratios of the two
+// variants to it (printed from a static destructor, so that main() needs no change). Times are
+// the best of the iterations, in wall time and in the process's CPU time (both threads). Where
+// the wall and CPU ratios of a variant disagree, the runs did not get the same share of the
+// machine (another job, or a vCPU sharing its core) and neither ratio should be trusted.
 #include "app/scenario.hpp"
 #include "app/scene.hpp"
 #include "raycast.hpp"
 
+#include <algorithm>
 #include <benchmark/benchmark.h>
 #include <chrono>
+#include <ctime>
 #include <fmt/format.h>
 #include <limits>
 #include <map>
@@ -75,9 +80,10 @@ RenderSettings variant_settings(const app::SceneRenderer& r, const std::string& 
   return settings;
 }
 
-// Best wall time per scene and variant, for the summary.
+// Best wall and CPU times per scene and variant, for the summary.
 struct Measured {
   double wall_s = 0;
+  double cpu_s = 0; // all threads
   double samples = 0;
   double rays = 0;
   double terminated = 0; // segments stopped early (what no-termination gives back)
@@ -87,34 +93,38 @@ class Summary {
 public:
   void record(const std::string& scene, const std::string& variant, const Measured& m) {
     Measured& best = rows_[scene][variant];
-    if (best.wall_s == 0 || m.wall_s < best.wall_s) best = m;
+    const double wall = best.wall_s, cpu = best.cpu_s;
+    best = m;
+    if (wall > 0) best.wall_s = std::min(wall, m.wall_s);
+    if (cpu > 0) best.cpu_s = std::min(cpu, m.cpu_s);
   }
   ~Summary() {
     if (rows_.empty()) return; // render/ filtered out
-    fmt::print("\nRendering, view 0, n = {}, {} threads (speed-up: wall time of the variant over "
-               "`all`; samples: the variant's over `all`)\n",
+    fmt::print("\nRendering, view 0, n = {}, {} threads. x: time of the variant over `all` (wall, "
+               "and process CPU); samples: the variant's over `all`; stopped: segments ended by "
+               "early termination\n",
                kProcessors, kThreads);
-    fmt::print("{:<12} {:>11} {:>8} {:>11} {:>8} {:>8} {:>8} {:>11}\n", "scene", "Msamples/s",
-               "all ms", "terminated", "skip x", "samples", "term. x", "samples");
+    fmt::print("{:<11} {:>10} {:>7} {:>7} | {:>7} {:>6} {:>7} | {:>7} {:>6} {:>7}\n", "",
+               "Msamples/s", "all ms", "stopped", "no-skip", "", "", "no-term", "", "");
+    fmt::print("{:<11} {:>10} {:>7} {:>7} | {:>7} {:>6} {:>7} | {:>7} {:>6} {:>7}\n", "scene", "",
+               "", "", "x wall", "x cpu", "samples", "x wall", "x cpu", "samples");
     for (const auto& [name, file] : kScenes) {
       const auto it = rows_.find(name);
       if (it == rows_.end()) continue;
       const auto& v = it->second;
       const auto all = v.find("all");
-      if (all == v.end()) continue;
+      if (all == v.end() || all->second.samples == 0) continue;
       const Measured& a = all->second;
-      auto ratios = [&](const char* variant) -> std::pair<std::string, std::string> {
+      auto ratios = [&](const char* variant) {
         const auto o = v.find(variant);
-        if (o == v.end() || a.samples == 0) return {"-", "-"};
-        return {fmt::format("{:.2f}", o->second.wall_s / a.wall_s),
-                fmt::format("{:.2f}", o->second.samples / a.samples)};
+        if (o == v.end()) return fmt::format("{:>7} {:>6} {:>7}", "-", "-", "-");
+        return fmt::format("{:>7.2f} {:>6.2f} {:>7.2f}", o->second.wall_s / a.wall_s,
+                           o->second.cpu_s / a.cpu_s, o->second.samples / a.samples);
       };
-      const auto [skip_x, skip_samples] = ratios("no-skip");
-      const auto [term_x, term_samples] = ratios("no-termination");
-      fmt::print("{:<12} {:>11.1f} {:>8.0f} {:>10.0f}% {:>8} {:>8} {:>8} {:>11}\n", name,
+      fmt::print("{:<11} {:>10.1f} {:>7.0f} {:>6.0f}% | {} | {}\n", name,
                  a.samples / a.wall_s / 1e6, a.wall_s * 1e3,
-                 a.rays > 0 ? 100 * a.terminated / a.rays : 0.0, skip_x, skip_samples, term_x,
-                 term_samples);
+                 a.rays > 0 ? 100 * a.terminated / a.rays : 0.0, ratios("no-skip"),
+                 ratios("no-termination"));
     }
   }
 
@@ -137,22 +147,27 @@ void render_scene(benchmark::State& state, const std::string& name, const std::s
     return;
   }
   RenderStats stats;
-  double best_s = 0;
+  Measured m;
   for (auto _ : state) {
     stats = {};
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock(); // (process CPU time: every thread)
     benchmark::DoNotOptimize(caster->render(s->camera, *s->kd, &stats));
+    const double cpu = double(std::clock() - c0) / CLOCKS_PER_SEC;
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (best_s == 0 || wall < best_s) best_s = wall;
+    if (m.wall_s == 0 || wall < m.wall_s) m.wall_s = wall;
+    if (m.cpu_s == 0 || cpu < m.cpu_s) m.cpu_s = cpu;
   }
   state.counters["samples_per_s"] =
       benchmark::Counter(double(stats.samples), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["samples"] = double(stats.samples);
   state.counters["rays"] = double(stats.rays);
   state.counters["terminated"] = double(stats.terminated);
-  summary.record(name, variant,
-                 {best_s, double(stats.samples), double(stats.rays), double(stats.terminated)});
+  m.samples = double(stats.samples);
+  m.rays = double(stats.rays);
+  m.terminated = double(stats.terminated);
+  summary.record(name, variant, m);
 }
 
 // Registered at static initialisation like BENCHMARK(), but with one name per scene and variant.
@@ -163,6 +178,7 @@ const bool registered = [] {
                                    std::string(name), std::string(file), std::string(variant))
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()
+          ->MeasureProcessCPUTime() // the CPU column: both threads, not only the main one
           ->Iterations(3);
   return true;
 }();
