@@ -13,7 +13,8 @@ void BandwidthReport::ReportRuns(const std::vector<Run>& runs) {
       return it == r.counters.end() ? 0.0 : static_cast<double>(it->second);
     };
     // the registered name, without suffixes such as /min_time:1.000
-    rows_.push_back({r.run_name.function_name, counter("bytes_per_second"), counter("items_per_second")});
+    rows_.push_back(
+        {r.run_name.function_name, counter("bytes_per_second"), counter("items_per_second")});
   }
 }
 
@@ -63,7 +64,9 @@ void BandwidthReport::print_levels() const {
       const bool scan = kernel.rfind("br/", 0) == 0 || kernel.rfind("mbr/", 0) == 0;
       const double of_triad = r.bytes_per_second / triad, of_read = r.bytes_per_second / read;
       std::string target = "-";
-      if (std::string(level) == "DRAM")
+      if (std::string(level) == "DRAM" && scan && r.name.find("/dense") != std::string::npos)
+        target = "n/a"; // two pixels a row examined: latency, not a streaming scan
+      else if (std::string(level) == "DRAM")
         target = scan ? (of_read >= 0.8 ? "met" : "MISSED") : (of_triad >= 0.6 ? "met" : "MISSED");
       fmt::print("{:<30} {:>10.1f} {:>10.2f} {:>9.0f}% {:>9.0f}% {:>8}\n", kernel,
                  r.items_per_second / 1e6, r.bytes_per_second / 1e9, 100 * of_triad, 100 * of_read,

@@ -111,6 +111,7 @@ void read_baseline(benchmark::State& state, int side) {
     for (std::size_t i = 0; i < n; ++i)
       acc |= a[i];
     benchmark::DoNotOptimize(acc);
+    benchmark::ClobberMemory(); // the array may have changed: read it again
   }
   set_rates(state, 0, sizeof(std::uint32_t) * double(n));
 }
@@ -192,7 +193,10 @@ void rle_decode_at(benchmark::State& state, int side, bool dense) {
 } // namespace
 
 std::vector<MemoryLevel> memory_levels() {
-  const std::int64_t l2 = std::max(sysfs_cache_bytes(2), sysconf_bytes(_SC_LEVEL2_CACHE_SIZE));
+  const std::int64_t l2_sysfs = sysfs_cache_bytes(2),
+                     l2_sysconf = sysconf_bytes(_SC_LEVEL2_CACHE_SIZE);
+  const std::int64_t l2 =
+      std::min(l2_sysfs > 0 ? l2_sysfs : l2_sysconf, l2_sysconf > 0 ? l2_sysconf : l2_sysfs);
   const std::int64_t l3_sysfs = sysfs_cache_bytes(3),
                      l3_sysconf = sysconf_bytes(_SC_LEVEL3_CACHE_SIZE);
   // Resident levels use the smaller report (a hypervisor can inflate one of them), DRAM the
@@ -212,8 +216,8 @@ std::vector<MemoryLevel> memory_levels() {
                                 mib(l3_bytes), mib(l3_sysfs), mib(l3_sysconf))});
   // At least 1 GiB a image (8192^2) and four times the largest L3 reported.
   int dram = 8192;
-  while (std::int64_t(dram) * dram * kPixelBytes < 4 * l3_large)
-    dram *= 2;
+  while (std::int64_t(dram) * dram * kPixelBytes < 4 * l3_large && dram < kMaxImageSide)
+    dram *= 2; // (an image is at most kMaxImageSide a side: 4 GiB)
   levels.push_back({"DRAM", dram,
                     fmt::format("1 GiB an image or more, at least 4 x the largest L3 reported "
                                 "({})",

@@ -29,7 +29,8 @@ done
 [[ -x $bin ]] || die "no program $bin (build first)"
 scenario=$root/bench/scaling.toml
 tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
+replay_sc=$root/bench/.scaling-$$.toml # beside the original: relative platform names resolve
+trap 'rm -rf "$tmp" "$replay_sc"' EXIT
 mkdir -p "$cache"
 : >"$tmp/points.jsonl"
 
@@ -55,15 +56,10 @@ point() {
   # the replay: the same case on the same (temporary, screen-patched) scenario
   local sc=$tmp/scenario.toml
   sed -E "/^\[scene\]/,/^\[/ s/^screen *=.*/screen = [$side, $side]/" "$scenario" >"$sc"
-  # relative platform names resolve against the scenario's folder: keep it beside the original
-  cp "$sc" "$root/bench/.scaling-$$.toml"
-  if ! /usr/bin/time -f '%e %M' -o "$tmp/replay.time" "$bin" case "$root/bench/.scaling-$$.toml" \
-    --method "$method" --n "$n" --view 0 --cache-dir "$cache" --out "$tmp/replay.json" \
-    >"$tmp/replay.log" 2>&1; then
-    rm -f "$root/bench/.scaling-$$.toml"
+  cp "$sc" "$replay_sc"
+  /usr/bin/time -f '%e %M' -o "$tmp/replay.time" "$bin" case "$replay_sc" --method "$method" \
+    --n "$n" --view 0 --cache-dir "$cache" --out "$tmp/replay.json" >"$tmp/replay.log" 2>&1 ||
     die "replay $method n=$n ${side}^2: $(tail -n 1 "$tmp/replay.log")"
-  fi
-  rm -f "$root/bench/.scaling-$$.toml"
   /usr/bin/python3 - "$axis" "$live" "$tmp/replay.time" "$tmp/replay.json" "${traces[0]}" \
     >>"$tmp/points.jsonl" <<'PY'
 import json, sys

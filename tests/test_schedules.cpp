@@ -13,6 +13,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <unistd.h>
 
 using namespace sortlast;
 using Catch::Matchers::Contains;
@@ -295,6 +296,10 @@ TEST_CASE("an image gives back the pages outside the region it keeps, and keeps 
 TEST_CASE("told which rows were written an image gives back the same written pages and skips the "
           "rest",
           "[schedules][memory]") {
+  if (sysconf(_SC_PAGESIZE) != 4096) {
+    WARN("the expected byte counts assume 4 KiB pages: skipped"); // (x86-64 has them)
+    return;
+  }
   const Pixel full{0.25f, 0.25f, 0.25f, 0.5f};
   // rows 300..499 written (a subimage's BR), columns 0..1023: 64 rows of it fill 1 MiB
   Image im(1024, 1024);

@@ -32,11 +32,12 @@ PlatformSpec with_topology(TopologySpec t) {
   return p;
 }
 
-SimulationConfig config_for(const PlatformSpec& p) {
+SimulationConfig config_for(const PlatformSpec& p, const std::string& model = "CM02",
+                            bool crosstraffic = false) {
   SimulationConfig cfg;
   cfg.platform = p;
-  cfg.model = "CM02";
-  cfg.crosstraffic = false; // acknowledgement flows would share the reverse direction
+  cfg.model = model;
+  cfg.crosstraffic = crosstraffic; // acknowledgement flows would share the reverse direction
   return cfg;
 }
 
@@ -44,8 +45,9 @@ SimulationConfig config_for(const PlatformSpec& p) {
 // "bw": bandwidths in route order, "lat": SimGrid's route latency}) for each pair, and the
 // time at which each message of `bytes` sent at 0 along `flows` (pairs sent together) arrives.
 nlohmann::json probe(const PlatformSpec& p, const std::vector<std::pair<int, int>>& routes,
-                     const std::vector<std::pair<int, int>>& flows, double bytes) {
-  Simulation sim(config_for(p), 2); // builds the engine and the platform
+                     const std::vector<std::pair<int, int>>& flows, double bytes,
+                     const std::string& model = "CM02", bool crosstraffic = false, int nodes = 2) {
+  Simulation sim(config_for(p, model, crosstraffic), nodes); // builds the engine and platform
   nlohmann::json out;
   for (auto [a, b] : routes) {
     std::vector<sg4::Link*> links;
@@ -111,8 +113,7 @@ TEST_CASE("the star is built as before: NIC up, backbone, NIC down, and a loopba
 
 TEST_CASE("a FATPIPE backbone that cannot bind is left out of the star's routes", "[topology]") {
   // At or above the NICs' bandwidth a FATPIPE backbone never limits a flow (each is capped
-  // alone, and crosses two NICs first): the route is NIC up, NIC down, and two flows into one
-  // receiver still share its NIC, which a backbone would not change.
+  // alone, and crosses two NICs first): the route is NIC up, NIC down.
   PlatformSpec p = test_platform();
   p.backbone = "FATPIPE";
   p.backbone_bandwidth_Bps = kBw; // equal: not a bottleneck
@@ -125,6 +126,32 @@ TEST_CASE("a FATPIPE backbone that cannot bind is left out of the star's routes"
   p.backbone = "SHARED";
   const auto k = in_child([&] { return probe(p, {{0, 1}}, {{0, 1}}, B); });
   REQUIRE(k["routes"][0]["links"] == nlohmann::json({"nic-0_UP", "backbone", "nic-1_DOWN"}));
+}
+
+TEST_CASE("leaving a non-binding FATPIPE backbone out changes no arrival on any model",
+          "[topology]") {
+  // The same traffic with the backbone a hair below the NICs' bandwidth (kept in the routes,
+  // still never the bottleneck) and at it (left out): two flows into node 2 sharing its NIC, a
+  // third between two other nodes, a fourth through a loopback; acknowledgements on.
+  PlatformSpec kept = test_platform(), dropped = test_platform();
+  kept.backbone = dropped.backbone = "FATPIPE";
+  kept.backbone_bandwidth_Bps = kBw * (1 - 1e-9);
+  dropped.backbone_bandwidth_Bps = kBw;
+  const std::vector<std::pair<int, int>> flows{{0, 2}, {1, 2}, {3, 4}, {4, 4}};
+  for (const std::string model : {"CM02", "LV08", "SMPI"}) {
+    CAPTURE(model);
+    const auto a = in_child([&] { return probe(kept, {{0, 2}}, flows, 1e6, model, true, 5); });
+    const auto b = in_child([&] { return probe(dropped, {{0, 2}}, flows, 1e6, model, true, 5); });
+    REQUIRE_FALSE(a.contains("error"));
+    REQUIRE_FALSE(b.contains("error"));
+    REQUIRE(a["routes"][0]["links"].size() == 3);
+    REQUIRE(b["routes"][0]["links"].size() == 2);
+    for (std::size_t i = 0; i < flows.size(); ++i)
+      REQUIRE(b["arrivals"][i].get<double>() ==
+              Approx(a["arrivals"][i].get<double>()).epsilon(1e-6));
+    // the shared NIC halves the two flows into node 2: later than the lone flow 3 -> 4
+    REQUIRE(a["arrivals"][0].get<double>() > a["arrivals"][2].get<double>());
+  }
 }
 
 TEST_CASE("fat tree: two links inside a leaf switch, four through a spine", "[topology]") {

@@ -7,7 +7,7 @@ Four log-log panels: wall time and peak RSS against n (512^2) and against the sc
 (n = 64), live (solid) and replayed (dotted), one colour a method. The expected growth is drawn
 beside each (grey dashed): a live frame's time as t0 + a * pixels processed (the compositing
 work, linear in the non-blank pixels it touches), a replay's as t0 + b * messages (~ n log n for
-binary swap: the events SimGrid simulates), peak RSS as r0 + r1 * n + r2 * resident pixels.
+binary swap: the events SimGrid simulates), peak RSS as r0 + r1 * n + r2 * pixels processed.
 The coefficients are least-squares fits over all methods of one panel; --fits writes them.
 """
 import json
@@ -21,10 +21,18 @@ import numpy as np  # noqa: E402
 
 
 def fit(columns, y):
-    """Non-negative least squares by clipping: y ~ columns @ c (a constant term included)."""
+    """Least squares y ~ a @ c with c >= 0 (a constant term included): a column whose
+    coefficient comes out negative is dropped and the others refitted, until none is."""
     a = np.column_stack([np.ones(len(y))] + columns)
-    c, *_ = np.linalg.lstsq(a, y, rcond=None)
-    return np.maximum(c, 0), a
+    active = list(range(a.shape[1]))
+    c = np.zeros(a.shape[1])
+    while active:
+        sol, *_ = np.linalg.lstsq(a[:, active], y, rcond=None)
+        if (sol >= 0).all():
+            c[active] = sol
+            break
+        active.pop(int(np.argmin(sol)))
+    return c, a
 
 
 def main(argv):

@@ -21,6 +21,7 @@ packages=(
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
   time jq                 # bench/live_case.sh: GNU time (peak RSS, page faults) and its JSON
+  linux-perf              # tools/perf.sh: the profiles in docs/performance.md
 )
 
 missing=()

@@ -38,8 +38,10 @@ public:
   // caller, who sets it wherever it writes): only a gap's written stretch, widened to whole
   // pages, is given back, so a gap with no flagged row costs no system call; rows given back
   // whole are cleared. The resident memory given back is the same (pages of unwritten rows are
-  // not resident), except written stretches under discard()'s minimum. A 1024-processor frame
-  // calls this about a million times, mostly on gaps with nothing in them (docs/performance.md).
+  // not resident), except written stretches under discard()'s minimum, and except where
+  // transparent huge pages are always on (one write makes 2 MiB resident, flagged or not). A
+  // 1024-processor frame calls this about a million times, mostly on gaps with nothing in them
+  // (docs/performance.md).
   std::size_t discard_outside(const Region& keep, std::vector<std::uint8_t>& written);
 
 private:
