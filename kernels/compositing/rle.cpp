@@ -18,6 +18,10 @@ std::uint64_t rle_alternating_bytes(std::uint64_t pixels) {
 
 RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters) {
   RleStream out;
+  // At most every pixel of the footprint is kept: reserving that once replaces the doubling
+  // growth's copies and re-faulted pages (a fresh stream ran at 6 % of triad on DRAM-sized
+  // images, docs/performance.md); pages never written are never made resident.
+  out.pixels.reserve(static_cast<std::size_t>(footprint.pixels));
   rle_encode(image, footprint, out, counters);
   return out;
 }
@@ -27,18 +31,30 @@ void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
   out.runs.clear();
   out.pixels.clear();
   RunHeader run;
+  // Stretch by stretch, not pixel by pixel: find where the blank (then the non-blank) stretch
+  // ends, and copy a non-blank stretch with one insert. The pixel-by-pixel loop it replaces
+  // ran a mostly blank DRAM-sized image at 49 % of triad (docs/performance.md); same stream.
   for (const RowSegment& seg : footprint.segments) {
     const Pixel* row = image.row(seg.y);
-    for (int x = seg.x0; x < seg.x1; ++x) {
-      if (is_blank(row[x])) {
+    int x = seg.x0;
+    while (x < seg.x1) {
+      int end = x;
+      while (end < seg.x1 && is_blank(row[end]))
+        ++end;
+      if (end > x) {
         if (run.nonblank > 0) {
           out.runs.push_back(run);
           run = RunHeader{};
         }
-        ++run.blank;
-      } else {
-        ++run.nonblank;
-        out.pixels.push_back(row[x]);
+        run.blank += static_cast<std::uint32_t>(end - x);
+        x = end;
+      }
+      while (end < seg.x1 && !is_blank(row[end]))
+        ++end;
+      if (end > x) {
+        run.nonblank += static_cast<std::uint32_t>(end - x);
+        out.pixels.insert(out.pixels.end(), row + x, row + end);
+        x = end;
       }
     }
   }
