@@ -58,16 +58,6 @@ std::string mib(std::int64_t bytes) {
   return fmt::format("{:.1f} MiB", double(bytes) / 1048576.0);
 }
 
-// Images are built once per (side, content) and kept: the DRAM pair is 2 GiB.
-const Image& level_image(int side, bool dense) {
-  static std::map<std::pair<int, bool>, std::unique_ptr<Image>> cache;
-  auto& slot = cache[{side, dense}];
-  if (!slot)
-    slot = std::make_unique<Image>(dense ? random_sparse(side, side, 1.0, 7)
-                                         : random_blob_scene(side, side, 1, 7)[0]);
-  return *slot;
-}
-
 void set_rates(benchmark::State& state, double pixels, double bytes) {
   state.SetItemsProcessed(static_cast<std::int64_t>(pixels) * state.iterations());
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
@@ -75,30 +65,6 @@ void set_rates(benchmark::State& state, double pixels, double bytes) {
 
 std::size_t floats_of(int side) {
   return std::size_t(side) * std::size_t(side) * 4;
-}
-
-void copy_baseline(benchmark::State& state, int side) {
-  const std::size_t n = floats_of(side);
-  std::vector<float> a(n, 1.0f), b(n, 2.0f);
-  for (auto _ : state) {
-    std::copy(b.begin(), b.end(), a.begin());
-    benchmark::DoNotOptimize(a.data());
-    benchmark::ClobberMemory();
-  }
-  set_rates(state, 0, 2.0 * sizeof(float) * double(n)); // read b, write a
-}
-
-void triad_baseline(benchmark::State& state, int side) {
-  const std::size_t n = floats_of(side);
-  std::vector<float> a(n, 0.0f), b(n, 1.0f), c(n, 2.0f);
-  const float s = 3.0f;
-  for (auto _ : state) {
-    for (std::size_t i = 0; i < n; ++i)
-      a[i] = b[i] + s * c[i];
-    benchmark::DoNotOptimize(a.data());
-    benchmark::ClobberMemory();
-  }
-  set_rates(state, 0, 3.0 * sizeof(float) * double(n)); // read b and c, write a
 }
 
 // A plain read: OR of every 32-bit word (an integer reduction, so GCC vectorises it without
@@ -117,8 +83,8 @@ void read_baseline(benchmark::State& state, int side) {
 }
 
 void over_at(benchmark::State& state, int side, bool dense) {
-  const Image& front = level_image(side, dense);
-  Image back = level_image(side, true);
+  const Image& front = kernel_image(side, dense);
+  Image back = kernel_image(side, true);
   for (auto _ : state) {
     composite_span<Depth::ReceivedInFront>(back.pixels().data(), front.pixels().data(),
                                            back.area());
@@ -129,7 +95,7 @@ void over_at(benchmark::State& state, int side, bool dense) {
 }
 
 void scan_at(benchmark::State& state, int side, bool dense, bool multiple) {
-  const Image& im = level_image(side, dense);
+  const Image& im = kernel_image(side, dense);
   WorkCounters c;
   for (auto _ : state) {
     c = {};
@@ -147,7 +113,7 @@ Footprint whole(int side) {
 }
 
 void rle_encode_at(benchmark::State& state, int side, bool dense) {
-  const Image& im = level_image(side, dense);
+  const Image& im = kernel_image(side, dense);
   const Footprint f = whole(side);
   WorkCounters c;
   RleStream s;             // a long-lived send buffer, as an implementation keeps one
@@ -162,7 +128,7 @@ void rle_encode_at(benchmark::State& state, int side, bool dense) {
 // A fresh stream per call, as the compositor encodes each message (compositor.cpp): the buffer
 // grows by doubling and its pages are faulted in every time.
 void rle_encode_fresh_at(benchmark::State& state, int side, bool dense) {
-  const Image& im = level_image(side, dense);
+  const Image& im = kernel_image(side, dense);
   const Footprint f = whole(side);
   WorkCounters c;
   std::uint64_t bytes = 0;
@@ -175,11 +141,11 @@ void rle_encode_fresh_at(benchmark::State& state, int side, bool dense) {
 }
 
 void rle_decode_at(benchmark::State& state, int side, bool dense) {
-  const Image& im = level_image(side, dense);
+  const Image& im = kernel_image(side, dense);
   const Footprint f = whole(side);
   WorkCounters c;
   const RleStream s = rle_encode(im, f, c);
-  Image local = level_image(side, true);
+  Image local = kernel_image(side, true);
   for (auto _ : state) {
     rle_decode_composite(s, f, local, Depth::ReceivedBehind, c);
     benchmark::DoNotOptimize(local.pixels().data());
@@ -191,6 +157,38 @@ void rle_decode_at(benchmark::State& state, int side, bool dense) {
 }
 
 } // namespace
+
+void copy_baseline(benchmark::State& state, std::size_t n) {
+  std::vector<float> a(n, 1.0f), b(n, 2.0f);
+  for (auto _ : state) {
+    std::copy(b.begin(), b.end(), a.begin());
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  set_rates(state, 0, 2.0 * sizeof(float) * double(n)); // read b, write a
+}
+
+void triad_baseline(benchmark::State& state, std::size_t n) {
+  std::vector<float> a(n, 0.0f), b(n, 1.0f), c(n, 2.0f);
+  const float s = 3.0f;
+  for (auto _ : state) {
+    for (std::size_t i = 0; i < n; ++i)
+      a[i] = b[i] + s * c[i];
+    benchmark::DoNotOptimize(a.data());
+    benchmark::ClobberMemory();
+  }
+  set_rates(state, 0, 3.0 * sizeof(float) * double(n)); // read b and c, write a
+}
+
+// Built once per (side, content) and kept: the DRAM pair is 2 GiB.
+const Image& kernel_image(int side, bool dense) {
+  static std::map<std::pair<int, bool>, std::unique_ptr<Image>> cache;
+  auto& slot = cache[{side, dense}];
+  if (!slot)
+    slot = std::make_unique<Image>(dense ? random_sparse(side, side, 1.0, 7)
+                                         : random_blob_scene(side, side, 1, 7)[0]);
+  return *slot;
+}
 
 std::vector<MemoryLevel> memory_levels() {
   const std::int64_t l2_sysfs = sysfs_cache_bytes(2),
@@ -225,29 +223,42 @@ std::vector<MemoryLevel> memory_levels() {
   return levels;
 }
 
+void register_kernels(int side, const KernelName& name, benchmark::TimeUnit unit, double min_time) {
+  auto add = [&](const std::string& kernel, bool dense, auto fn, auto... args) {
+    auto* b = benchmark::RegisterBenchmark(name(kernel, dense ? "dense" : "sparse").c_str(), fn,
+                                           side, dense, args...)
+                  ->Unit(unit);
+    if (min_time > 0) b->MinTime(min_time);
+  };
+  for (bool dense : {true, false}) {
+    add("over", dense, over_at);
+    add("br", dense, scan_at, false);
+    add("mbr", dense, scan_at, true);
+    add("rle_encode", dense, rle_encode_at);
+    add("rle_encode_fresh", dense, rle_encode_fresh_at);
+    add("rle_decode", dense, rle_decode_at);
+  }
+}
+
 void register_memory_level_benchmarks() {
   for (const MemoryLevel& level : memory_levels()) {
     const int side = level.side;
     const std::string p = "mem/" + level.name + "/";
     // Few iterations at DRAM size: each one moves gigabytes.
     const double min_time = level.name == "DRAM" ? 1.0 : 0.3;
-    auto add = [&](const std::string& name, auto fn, auto... args) {
-      benchmark::RegisterBenchmark((p + name).c_str(), fn, args...)
-          ->Unit(benchmark::kMillisecond)
-          ->MinTime(min_time);
-    };
-    add("copy", copy_baseline, side);
-    add("triad", triad_baseline, side);
-    add("read", read_baseline, side);
-    for (bool dense : {true, false}) {
-      const std::string c = dense ? "/dense" : "/sparse";
-      add("over" + c, over_at, side, dense);
-      add("br" + c, scan_at, side, dense, false);
-      add("mbr" + c, scan_at, side, dense, true);
-      add("rle_encode" + c, rle_encode_at, side, dense);
-      add("rle_encode_fresh" + c, rle_encode_fresh_at, side, dense);
-      add("rle_decode" + c, rle_decode_at, side, dense);
-    }
+    // each baseline array as large as one image of the level
+    benchmark::RegisterBenchmark((p + "copy").c_str(), copy_baseline, floats_of(side))
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(min_time);
+    benchmark::RegisterBenchmark((p + "triad").c_str(), triad_baseline, floats_of(side))
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(min_time);
+    benchmark::RegisterBenchmark((p + "read").c_str(), read_baseline, side)
+        ->Unit(benchmark::kMillisecond)
+        ->MinTime(min_time);
+    register_kernels(
+        side, [&p](const std::string& k, const std::string& c) { return p + k + "/" + c; },
+        benchmark::kMillisecond, min_time);
   }
 }
 
