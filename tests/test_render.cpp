@@ -72,7 +72,7 @@ TEST_CASE("empty-space skipping and brick shrinking change no pixel", "[render]"
   }
 }
 
-TEST_CASE("a termination opacity above 1 never stops a segment; 0 and NaN are refused",
+TEST_CASE("a termination opacity above 1 never stops a segment and 0 or NaN are refused",
           "[render]") {
   // (what bench/render_bench's no-termination variant relies on) Nearly opaque blobs, so that
   // the default threshold does stop segments.
