@@ -6,7 +6,7 @@
 #   tools/perf.sh [--out DIR] [--cache-dir DIR] [--skip STEP,...] [--no-page]
 #
 # Steps (each writes DIR/<step>.*): machine, kernels, vectorize, render, scaling, frame1024,
-# replay, profiles. --skip leaves steps out (their old files in DIR are used by the page if
+# replay, smpi, profiles. --skip leaves steps out (their old files in DIR are used by the page if
 # present). Needs a Release build in build/ (cmake --build build), GNU time, jq and linux-perf
 # (tools/setup.sh installs them). About 12 minutes on 2 cores with an empty cache.
 set -euo pipefail
@@ -113,6 +113,16 @@ if wanted replay; then
   step "replay paths (Table 2: one process per case vs forked; the rungs)"
   "$root/bench/replay.sh" --bin "$bin" --cache-dir "$cache/replay" >"$out/replay.json" \
     2>"$out/replay.txt"
+fi
+
+if wanted smpi; then
+  step "SMPI baseline (a Table 2 frame under smpirun beside the S4U engine)"
+  if [[ -x $root/build/sortlast-smpi ]] && command -v smpirun >/dev/null; then
+    SORTLAST_CACHE_DIR=$cache/smpi OUT=$out/smpi "$root/tools/smpi-crosscheck.sh" \
+      >"$out/smpi.txt" 2>&1 || die "tools/smpi-crosscheck.sh failed (see $out/smpi.txt)"
+  else
+    echo "not measured: no build/sortlast-smpi or no smpirun" >"$out/smpi.txt"
+  fi
 fi
 
 if wanted profiles; then

@@ -213,6 +213,14 @@ def replay(d):
         f"the accuracy ladder: {rung}."])
 
 
+def smpi(d):
+    path = f"{d}/smpi.txt"
+    if not os.path.exists(path):
+        return missing("smpi.txt")
+    lines = [l.rstrip() for l in open(path) if l.strip() and not l.startswith("==")]
+    return "```\n" + "\n".join(lines) + "\n```"
+
+
 def profiles(d):
     out = []
     for name in ("table2-live", "frame1024-replay", "frame1024-live"):
@@ -233,7 +241,7 @@ def runtime(d):
 
 
 BLOCKS = {"machine": machine, "kernels": kernels, "vectorize": vectorize, "render": render,
-          "scaling": scaling, "frame1024": frame1024, "replay": replay, "profiles": profiles,
+          "scaling": scaling, "frame1024": frame1024, "replay": replay, "smpi": smpi, "profiles": profiles,
           "runtime": runtime}
 
 
