@@ -54,9 +54,7 @@ point() {
   local traces=("$cache"/*.trace.json)
   [[ ${#traces[@]} -eq 1 && -f ${traces[0]} ]] || die "expected one trace in $cache after the live run"
   # the replay: the same case on the same (temporary, screen-patched) scenario
-  local sc=$tmp/scenario.toml
-  sed -E "/^\[scene\]/,/^\[/ s/^screen *=.*/screen = [$side, $side]/" "$scenario" >"$sc"
-  cp "$sc" "$replay_sc"
+  sed -E "/^\[scene\]/,/^\[/ s/^screen *=.*/screen = [$side, $side]/" "$scenario" >"$replay_sc"
   /usr/bin/time -f '%e %M' -o "$tmp/replay.time" "$bin" case "$replay_sc" --method "$method" \
     --n "$n" --view 0 --cache-dir "$cache" --out "$tmp/replay.json" >"$tmp/replay.log" 2>&1 ||
     die "replay $method n=$n ${side}^2: $(tail -n 1 "$tmp/replay.log")"

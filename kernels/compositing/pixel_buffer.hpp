@@ -58,7 +58,7 @@ public:
   // they read as blank again and cost no memory until written. Returns the bytes given back.
   std::size_t discard(std::size_t first, std::size_t last) {
     if (data_.get_deleter().bytes == 0 || last <= first) return 0;
-    const auto page = static_cast<std::uintptr_t>(::sysconf(_SC_PAGESIZE));
+    const auto page = static_cast<std::uintptr_t>(page_bytes());
     const auto lo = reinterpret_cast<std::uintptr_t>(data_.get() + first);
     const auto hi = reinterpret_cast<std::uintptr_t>(data_.get() + std::min(last, size_));
     const std::uintptr_t a = (lo + page - 1) / page * page, b = hi / page * page;
@@ -75,13 +75,14 @@ public:
   // 0 for one from calloc.
   std::size_t page_pixels() const {
     if (data_.get_deleter().bytes == 0) return 0;
-    return static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)) / sizeof(Pixel);
+    return page_bytes() / sizeof(Pixel);
   }
   friend bool operator==(const PixelBuffer& a, const PixelBuffer& b) {
     return a.size_ == b.size_ && std::equal(a.begin(), a.end(), b.begin());
   }
 
 private:
+  static std::size_t page_bytes() { return static_cast<std::size_t>(::sysconf(_SC_PAGESIZE)); }
   static constexpr std::size_t kMapBytes = std::size_t{1} << 20; // mmap from 1 MiB up
   using Free = detail::PixelFree;
   static constexpr std::uintptr_t kMinDiscardBytes = std::uintptr_t{64} * 1024;
