@@ -38,7 +38,7 @@ add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp t
   test_topology.cpp
   test_results_json.cpp
   test_cli_small_runs.cpp test_render_png.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp
-  test_cache_safety.cpp)
+  test_cache_safety.cpp test_fork_pool.cpp)
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG::PNG) # PNG: decoding render's output
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
@@ -53,13 +53,18 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
 
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
 catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
-# Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in three cases of a few
-# GiB each, so two can run at once): label `heavy`.
+# Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in four cases): label
+# `heavy`. Each peaks at 6.2-6.3 GiB and checks its own peak against an 8 GiB budget
+# (kHeavyBudgetGiB in test_numerics.cpp); the lock runs them one at a time, beside light tests
+# only, so what CTest -j2 may hold at once stays under 9 GiB of the 24 GiB machine.
 catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
-                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900)
-# Real CT volumes from ../shared/data (not part of the project; the tests skip where absent).
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900
+                                RESOURCE_LOCK screen-4096-memory)
+# Real CT volumes from ../shared/data (not part of the project): where absent, a case warns
+# "SKIPPED: <file> not found" and CTest reports it as skipped, not passed.
 catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "
-                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS realdata TIMEOUT 600)
+                     PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}"
+                                SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS realdata TIMEOUT 600)
 
 # The command line's contract: --version and --help succeed, misuse exits with code 2.
 add_test(NAME cli.version COMMAND sortlast --version)

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <functional>
+#include <sys/resource.h>
 
 using namespace sortlast;
 
@@ -199,35 +200,92 @@ TEST_CASE("a 4096x4096 screen composites correctly at n = 2", "[numerics][large]
 }
 
 namespace {
-// 64 screens of 256 MiB: images cost memory only where pixels are written (pixel_buffer.hpp),
-// and the scene is generated again for each method instead of copied. Split into three test
-// cases so that `ctest -j2` runs them on both cores.
+// Peak resident memory of this process so far (getrusage: the kernel's high-water mark).
+double peak_rss_gib() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / (1024.0 * 1024.0); // ru_maxrss is in KiB
+}
+
+// Each of the three cases below must stay within this peak (tests/CMakeLists.txt runs them one
+// at a time beside light tests, so two at once stay far inside 24 GiB). What the memory is:
+// the 64 subimages kept sparse (2.6 GB of blob pixels), the 64 processors' screens where they
+// composite (about the same again), one pair of messages at a time, the exact double screen
+// (512 MiB) and the final image (256 MiB); measured 5.9-6.3 GiB on a 2-core VM (2026-12-18).
+// Before: 18.6 GB, because every test screen and message was dense; on kernels that make a
+// read of a never-written page resident (this VM class), reading 64 blank screens is 16 GiB.
+constexpr double kHeavyBudgetGiB = 8.0;
+
+// 64 screens of 256 MiB, kept sparse: the scene is made one screen at a time
+// (random_blob_sparse_scene).
 void check_4096_at_64(std::initializer_list<const char*> methods) {
   const int n = 64;
   const VisibilityOrder order = VisibilityOrder::uniform(6, true);
   const auto ftb = order.front_to_back(n);
-  const ImageD exact = composite_reference_double(random_blob_scene(4096, 4096, n, 64), ftb);
+  // made once (37 s of the VM's CPU) and copied for each method but the last, which takes it
+  std::vector<SparseSubimage> scene = random_blob_sparse_scene(4096, 4096, n, 64);
+  const ImageD exact = composite_reference_double(scene, ftb);
   const double bound = tree_composite_bound(n).max_abs();
+  std::size_t left = methods.size();
   for (const char* name : methods) {
     const InProcessResult r =
-        run_in_process(method_by_name(name), random_blob_scene(4096, 4096, n, 64), order);
+        run_in_process(method_by_name(name), --left == 0 ? std::move(scene) : scene, order);
     const double err = max_abs_difference(r.final_image, exact);
     INFO(name << ": error " << err << ", bound " << bound);
     REQUIRE(err <= bound);
     REQUIRE(r.final_image.count_nonblank() > 4096u * 4096u / 4);
   }
+  INFO("peak RSS " << peak_rss_gib() << " GiB, budget " << kHeavyBudgetGiB << " GiB");
+  CHECK(peak_rss_gib() <= kHeavyBudgetGiB);
 }
 } // namespace
 
-// (the three cases together run every method of all_methods(): checked by the first)
-TEST_CASE("a 4096x4096 screen at n = 64: BS and BSBRC and BSLC", "[numerics][heavy]") {
+TEST_CASE("in-process runs from sparse and from dense subimages do the same work", "[numerics]") {
+  // The sparse path (what the heavy cases below use) reads only rows that were written; its
+  // images, messages and counters must be those of the dense path, which reads every pixel.
+  const int w = 301, h = 173, n = 8;
+  const VisibilityOrder order = VisibilityOrder::uniform(3, true);
+  std::vector<Method> methods;
+  for (const Method* m : every_method())
+    methods.push_back(*m);
+  for (const char* name :
+       {"BSLBR-zlib", "BSLMBR-LZ4", "directsend-none-RLE", "radixk4x2-BR-raw", "tree-MBR-RLE"})
+    methods.push_back(method_by_name(name));
+  for (const Method& m : methods) {
+    const InProcessResult dense = run_in_process(m, random_blob_scene(w, h, n, 7), order);
+    const InProcessResult sparse = run_in_process(m, random_blob_sparse_scene(w, h, n, 7), order);
+    INFO(m.name);
+    REQUIRE(dense.final_image.count_nonblank() > 0);
+    REQUIRE(max_abs_difference(dense.final_image, sparse.final_image) == 0.0);
+    REQUIRE(dense.processors.size() == sparse.processors.size());
+    for (std::size_t p = 0; p < dense.processors.size(); ++p) {
+      const ProcessorTrace &a = dense.processors[p], &b = sparse.processors[p];
+      CHECK(a.prepare == b.prepare);
+      REQUIRE(a.stages.size() == b.stages.size());
+      for (std::size_t k = 0; k < a.stages.size(); ++k) {
+        CHECK(a.stages[k].pack == b.stages[k].pack);
+        CHECK(a.stages[k].absorb == b.stages[k].absorb);
+        CHECK(a.stages[k].bytes_sent() == b.stages[k].bytes_sent());
+        CHECK(a.stages[k].bytes_received() == b.stages[k].bytes_received());
+      }
+    }
+  }
+}
+
+// (the four cases together run every method of all_methods(): checked by the first). Each
+// makes the scene once; the last method takes it, the others a copy, so the method holding most
+// (BS, 6.5 GB, or BSBRC) runs last or alone.
+TEST_CASE("a 4096x4096 screen at n = 64: BS", "[numerics][heavy]") {
   std::vector<std::string> covered = {"BS",     "BSBRC",  "BSLC",   "BSLBR",
                                       "BSLBRC", "BSLMBR", "BSLMBRC"};
   std::vector<std::string> all;
   for (const Method& m : all_methods())
     all.push_back(m.name);
   REQUIRE(all == covered);
-  check_4096_at_64({"BS", "BSBRC", "BSLC"});
+  check_4096_at_64({"BS"});
+}
+TEST_CASE("a 4096x4096 screen at n = 64: BSLC and BSBRC", "[numerics][heavy]") {
+  check_4096_at_64({"BSLC", "BSBRC"});
 }
 TEST_CASE("a 4096x4096 screen at n = 64: BSLBR and BSLBRC", "[numerics][heavy]") {
   check_4096_at_64({"BSLBR", "BSLBRC"});

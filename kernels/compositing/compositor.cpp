@@ -78,12 +78,16 @@ Message ProcessorCompositor::pack_one(const Region& region, WorkCounters& counte
   Message m;
   m.footprint = make_footprint(region, method_.rect, br_, mbr_);
   if (method_.codec == Codec::Rle) {
-    m.rle = rle_encode(image_, m.footprint, counters);
+    m.rle = rle_encode(image_, m.footprint, counters, &written_rows_);
     m.payload_bytes = m.rle.bytes();
   } else {
     // raw, and the byte codecs' input: the footprint's pixels packed as they are
     m.raw.reserve(static_cast<std::size_t>(m.footprint.pixels));
     for (const RowSegment& s : m.footprint.segments) {
+      if (written_rows_[static_cast<std::size_t>(s.y)] == 0) { // blank: not read (rle_encode)
+        m.raw.resize(m.raw.size() + static_cast<std::size_t>(s.x1 - s.x0));
+        continue;
+      }
       const Pixel* row = image_.row(s.y);
       m.raw.insert(m.raw.end(), row + s.x0, row + s.x1);
     }

@@ -62,59 +62,96 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
                         [order](const CompositingTree&) { return order; });
 }
 
-InProcessResult run_schedule(const Method& method, const Schedule& schedule,
-                             std::vector<Image> subimages) {
-  const int n = static_cast<int>(subimages.size());
-  if (n != schedule.processors())
-    throw std::invalid_argument(
-        fmt::format("run_in_process: {} subimages for {} processors", n, schedule.processors()));
-  std::vector<ProcessorCompositor> procs;
-  procs.reserve(subimages.size());
-  for (int r = 0; r < n; ++r)
-    procs.emplace_back(method, schedule, r, std::move(subimages[static_cast<std::size_t>(r)]));
-
+namespace {
+// Runs every round over the processors' compositors. A processor packs just before it or a
+// processor it sends to absorbs (its image is still the one it had when the round began), and a
+// message is dropped once absorbed: binary swap at 4096^2 and n = 64 then holds a pair's
+// messages at a time, not the whole round's (16 GiB of raw messages at stage 1).
+InProcessResult run_compositors(const Schedule& schedule, std::vector<ProcessorCompositor> procs) {
+  const int n = static_cast<int>(procs.size());
+  const auto count = procs.size();
   InProcessResult result;
-  result.processors.resize(subimages.size());
-  for (int r = 0; r < n; ++r)
-    result.processors[static_cast<std::size_t>(r)].prepare =
-        procs[static_cast<std::size_t>(r)].prepare();
+  result.processors.resize(count);
+  for (std::size_t i = 0; i < count; ++i)
+    result.processors[i].prepare = procs[i].prepare();
 
   for (int k = 1; k <= schedule.rounds(); ++k) {
-    std::vector<std::vector<Message>> outbox(subimages.size());
-    std::vector<StageRecord> records(subimages.size());
-    // inbox[r]: (sender, index in the sender's outbox), senders ascending
-    std::vector<std::vector<std::pair<int, std::size_t>>> inbox(subimages.size());
-    for (int r = 0; r < n; ++r) {
-      const auto i = static_cast<std::size_t>(r);
+    std::vector<std::vector<Message>> outbox(count);
+    std::vector<StageRecord> records(count);
+    std::vector<bool> packed(count, false);
+    auto ensure_packed = [&](std::size_t i) {
+      if (packed[i]) return;
       outbox[i] = procs[i].pack(k, records[i].pack);
-      const Round& rd = procs[i].round(k);
-      record_sends(records[i], rd, outbox[i]);
-      for (std::size_t m = 0; m < outbox[i].size(); ++m)
-        inbox[static_cast<std::size_t>(rd.sends[m].to)].emplace_back(r, m);
-    }
+      record_sends(records[i], procs[i].round(k), outbox[i]);
+      packed[i] = true;
+    };
     for (int r = 0; r < n; ++r) {
       const auto i = static_cast<std::size_t>(r);
+      ensure_packed(i);
       const Round& rd = procs[i].round(k);
-      std::vector<const Message*> in;
+      std::vector<Message*> in;
       for (const Receive& rc : rd.receives) {
-        const auto it = std::lower_bound(inbox[i].begin(), inbox[i].end(),
-                                         std::pair<int, std::size_t>{rc.from, 0});
-        if (it == inbox[i].end() || it->first != rc.from)
+        const auto from = static_cast<std::size_t>(rc.from);
+        ensure_packed(from);
+        const std::vector<Send>& sends = procs[from].round(k).sends;
+        const auto it =
+            std::find_if(sends.begin(), sends.end(), [r](const Send& s) { return s.to == r; });
+        if (it == sends.end())
           throw std::logic_error(fmt::format("schedule {}: round {}: {} expects a message from {}",
                                              schedule.name(), k, r, rc.from));
-        const Message& msg = outbox[static_cast<std::size_t>(rc.from)][it->second];
+        Message& msg = outbox[from][static_cast<std::size_t>(it - sends.begin())];
         in.push_back(&msg);
         record_receive(records[i], rc, msg);
       }
-      procs[i].absorb(k, in, records[i].absorb);
+      procs[i].absorb(k, std::vector<const Message*>(in.begin(), in.end()), records[i].absorb);
+      for (Message* m : in) // each message has one receiver: its pixels are no longer needed
+        *m = Message{};
       result.processors[i].stages.push_back(std::move(records[i]));
     }
   }
-  for (int r = 0; r < n; ++r)
-    result.processors[static_cast<std::size_t>(r)].final_region =
-        procs[static_cast<std::size_t>(r)].owned();
+  for (std::size_t i = 0; i < count; ++i)
+    result.processors[i].final_region = procs[i].owned();
   result.final_image = gather(procs);
   return result;
+}
+
+void check_count(const Schedule& schedule, std::size_t subimages) {
+  if (static_cast<int>(subimages) != schedule.processors())
+    throw std::invalid_argument(fmt::format("run_in_process: {} subimages for {} processors",
+                                            subimages, schedule.processors()));
+}
+} // namespace
+
+InProcessResult run_schedule(const Method& method, const Schedule& schedule,
+                             std::vector<Image> subimages) {
+  check_count(schedule, subimages.size());
+  std::vector<ProcessorCompositor> procs;
+  procs.reserve(subimages.size());
+  for (std::size_t r = 0; r < subimages.size(); ++r)
+    procs.emplace_back(method, schedule, static_cast<int>(r), std::move(subimages[r]));
+  return run_compositors(schedule, std::move(procs));
+}
+
+InProcessResult run_schedule(const Method& method, const Schedule& schedule,
+                             std::vector<SparseSubimage> subimages) {
+  check_count(schedule, subimages.size());
+  std::vector<ProcessorCompositor> procs;
+  procs.reserve(subimages.size());
+  for (std::size_t r = 0; r < subimages.size(); ++r) {
+    procs.emplace_back(method, schedule, static_cast<int>(r), subimages[r]);
+    subimages[r] = SparseSubimage(); // the compositor holds its own screen now
+  }
+  return run_compositors(schedule, std::move(procs));
+}
+
+InProcessResult run_in_process(const Method& method, std::vector<SparseSubimage> subimages,
+                               const VisibilityOrder& order) {
+  if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
+  const auto schedule =
+      make_schedule(method.schedule, {subimages[0].width(), subimages[0].height(),
+                                      static_cast<int>(subimages.size()),
+                                      [order](const CompositingTree&) { return order; }});
+  return run_schedule(method, *schedule, std::move(subimages));
 }
 
 Image gather(const std::vector<ProcessorCompositor>& processors) {

@@ -63,6 +63,13 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
                                const VisibilityOrder& order);
 InProcessResult run_schedule(const Method& method, const Schedule& schedule,
                              std::vector<Image> subimages);
+// From sparse subimages (the renderer's form): only their stored pixels are validated and
+// written, so memory follows the pixels, not n screens; same results and work as from the dense
+// subimages.
+InProcessResult run_schedule(const Method& method, const Schedule& schedule,
+                             std::vector<SparseSubimage> subimages);
+InProcessResult run_in_process(const Method& method, std::vector<SparseSubimage> subimages,
+                               const VisibilityOrder& order);
 
 // Assembles the final image from each processor's owned region; throws if the regions do not
 // tile the screen exactly once.

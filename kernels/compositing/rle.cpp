@@ -16,18 +16,19 @@ std::uint64_t rle_alternating_bytes(std::uint64_t pixels) {
   return kRunHeaderBytes * runs + static_cast<std::uint64_t>(kPixelBytes) * nonblank;
 }
 
-RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters) {
+RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters,
+                     const std::vector<std::uint8_t>* written_rows) {
   RleStream out;
   // At most every pixel of the footprint is kept: reserving that once replaces the doubling
   // growth's copies and re-faulted pages (a fresh stream ran at 6 % of triad on DRAM-sized
   // images, docs/performance.md); pages never written are never made resident.
   out.pixels.reserve(static_cast<std::size_t>(footprint.pixels));
-  rle_encode(image, footprint, out, counters);
+  rle_encode(image, footprint, out, counters, written_rows);
   return out;
 }
 
 void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
-                WorkCounters& counters) {
+                WorkCounters& counters, const std::vector<std::uint8_t>* written_rows) {
   out.runs.clear();
   out.pixels.clear();
   RunHeader run;
@@ -35,6 +36,14 @@ void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
   // ends, and copy a non-blank stretch with one insert. The pixel-by-pixel loop it replaces
   // ran a mostly blank DRAM-sized image at 49 % of triad (docs/performance.md); same stream.
   for (const RowSegment& seg : footprint.segments) {
+    if (written_rows && (*written_rows)[static_cast<std::size_t>(seg.y)] == 0) {
+      if (run.nonblank > 0) { // a row never written is one blank stretch, not read
+        out.runs.push_back(run);
+        run = RunHeader{};
+      }
+      run.blank += static_cast<std::uint32_t>(seg.x1 - seg.x0);
+      continue;
+    }
     const Pixel* row = image.row(seg.y);
     int x = seg.x0;
     while (x < seg.x1) {

@@ -40,12 +40,16 @@ std::uint64_t rle_worst_case_bytes(std::uint64_t pixels);
 // Exact bytes() of the alternating pattern (non-blank, blank, non-blank, ...).
 std::uint64_t rle_alternating_bytes(std::uint64_t pixels);
 
-RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters);
+// `written_rows` (one flag per screen row, or null: all written) names the rows that may hold
+// non-blank pixels: the others are encoded as blank without being read, because reading a page
+// never written makes it resident on some kernels (pixel_buffer.hpp). Same stream, same counters.
+RleStream rle_encode(const Image& image, const Footprint& footprint, WorkCounters& counters,
+                     const std::vector<std::uint8_t>* written_rows = nullptr);
 // Same, into a caller-owned buffer whose capacity is reused: fresh pages are expensive (on the
 // VMs this was measured on, faulting in a 64 MiB buffer costs more than encoding it), so a
 // long-lived send buffer is what a real implementation keeps.
 void rle_encode(const Image& image, const Footprint& footprint, RleStream& out,
-                WorkCounters& counters);
+                WorkCounters& counters, const std::vector<std::uint8_t>* written_rows = nullptr);
 
 // Checks that the stream covers the footprint exactly and that its pixel count matches its
 // headers; throws std::runtime_error naming the problem. Does not touch any image.

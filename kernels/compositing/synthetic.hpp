@@ -3,6 +3,7 @@
 // platforms: a SplitMix64 generator and explicit float conversion (no std:: distributions,
 // whose output is implementation-defined).
 #include "image.hpp"
+#include "sparse_image.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -36,5 +37,9 @@ Image random_sparse(int width, int height, double density, std::uint64_t seed,
 // n subimages of a sort-last scene: each holds a few random elliptical blobs, placed so they
 // overlap across subimages (as sub-volumes of one object do on screen).
 std::vector<Image> random_blob_scene(int width, int height, int n, std::uint64_t seed);
+// The same scene kept sparse (memory in proportion to its blobs, not n screens): made one
+// dense subimage at a time.
+std::vector<SparseSubimage> random_blob_sparse_scene(int width, int height, int n,
+                                                     std::uint64_t seed);
 
 } // namespace sortlast

@@ -268,7 +268,14 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
     nlohmann::json row;
     row["model"] = model->name;
     const auto t0 = clock::now();
-    const LadderPrediction p = model->predict(context);
+    LadderPrediction p;
+    try {
+      p = model->predict(context);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::runtime_error& e) { // say which rung: "case ... timed out" alone does not
+      throw std::runtime_error(fmt::format("rung {}: {}", model->name, e.what()));
+    }
     row["cases"] = p.cases;
     if (!p.status.empty()) row["status"] = p.status;
     row["wall_s"] = since(t0);

@@ -1,6 +1,7 @@
 #include "fork_pool.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
@@ -62,6 +63,8 @@ struct Child {
   pid_t pid;
   std::size_t index;
   std::string output;
+  std::chrono::steady_clock::time_point started = std::chrono::steady_clock::now();
+  bool timed_out = false;
 };
 
 bool write_all(int fd, const std::string& s) {
@@ -165,6 +168,14 @@ void run_forked(const ForkJobs& jobs, int parallel) {
       if (errno == EINTR) continue; // a signal: handled at the top of the loop
       throw std::runtime_error("poll failed");
     }
+    if (jobs.timeout_s > 0) // a child past its time is killed; its pipe then ends below
+      for (auto& [fd, c] : running.children)
+        if (!c.timed_out &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - c.started).count() >
+                jobs.timeout_s) {
+          ::kill(c.pid, SIGKILL);
+          c.timed_out = true;
+        }
     for (const pollfd& p : fds) {
       if (p.revents == 0) continue;
       Child& c = running.children.at(p.fd);
@@ -181,9 +192,15 @@ void run_forked(const ForkJobs& jobs, int parallel) {
       while (::waitpid(c.pid, &status, 0) < 0 && errno == EINTR) {
       }
       const std::size_t index = c.index;
+      const bool timed_out = c.timed_out;
       std::string output = std::move(c.output);
       running.children.erase(p.fd);
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+      if (timed_out) {
+        if (failure.empty())
+          failure = fmt::format("case {} timed out: still running after {} s of wall time "
+                                "(killed; the limit is --case-timeout)",
+                                jobs.label(index), jobs.timeout_s);
+      } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
         jobs.on_done(index, std::move(output)); // valid even when the run is stopping
       } else if (failure.empty() && StopOnSignal::received() == 0) {
         failure = fmt::format("case {} failed ({})", jobs.label(index),

@@ -27,6 +27,9 @@ struct ForkJobs {
   std::function<std::string(std::size_t)> label; // names a job in messages
   // in the parent, as each job's result arrives (in completion order)
   std::function<void(std::size_t, std::string&&)> on_done;
+  // A child running longer than this (seconds of wall time; 0: no limit) is killed and the run
+  // fails naming its job, so a hung child cannot make the parent wait forever.
+  double timeout_s = 0;
 };
 
 // Throws std::runtime_error naming the first job that failed (its child printed why), after the

@@ -3,6 +3,7 @@
 #include "fork_pool.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 #include <fmt/format.h>
 #include <map>
@@ -31,19 +32,36 @@ pid_t spawn(const ChildJob& job) {
 } // namespace
 
 void run_children(const std::vector<ChildJob>& jobs, int parallel,
-                  const std::function<void(std::size_t)>& on_done) {
+                  const std::function<void(std::size_t)>& on_done, double timeout_s) {
   parallel = std::max(1, parallel);
+  using clock = std::chrono::steady_clock;
   std::map<pid_t, std::size_t> running;
+  std::map<pid_t, clock::time_point> started;
+  std::map<pid_t, bool> killed;
   std::size_t next = 0;
   std::string failure;
   while (next < jobs.size() || !running.empty()) {
     while (failure.empty() && next < jobs.size() && static_cast<int>(running.size()) < parallel) {
-      running[spawn(jobs[next])] = next;
+      const pid_t child = spawn(jobs[next]);
+      running[child] = next;
+      started[child] = clock::now();
       ++next;
     }
     if (running.empty()) break;
     int status = 0;
-    const pid_t pid = StopOnSignal::received() != 0 ? -1 : ::waitpid(-1, &status, 0);
+    // with a limit, poll (every 50 ms) so that a child past its time can be killed
+    pid_t pid = 0;
+    while (StopOnSignal::received() == 0 &&
+           (pid = ::waitpid(-1, &status, timeout_s > 0 ? WNOHANG : 0)) == 0) {
+      for (const auto& [child, index] : running)
+        if (!killed[child] &&
+            std::chrono::duration<double>(clock::now() - started[child]).count() > timeout_s) {
+          ::kill(child, SIGKILL);
+          killed[child] = true;
+        }
+      ::usleep(50000);
+    }
+    if (StopOnSignal::received() != 0) pid = -1;
     if (StopOnSignal::received() != 0) {
       // a stop signal (StopOnSignal records it; waitpid returns EINTR): the running children are
       // told to stop and reaped, then Interrupted
@@ -62,7 +80,12 @@ void run_children(const std::vector<ChildJob>& jobs, int parallel,
     if (it == running.end()) continue;
     const std::size_t index = it->second;
     running.erase(it);
-    if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
+    if (killed[pid]) {
+      if (failure.empty())
+        failure = fmt::format("case {} timed out: still running after {} s of wall time "
+                              "(killed; the limit is --case-timeout)",
+                              jobs[index].label, timeout_s);
+    } else if (WIFEXITED(status) && WEXITSTATUS(status) == 0) {
       if (failure.empty()) on_done(index);
     } else if (failure.empty()) {
       failure = fmt::format("case {} failed ({})", jobs[index].label,

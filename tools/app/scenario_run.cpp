@@ -58,7 +58,8 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
       }
   total = children.size();
   try {
-    run_children(children, o.jobs, [&](std::size_t) { progress(); });
+    run_children(
+        children, o.jobs, [&](std::size_t) { progress(); }, o.case_timeout_s);
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -158,6 +159,7 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
       docs[i] = std::move(j);
       progress();
     };
+    jobs.timeout_s = o.case_timeout_s;
     run_forked(jobs, o.jobs);
     for (std::size_t i = 0; i < cases.size(); ++i)
       grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));

@@ -14,6 +14,9 @@ struct RunOptions {
   bool quiet = false;
   std::vector<std::string> methods; // empty: the scenario's
   bool per_process = false;         // run each case as `sortlast case` (the path before fork_pool)
+  // wall seconds one case's child may run before it is killed and the run fails naming the case
+  // (0: no limit). The largest case measured, a live 1024-processor frame, takes about 5 s.
+  double case_timeout_s = 1800;
 };
 
 // The results document: {"scenario", "code_version", "machine", "cases": [...], "wall_s"}.

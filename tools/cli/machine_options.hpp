@@ -31,6 +31,10 @@ inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {
                   "subimage and work-trace cache (default: $SORTLAST_CACHE_DIR, else "
                   "$XDG_CACHE_HOME/sortlast, else ~/.cache/sortlast)")
       ->capture_default_str();
+  cmd->add_option("--case-timeout", o.case_timeout_s,
+                  "wall seconds a case may run before it is killed and the run fails (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   // the path before fork_pool: `sortlast case` per case (benchmarks and equivalence tests)
   cmd->add_flag("--per-process", o.per_process, "")->group("");
 }
