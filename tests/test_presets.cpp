@@ -19,14 +19,14 @@ float alpha(const std::string& preset, float hu) {
 } // namespace
 
 TEST_CASE("every preset is in HU and leaves air and lung clear", "[presets]") {
-  REQUIRE(transfer_function_preset_names().size() == 3);
+  REQUIRE(transfer_function_preset_names().size() == 4);
   for (const std::string& name : transfer_function_preset_names()) {
     INFO(name);
     const TransferFunction tf = transfer_function_preset(name);
     REQUIRE(tf.units() == TfUnits::Value);
     REQUIRE(tf.at(-1000.0f).alpha == 0.0f); // air
     REQUIRE(tf.at(-850.0f).alpha == 0.0f);  // lung
-    REQUIRE(tf.at(1200.0f).alpha >= 0.4f);  // cortical bone is dense in all three
+    REQUIRE(tf.at(1200.0f).alpha >= 0.4f);  // cortical bone is dense in all four
   }
 }
 
@@ -43,6 +43,18 @@ TEST_CASE("ct-vessels-bone shows contrast blood and bone and not soft tissue", "
   REQUIRE(alpha("ct-vessels-bone", 1200.0f) > 0.6f); // bone
   REQUIRE(alpha("ct-vessels-bone", 60.0f) == 0.0f);  // liver, muscle
   REQUIRE(alpha("ct-vessels-bone", 130.0f) == 0.0f); // just below the vessel threshold
+}
+
+TEST_CASE("ct-abdomen clears fat and gas and keeps organs translucent", "[presets]") {
+  CHECK(alpha("ct-abdomen", -1000.0f) == 0.0f); // bowel gas
+  CHECK(alpha("ct-abdomen", -100.0f) == 0.0f);  // subcutaneous and visceral fat
+  CHECK(alpha("ct-abdomen", -40.0f) == 0.0f);   // the fat range's upper end
+  const float liver = alpha("ct-abdomen", 55.0f);
+  CHECK(liver > 0.0f);
+  CHECK(liver < 0.01f);                               // 30 cm of organs stays translucent
+  CHECK(alpha("ct-abdomen", 250.0f) > 10.0f * liver); // contrast vessels stand out
+  // fat is where it differs from ct-soft-tissue, which keeps fat faintly visible
+  CHECK(alpha("ct-soft-tissue", -100.0f) > 0.0f);
 }
 
 TEST_CASE("ct-soft-tissue keeps the skin translucent", "[presets]") {
@@ -68,7 +80,7 @@ TEST_CASE("a preset classifies phantom voxels stored as HU + 1024", "[presets]")
 TEST_CASE("an unknown preset name is an error listing the valid ones", "[presets]") {
   REQUIRE_THROWS_WITH(transfer_function_preset("ct-lung"),
                       Contains("unknown transfer function preset 'ct-lung'") &&
-                          Contains("ct-bone, ct-vessels-bone, ct-soft-tissue"));
+                          Contains("ct-bone, ct-vessels-bone, ct-soft-tissue, ct-abdomen"));
 }
 
 TEST_CASE("scenarios name a preset as a string or give points", "[presets]") {
@@ -91,7 +103,7 @@ TEST_CASE("scenarios name a preset as a string or give points", "[presets]") {
       load_scenario(dir.write("c.toml", "[scene]\nvolume = \"belly\"\n\ntransfer_function = "
                                         "\"ct-lung\"\n")),
       Contains("c.toml:4: scene.transfer_function: unknown transfer function preset "
-               "'ct-lung': expected one of ct-bone, ct-vessels-bone, ct-soft-tissue"));
+               "'ct-lung': expected one of ct-bone, ct-vessels-bone, ct-soft-tissue, ct-abdomen"));
   REQUIRE_THROWS_WITH(
       load_scenario(dir.write("d.toml", "[scene]\nvolume = \"belly\"\ntransfer_function = 3\n")),
       Contains("d.toml:3: scene.transfer_function: expected a preset name"));

@@ -89,8 +89,18 @@ TransferFunction default_transfer_function(const std::string& phantom) {
 // clear, contrast vessels and bone as in CT-Muscle:
 //   HU     -1024  -160  -60     40     150   220   420   3071
 //   alpha   0     0     0.0005  0.004  0.01  0.2   0.5   0.6
+// ct-abdomen: the clinical abdominal look, soft tissue and organs with fat and gas transparent.
+// Breakpoints from the published tissue ranges, not from any fit: gas at -1000 HU; adipose
+// tissue -190 to -30 HU (the threshold of CT body-composition studies, e.g. Yoshizumi et al.,
+// Radiology 211 (1999) 283); soft tissue and organs +20 to +80 HU (muscle ~40, liver ~55), the
+// centre of the abdominal soft-tissue window W400/L40 (Radiopaedia, "Windowing (CT)");
+// contrast-enhanced vessels 150-300 HU; bone above 300 HU. Alpha is zero up to -30 HU (fat and
+// gas clear), the soft-tissue opacities are ct-soft-tissue's, vessels and bone as ct-soft-tissue:
+//   HU     -1024  -30   20      60     150   300   700   3071
+//   alpha   0     0     0.003   0.006  0.02  0.3   0.55  0.6
 const std::vector<std::string>& transfer_function_preset_names() {
-  static const std::vector<std::string> names{"ct-bone", "ct-vessels-bone", "ct-soft-tissue"};
+  static const std::vector<std::string> names{"ct-bone", "ct-vessels-bone", "ct-soft-tissue",
+                                              "ct-abdomen"};
   return names;
 }
 
@@ -118,6 +128,16 @@ TransferFunction transfer_function_preset(const std::string& name) {
                              {150.0f, 0.88f, 0.45f, 0.35f, 0.01f},
                              {220.0f, 0.9f, 0.2f, 0.15f, 0.2f},
                              {420.0f, 1.0f, 0.94f, 0.95f, 0.5f},
+                             {3071.0f, 1.0f, 1.0f, 1.0f, 0.6f}},
+                            TfUnits::Value);
+  if (name == "ct-abdomen")
+    return TransferFunction({{-1024.0f, 0, 0, 0, 0},
+                             {-30.0f, 0.75f, 0.45f, 0.35f, 0},
+                             {20.0f, 0.85f, 0.55f, 0.45f, 0.003f},
+                             {60.0f, 0.88f, 0.50f, 0.40f, 0.006f},
+                             {150.0f, 0.9f, 0.3f, 0.25f, 0.02f},
+                             {300.0f, 0.95f, 0.2f, 0.15f, 0.3f},
+                             {700.0f, 1.0f, 0.94f, 0.85f, 0.55f},
                              {3071.0f, 1.0f, 1.0f, 1.0f, 0.6f}},
                             TfUnits::Value);
   std::string valid;

@@ -45,7 +45,8 @@ TransferFunction default_transfer_function(const std::string& phantom);
 // map. transfer_function.cpp gives each one's control points and where its shape comes from:
 // - "ct-bone": bone only (cortical bone opaque; contrast blood, soft tissue and air clear);
 // - "ct-vessels-bone": contrast-enhanced vessels (~150-500 HU) and bone, soft tissue clear;
-// - "ct-soft-tissue": translucent skin and soft tissue, contrast vessels and bone denser.
+// - "ct-soft-tissue": translucent skin and soft tissue, contrast vessels and bone denser;
+// - "ct-abdomen": soft tissue and organs translucent with fat and gas fully transparent.
 const std::vector<std::string>& transfer_function_preset_names();
 // Throws std::invalid_argument for an unknown name (listing the valid ones).
 TransferFunction transfer_function_preset(const std::string& name);

@@ -222,6 +222,16 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
             "expected a finite number >= 0 (0 fits the volume)");
     s.pixel_size = *ps;
   }
+  if (auto z = r.get<float>("zoom", "a number")) {
+    // relative to the fitted framing, so it means the same for any volume: the fit keeps the
+    // whole volume box on screen over the sweep, a zoom > 1 crops it (the study's screens were
+    // filled by the body, docs/scene-identification.md)
+    require(r, "zoom", std::isfinite(*z) && *z >= 0.25f && *z <= 16.0f,
+            "expected a magnification of the fitted framing in [0.25, 16]");
+    require(r, "zoom", s.pixel_size == 0.0f,
+            "expected no zoom beside a pixel_size (zoom scales the fitted framing)");
+    s.zoom = *z;
+  }
   if (auto st = r.get<float>("step", "a number")) {
     require(r, "step", *st > 0.0f && *st <= 16.0f,
             "expected a sampling step in (0, 16] (voxels, or mm with spacing)");
@@ -313,7 +323,8 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     }
   } else if (tfn && !tfn->is_table()) {
     r.fail(tfn, "transfer_function",
-           "expected a preset name (\"ct-bone\", \"ct-vessels-bone\", \"ct-soft-tissue\") or a "
+           "expected a preset name (\"ct-bone\", \"ct-vessels-bone\", \"ct-soft-tissue\", "
+           "\"ct-abdomen\") or a "
            "table with points");
   } else if (const toml::table* tf = r.subtable("transfer_function")) {
     s.transfer_function = read_transfer_function(r, *tf, s.tf_units);

@@ -33,6 +33,7 @@ struct SceneSpec {
   std::string tf_preset; // transfer_function = "NAME": its points fill the two fields above
   int width = 512, height = 512;
   ViewSweep sweep;
+  float zoom = 1.0f; // with pixel_size 0: the fitted framing magnified (pixel size fitted / zoom)
   float pixel_size = 0.0f; // physical units (voxels, or mm with spacing) per pixel; 0 fits
   float step = 1.0f;       // ray sampling step, physical units
   std::array<float, 3> background{0, 0, 0};

@@ -134,8 +134,10 @@ std::string SceneRenderer::volume_identity() {
 }
 
 Camera SceneRenderer::camera(int view) {
-  return orbit_camera(bounds(), scene_.sweep, view, scene_.width, scene_.height, scene_.pixel_size,
-                      spacing());
+  Camera c = orbit_camera(bounds(), scene_.sweep, view, scene_.width, scene_.height,
+                          scene_.pixel_size, spacing());
+  if (scene_.pixel_size == 0.0f) c.pixel_size /= scene_.zoom; // the fitted framing, magnified
+  return c;
 }
 
 Spacing SceneRenderer::spacing() {
@@ -167,6 +169,7 @@ std::string SceneRenderer::cache_key(const CompositingTree& tree, int view) {
   }
   if (scene_.sweep.tilt_deg != 0.0f) k["tilt_deg"] = scene_.sweep.tilt_deg;
   k["pixel_size"] = scene_.pixel_size;
+  if (scene_.zoom != 1.0f) k["zoom"] = scene_.zoom; // (absent at 1: old keys stay valid)
   k["step"] = scene_.step;
   k["brick"] = kSettings.brick;
   k["termination"] = kSettings.termination;
