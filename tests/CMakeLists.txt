@@ -43,7 +43,7 @@ target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(sortlast-sim-tests sortlast)
-catch_discover_tests(sortlast-sim-tests TEST_SPEC "~[scenario]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
+catch_discover_tests(sortlast-sim-tests TEST_SPEC "~[scenario]~[heavy]~[pool-helper]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
 # Heavier numerical sweeps (n up to 1024 over four link rates): label `heavy`.
 catch_discover_tests(sortlast-sim-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900)
@@ -59,7 +59,9 @@ catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES F
 # only, so what CTest -j2 may hold at once stays under 9 GiB of the 24 GiB machine.
 catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900
-                                RESOURCE_LOCK screen-4096-memory)
+                                RESOURCE_LOCK screen-4096-memory COST 10000)
+# (COST: CTest starts the chain of four first, so the rest of the suite runs beside it on the
+# other core, instead of the four running alone at the end of a fresh build's first run)
 # Real CT volumes from ../shared/data (not part of the project): where absent, a case warns
 # "SKIPPED: <file> not found" and CTest reports it as skipped, not passed.
 catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "

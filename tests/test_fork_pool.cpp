@@ -77,6 +77,7 @@ TEST_CASE("an exec'd child past its time limit is killed and the failure names i
   CHECK(seconds_since(t0) < 20);
 }
 
+// Not a test: the child that the case above runs (tests/CMakeLists.txt leaves it out of CTest).
 TEST_CASE("pool helper: sleeps for a minute", "[.pool-helper]") {
   std::this_thread::sleep_for(std::chrono::seconds(60));
 }

@@ -72,7 +72,9 @@ def main():
     # the variant scenarios sit beside the base so that its relative paths still resolve
     variants = []
     names = [k for k, _ in knobs]
-    for i, values in enumerate(itertools.product(*[v for _, v in knobs])):
+    settings = list(itertools.product(*[v for _, v in knobs]))
+    total = len(settings)
+    for i, values in enumerate(settings):
         setting = dict(zip(names, values))
         scen = os.path.join(os.path.dirname(base), f".identify-{os.getpid()}-{i:02d}.toml")
         result = os.path.join(work, f"variant-{i:02d}.json")
@@ -91,27 +93,35 @@ def main():
         variants.append({"index": i, "setting": setting, "score": score, "errors": errors,
                          "breakdown_ms": ours})
         print(f"variant {i:2d} {setting}: T_{column} score {100 * score:.1f} %", flush=True)
+        # the report so far after every variant (a long run stopped early still says what it did)
+        write_files(a, grid, column, paper, variants, total)
 
+    best = write_files(a, grid, column, paper, variants, total)
+    print(f"best: variant {best['index']} {best['setting']} ({100 * best['score']:.1f} %); "
+          f"wrote {a.out}")
+
+
+def write_files(a, grid, column, paper, variants, total):
     best = min(variants, key=lambda v: v["score"])
     with open(a.out + ".tmp", "w") as f:
-        write_report(f, a, grid, column, paper, variants, best)
+        write_report(f, a, grid, column, paper, variants, best, total)
     os.replace(a.out + ".tmp", a.out)
     if a.json:
         with open(a.json + ".tmp", "w") as f:
             json.dump({"grid": a.grid, "column": column, "variants": variants,
                        "best": best["index"]}, f, indent=1)
         os.replace(a.json + ".tmp", a.json)
-    print(f"best: variant {best['index']} {best['setting']} ({100 * best['score']:.1f} %); "
-          f"wrote {a.out}")
+    return best
 
 
-def write_report(f, a, grid, column, paper, variants, best):
+def write_report(f, a, grid, column, paper, variants, best, total):
     methods = list(paper)
     knob_names = list(grid["grid"])
     f.write("<!-- written by tools/identify-scene.sh; do not edit by hand -->\n")
-    f.write(f"Grid `{a.grid}` ({len(variants)} variants), every variant at the priors "
+    done = "" if len(variants) == total else f", {len(variants)} of them scored so far"
+    f.write(f"Grid `{a.grid}` ({total} variants{done}), every variant at the priors "
             f"`{a.costs}` (nothing fitted), n = 64, 12 views. Score: mean over the seven rows of "
-            f"|T_{column} - paper| / paper. Best: variant {best['index']}.\n\n")
+            f"|T_{column} - paper| / paper. {'Best' if not done else 'Best so far'}: variant {best['index']}.\n\n")
     head = "| # | " + " | ".join(knob_names) + f" | T_{column} score | " + \
         " | ".join(f"{m} T_{column}" for m in methods) + " |\n"
     f.write(head)

@@ -46,6 +46,11 @@ bad_case(scenario.step_nan EXIT 1 TEXT "step_nan.toml:4: scene.step: expected"
          ARGS run ${s}/step_nan.toml --out @OUT@/r.json)
 bad_case(scenario.pixel_size_inf EXIT 1 TEXT "pixel_size_inf.toml:4: scene.pixel_size: expected"
          ARGS run ${s}/pixel_size_inf.toml --out @OUT@/r.json)
+bad_case(scenario.zoom_zero EXIT 1 TEXT "zoom_zero.toml:4: scene.zoom: expected a magnification"
+         ARGS run ${s}/zoom_zero.toml --out @OUT@/r.json)
+bad_case(scenario.zoom_with_pixel_size EXIT 1
+         TEXT "zoom_with_pixel_size.toml:4: scene.zoom: expected no zoom beside a pixel_size"
+         ARGS run ${s}/zoom_with_pixel_size.toml --out @OUT@/r.json)
 bad_case(scenario.azimuth_nan EXIT 1 TEXT "azimuth_nan.toml:4: scene.azimuth_offset_deg: expected"
          ARGS run ${s}/azimuth_nan.toml --out @OUT@/r.json)
 bad_case(scenario.screen_negative EXIT 1 TEXT "screen_negative.toml:3: scene.screen: expected"

@@ -61,7 +61,6 @@ void run_children(const std::vector<ChildJob>& jobs, int parallel,
         }
       ::usleep(50000);
     }
-    if (StopOnSignal::received() != 0) pid = -1;
     if (StopOnSignal::received() != 0) {
       // a stop signal (StopOnSignal records it; waitpid returns EINTR): the running children are
       // told to stop and reaped, then Interrupted
