@@ -1,4 +1,4 @@
-#include "bandwidth_report.hpp"
+#include "bench/bandwidth_report.hpp"
 
 #include <fmt/format.h>
 

@@ -10,14 +10,14 @@
 // 256 x 256 x 365, to keep the bench quick) through the ct-vessels-bone preset, rendered whole
 // at 512 x 512: a rendered image's smooth colours; "blobs", one subimage of the random-blob
 // scene (synthetic.hpp): random colours, the hardest case for a byte codec.
-#include "bounding.hpp"
-#include "camera.hpp"
-#include "codec.hpp"
-#include "footprint.hpp"
-#include "phantoms.hpp"
-#include "raycast.hpp"
-#include "synthetic.hpp"
-#include "transfer_function.hpp"
+#include "compositing/bounding.hpp"
+#include "scene/camera.hpp"
+#include "compositing/codecs/codec.hpp"
+#include "compositing/footprint.hpp"
+#include "scene/phantoms/phantoms.hpp"
+#include "scene/raycast.hpp"
+#include "compositing/synthetic.hpp"
+#include "scene/transfer_function.hpp"
 
 #include <benchmark/benchmark.h>
 #include <cstring>

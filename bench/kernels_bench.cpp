@@ -3,10 +3,10 @@
 //
 // Bytes counted per kernel are the bytes it must move at least (16 B per pixel read or
 // written), so "fraction of bandwidth" says how close a kernel runs to the memory system.
-#include "bandwidth_report.hpp"
-#include "memory_levels.hpp"
+#include "bench/bandwidth_report.hpp"
+#include "bench/memory_levels.hpp"
 
-#include "image.hpp"
+#include "compositing/image.hpp"
 
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>

@@ -3,13 +3,13 @@
 // Bytes counted per kernel are the bytes it must move at least (16 B per pixel read or
 // written), as in kernels_bench.cpp, so a kernel's GB/s over the same level's triad (or, for
 // the scans, its plain read) says how close it runs to that level of the memory system.
-#include "memory_levels.hpp"
+#include "bench/memory_levels.hpp"
 
-#include "bounding.hpp"
-#include "footprint.hpp"
-#include "over.hpp"
-#include "rle.hpp"
-#include "synthetic.hpp"
+#include "compositing/bounding.hpp"
+#include "compositing/footprint.hpp"
+#include "compositing/over.hpp"
+#include "compositing/codecs/rle.hpp"
+#include "compositing/synthetic.hpp"
 
 #include <algorithm>
 #include <benchmark/benchmark.h>

@@ -2,7 +2,7 @@
 // One case (a method, a view, n = the communicator's size) run by real MPI ranks: each rank
 // takes its subimage from the scene cache, runs the method through the shared round driver on
 // the MPI transport, and rank 0 gathers the breakdown, the work trace and the final image.
-#include "app/case_setup.hpp"
+#include "tools/study/case_setup.hpp"
 
 #include <mpi.h>
 #include <nlohmann/json.hpp>

@@ -1,6 +1,6 @@
-#include "mpi_transport.hpp"
+#include "mpi/mpi_transport.hpp"
 
-#include "wire.hpp"
+#include "compositing/wire.hpp"
 
 #include <algorithm>
 #include <climits>

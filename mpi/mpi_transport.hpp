@@ -8,9 +8,9 @@
 // before every partner has posted. Each rank records when it posted each phase; after the frame
 // (outside the timed region) the ranks share those times and every phase is split at the
 // latest partner post (split_at_partner_posts). During the frame a phase counts as transfer.
-#include "method.hpp"
-#include "timeline.hpp"
-#include "transport.hpp"
+#include "compositing/method.hpp"
+#include "sim/model/timeline.hpp"
+#include "sim/model/transport.hpp"
 
 #include <mpi.h>
 #include <vector>

@@ -1,26 +1,33 @@
-# The model's pure part (no SimGrid, no MPI): cost model, platform files, system model, work
-# sources and the round driver every transport shares. The MPI backend links only this.
+# The simulator, one library per folder; includes are rooted at the project ("sim/model/...").
+#   model/    the pure part (no SimGrid, no MPI): cost model, platform files, system model, work
+#             sources and the round driver every transport shares. The MPI backend links only
+#             this.
+#   analytic/ the ladder's engine-free rungs: the closed form, the contention-free task graph
+#             (dag) and the network bound. No SimGrid either.
+#   simgrid/  SimGrid glue: the engine owner, the platform builder, the S4U transport and actors.
 add_library(sortlast_model STATIC
-  cost_model.cpp
-  platform_file.cpp
-  round_driver.cpp
-  system_model.cpp
-  toml_file.cpp
-  work_source.cpp
+  model/cost_model.cpp
+  model/platform_file.cpp
+  model/round_driver.cpp
+  model/system_model.cpp
+  model/toml_file.cpp
+  model/work_source.cpp
 )
-target_include_directories(sortlast_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(sortlast_model PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sortlast_model PUBLIC sortlast_kernels tomlplusplus::tomlplusplus fmt::fmt)
 
-# SimGrid glue: the engine owner, the S4U transport and actors, and the models built on them.
-add_library(sortlast_sim STATIC
-  analytic_model.cpp
-  case_run.cpp
-  compositing_actor.cpp
-  dag_model.cpp
-  network_bound.cpp
-  platform_build.cpp
-  s4u_transport.cpp
-  simulation.cpp
+add_library(sortlast_analytic STATIC
+  analytic/analytic_model.cpp
+  analytic/dag_model.cpp
+  analytic/network_bound.cpp
 )
-target_include_directories(sortlast_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sortlast_sim PUBLIC sortlast_model PkgConfig::SIMGRID Boost::boost)
+target_link_libraries(sortlast_analytic PUBLIC sortlast_model PRIVATE Boost::boost)
+
+add_library(sortlast_sim STATIC
+  simgrid/case_run.cpp
+  simgrid/compositing_actor.cpp
+  simgrid/platform_build.cpp
+  simgrid/s4u_transport.cpp
+  simgrid/simulation.cpp
+)
+target_link_libraries(sortlast_sim PUBLIC sortlast_model PkgConfig::SIMGRID)

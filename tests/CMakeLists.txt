@@ -1,44 +1,57 @@
 include(Catch)
+# The test sources mirror the code: kernels/, sim/, tools/ (one test_*.cpp per subject), with the
+# shared helpers (a naive oracle, temporary folders, forking a simulation) in support/.
 # A CTest entry whose name matches no Catch2 case would otherwise pass without running anything.
 set(no_case_ran "No test cases matched|No tests ran")
 
 add_executable(sortlast-tests
-  main.cpp
-  test_over.cpp
-  test_region.cpp
-  test_bounding.cpp
-  test_least_squares.cpp
-  test_system_model.cpp
-  test_rle.cpp
-  test_codecs.cpp
-  test_wire.cpp
-  test_round_driver.cpp
-  test_schedule.cpp
-  test_schedules.cpp
-  test_methods.cpp
-  test_naive_packer.cpp
-  test_numerics.cpp
-  test_bad_input.cpp
-  test_memory_estimate.cpp
-  test_render.cpp
-  test_scenario.cpp
-  test_scene.cpp
-  test_volume_io.cpp
-  test_realdata.cpp
-  test_platform_files.cpp
-  test_presets.cpp
-  test_phantoms_textured.cpp
+  support/main.cpp
+  kernels/test_bad_input.cpp
+  kernels/test_bounding.cpp
+  kernels/test_codecs.cpp
+  kernels/test_memory_estimate.cpp
+  kernels/test_methods.cpp
+  kernels/test_naive_packer.cpp
+  kernels/test_numerics.cpp
+  kernels/test_over.cpp
+  kernels/test_phantoms_textured.cpp
+  kernels/test_region.cpp
+  kernels/test_render.cpp
+  kernels/test_rle.cpp
+  kernels/test_schedule.cpp
+  kernels/test_schedules.cpp
+  kernels/test_volume_io.cpp
+  kernels/test_wire.cpp
+  sim/test_platform_files.cpp
+  sim/test_round_driver.cpp
+  sim/test_system_model.cpp
+  tools/test_least_squares.cpp
+  tools/test_presets.cpp
+  tools/test_realdata.cpp
+  tools/test_scenario.cpp
+  tools/test_scene.cpp
 )
 # zlib: test inputs; zlib and LZ4: the codec tests' sizes, from the libraries directly
 target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB PkgConfig::LZ4)
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
-add_executable(sortlast-sim-tests main.cpp test_sim.cpp test_sim_precision.cpp test_scenario_run.cpp
-  test_topology.cpp
-  test_results_json.cpp
-  test_cli_small_runs.cpp test_render_png.cpp test_sim_schedules.cpp test_sim_system_model.cpp test_calibration.cpp test_sweep.cpp
-  test_cache_safety.cpp test_fork_pool.cpp)
+add_executable(sortlast-sim-tests
+  support/main.cpp
+  sim/test_sim.cpp
+  sim/test_sim_precision.cpp
+  sim/test_sim_schedules.cpp
+  sim/test_sim_system_model.cpp
+  sim/test_topology.cpp
+  tools/test_cache_safety.cpp
+  tools/test_calibration.cpp
+  tools/test_cli_small_runs.cpp
+  tools/test_fork_pool.cpp
+  tools/test_render_png.cpp
+  tools/test_results_json.cpp
+  tools/test_scenario_run.cpp
+  tools/test_sweep.cpp
+)
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG::PNG) # PNG: decoding render's output
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_PROGRAM="$<TARGET_FILE:sortlast>" SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
@@ -55,7 +68,7 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
 catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
 # Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in four cases): label
 # `heavy`. Each peaks at 6.2-6.3 GiB and checks its own peak against an 8 GiB budget
-# (kHeavyBudgetGiB in test_numerics.cpp); the lock runs them one at a time, beside light tests
+# (kHeavyBudgetGiB in kernels/test_numerics.cpp); the lock runs them one at a time, beside light tests
 # only, so what CTest -j2 may hold at once stays under 9 GiB of the 24 GiB machine.
 catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900
@@ -77,14 +90,14 @@ foreach(bad "--no-such-flag" "no-such-subcommand" "demo;--n;6" "demo;--bogus")
   string(REPLACE ";" "_" name "${bad}")
   add_test(NAME cli.misuse${name}
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> "-DARGS=${bad}" -DEXPECT=2
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_exit.cmake)
   set_tests_properties(cli.misuse${name} PROPERTIES LABELS unit)
 endforeach()
 # A missing file or a directory is a bad file: exit code 1 and one line naming it (README).
 function(expect_bad_file name text) # the program's arguments follow
   add_test(NAME cli.bad_file.${name}
            COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> "-DARGS=${ARGN}" -DEXPECT=1
-                   "-DEXPECT_TEXT=${text}" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+                   "-DEXPECT_TEXT=${text}" -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_exit.cmake)
   set_tests_properties(cli.bad_file.${name} PROPERTIES LABELS unit)
 endfunction()
 expect_bad_file(run "/no/such.toml: no such scenario file" run /no/such.toml)
@@ -103,14 +116,14 @@ set_tests_properties(cli.list PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION
   "BSLMBR-LZ4 +bswap-interleaved-MBR-LZ4.*23swap.*codecs: raw RLE zlib LZ4.*fat-tree-1024-4to1 .*infiniband-hdr .*torus.*dag.*skull-v3.*ct-soft-tissue.*topology.KEY")
 add_test(NAME cli.demo
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast> -DWIDTH=64 -DHEIGHT=48
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_demo.cmake)
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_demo.cmake)
 set_tests_properties(cli.demo PROPERTIES LABELS unit)
 
 # A truncated volume file: exit code 1, one line on stderr, nothing rendered.
 add_test(NAME cli.bad_volume
          COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast>
                  "-DARGS=render;${CMAKE_CURRENT_SOURCE_DIR}/data/bad_volume.toml;--no-cache;--png;${CMAKE_CURRENT_BINARY_DIR}/bad_volume.png"
-                 -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+                 -DEXPECT=1 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/expect_exit.cmake)
 set_tests_properties(cli.bad_volume PROPERTIES LABELS unit)
 
 # `sortlast render` end to end on a reduced flagship scene.
@@ -119,14 +132,14 @@ add_test(NAME cli.render
                  -DSCENARIO=${CMAKE_CURRENT_SOURCE_DIR}/data/small_belly.toml
                  -DBAD=${CMAKE_CURRENT_SOURCE_DIR}/data/bad_views.toml
                  -DOUT=${CMAKE_CURRENT_BINARY_DIR}/cli-render
-                 -P ${CMAKE_CURRENT_SOURCE_DIR}/check_render_json.cmake)
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_render_json.cmake)
 set_tests_properties(cli.render PROPERTIES LABELS unit)
 
 # Every Catch2 test case is exactly one CTest entry (a ';' in a name would split it into two
 # that run nothing and pass).
 add_test(NAME ctest.every_case_runs
          COMMAND ${CMAKE_COMMAND} "-DBINARIES=$<TARGET_FILE:sortlast-tests>;$<TARGET_FILE:sortlast-sim-tests>"
-                 -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_ctest_count.cmake)
+                 -DBUILD_DIR=${PROJECT_BINARY_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_ctest_count.cmake)
 set_tests_properties(ctest.every_case_runs PROPERTIES LABELS unit)
 
 # The MPI backend on this machine (label `mpi`): the simulator records the work traces of

@@ -1,3 +1,14 @@
+# The program and its study layers, one library per folder; includes are rooted at the project
+# ("tools/study/scenario.hpp"). From the bottom up:
+#   store/      files: atomic writes, checksummed files, PNG, the code version
+#   study/      what a case needs that is not the engine: scenario and reference files, the
+#               scene and its cache, case set-up, work traces (no SimGrid: the MPI backend links
+#               this)
+#   run/        simulated cases, the process pools, scenario runs, sweep files and runs
+#   calibrate/  the fit of the cost constants: least squares, identifiability, table comparison
+#   accuracy/   the model ladder's accuracy report
+#   sortlast/   the program: main and one file per command (commands/)
+
 # Code version recorded in results (results must be traceable to the code that made them):
 # regenerated at every build, not only at configure time.
 set(code_version_cpp ${CMAKE_CURRENT_BINARY_DIR}/generated/code_version.cpp)
@@ -7,61 +18,57 @@ add_custom_target(sortlast_code_version
   BYPRODUCTS ${code_version_cpp}
   COMMENT "Code version from git describe" VERBATIM)
 
-# Scenario files, scene rendering with its cache, work traces and case documents: everything a
-# case needs that is not the engine (no SimGrid: the MPI backend links this, not sortlast_app).
-add_library(sortlast_io STATIC
-  app/atomic_file.cpp
-  app/case_setup.cpp
-  app/checked_file.cpp
-  app/png_writer.cpp
-  app/scenario.cpp
-  app/scene.cpp
-  app/trace_io.cpp
+add_library(sortlast_store STATIC
+  store/atomic_file.cpp
+  store/checked_file.cpp
+  store/png_writer.cpp
   ${code_version_cpp}
 )
-add_dependencies(sortlast_io sortlast_code_version)
-target_include_directories(sortlast_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sortlast_io PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sortlast_io PUBLIC sortlast_kernels sortlast_model tomlplusplus::tomlplusplus
-                      nlohmann_json::nlohmann_json PNG::PNG fmt::fmt ZLIB::ZLIB)
+add_dependencies(sortlast_store sortlast_code_version)
+target_include_directories(sortlast_store PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sortlast_store PUBLIC sortlast_compositing fmt::fmt PRIVATE PNG::PNG
+                      ZLIB::ZLIB)
 
-# The commands' engines: simulated cases, fork pools, sweeps, accuracy, calibration.
-add_library(sortlast_app STATIC
-  app/accuracy.cpp
-  app/calibration_fit.cpp
-  app/case_runner.cpp
-  app/engine_cells.cpp
-  app/fork_pool.cpp
-  app/identifiability.cpp
-  app/least_squares.cpp
-  app/process_pool.cpp
-  app/reference_table.cpp
-  app/scenario_run.cpp
-  app/sweep_file.cpp
-  app/sweep_run.cpp
-  app/table_comparison.cpp
+add_library(sortlast_study STATIC
+  study/case_setup.cpp
+  study/reference_table.cpp
+  study/scenario.cpp
+  study/scene.cpp
+  study/trace_io.cpp
 )
-target_include_directories(sortlast_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sortlast_app PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sortlast_app PUBLIC sortlast_io sortlast_sim Eigen3::Eigen)
+target_compile_definitions(sortlast_study PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(sortlast_study PUBLIC sortlast_store sortlast_kernels sortlast_model
+                      tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
-add_executable(sortlast
-  main.cpp
-  cli/accuracy_command.cpp
-  cli/calibrate_command.cpp
-  cli/case_command.cpp
-  cli/demo_command.cpp
-  cli/render_command.cpp
-  cli/run_command.cpp
-  cli/sparsity_command.cpp
-  cli/sweep_command.cpp
-  cli/list_command.cpp
-  cli/platform_xml_command.cpp
-  cli/table2_command.cpp
-  cli/timeline_command.cpp
-  cli/validators.cpp
+add_library(sortlast_run STATIC
+  run/case_runner.cpp
+  run/engine_cells.cpp
+  run/fork_pool.cpp
+  run/process_pool.cpp
+  run/scenario_run.cpp
+  run/sweep_file.cpp
+  run/sweep_run.cpp
 )
+target_link_libraries(sortlast_run PUBLIC sortlast_study sortlast_sim sortlast_analytic)
+
+add_library(sortlast_calibrate STATIC
+  calibrate/calibration_fit.cpp
+  calibrate/identifiability.cpp
+  calibrate/least_squares.cpp
+  calibrate/table_comparison.cpp
+)
+target_link_libraries(sortlast_calibrate PUBLIC sortlast_run Eigen3::Eigen)
+
+add_library(sortlast_accuracy STATIC accuracy/accuracy.cpp)
+target_link_libraries(sortlast_accuracy PUBLIC sortlast_run)
+
+# Everything the program links (the tests link the same).
+add_library(sortlast_app INTERFACE)
+target_link_libraries(sortlast_app INTERFACE sortlast_calibrate sortlast_accuracy)
+
+# The contract: the program is build/sortlast.
+file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sortlast/commands/*.cpp)
+add_executable(sortlast sortlast/main.cpp sortlast/validators.cpp ${command_sources})
 target_compile_definitions(sortlast PRIVATE SORTLAST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sortlast PRIVATE sortlast_app CLI11::CLI11 fmt::fmt)
-# The contract: the program is build/sortlast.
 set_target_properties(sortlast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

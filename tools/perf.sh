@@ -69,7 +69,7 @@ if wanted vectorize; then
   # encoder (rle.cpp).
   flags=$(sed -nE 's/^CMAKE_CXX_FLAGS_RELEASE:STRING=//p' "$root/build/CMakeCache.txt")
   : >"$out/vectorize.txt"
-  for f in kernels/compositing/rle.cpp kernels/compositing/bounding.cpp \
+  for f in kernels/compositing/codecs/rle.cpp kernels/compositing/bounding.cpp \
     kernels/compositing/compositor.cpp; do
     # shellcheck disable=SC2086
     c++ -std=c++17 $flags -I"$root/kernels/compositing" -c "$root/$f" -o /dev/null \

@@ -1,4 +1,4 @@
-#include "bounding.hpp"
+#include "compositing/bounding.hpp"
 
 namespace sortlast {
 

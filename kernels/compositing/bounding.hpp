@@ -2,9 +2,9 @@
 // Bounding rectangles of the non-blank pixels: a single rectangle (BR) and one span per
 // scanline (MBR). Building either scans the pixels once, O(A); updating after a merge is O(1)
 // for the BR and O(rows) for the MBR.
-#include "counters.hpp"
-#include "image.hpp"
-#include "region.hpp"
+#include "compositing/counters.hpp"
+#include "compositing/image.hpp"
+#include "compositing/region.hpp"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "compositing_tree.hpp"
+#include "compositing/compositing_tree.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>

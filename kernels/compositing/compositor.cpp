@@ -1,6 +1,6 @@
-#include "compositor.hpp"
+#include "compositing/compositor.hpp"
 
-#include "codec.hpp"
+#include "compositing/codecs/codec.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>

@@ -3,13 +3,13 @@
 // bounding rectangle(s), packs what it sends in each round and absorbs what it receives. It
 // knows nothing of how messages travel: the in-process driver, the SimGrid actors and any
 // other transport call the same three operations, round by round.
-#include "bounding.hpp"
-#include "counters.hpp"
-#include "image.hpp"
-#include "message.hpp"
-#include "method.hpp"
-#include "schedule.hpp"
-#include "sparse_image.hpp"
+#include "compositing/bounding.hpp"
+#include "compositing/counters.hpp"
+#include "compositing/image.hpp"
+#include "compositing/message.hpp"
+#include "compositing/method.hpp"
+#include "compositing/schedule.hpp"
+#include "compositing/sparse_image.hpp"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "footprint.hpp"
+#include "compositing/footprint.hpp"
 
 namespace sortlast {
 

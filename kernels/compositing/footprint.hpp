@@ -2,9 +2,9 @@
 // The pixels a message carries: the part of a region that survives the rectangle mode, as row
 // segments in screen order. Packing, RLE and compositing all walk the same footprint, so the
 // receiver places every pixel exactly where the sender took it from.
-#include "bounding.hpp"
-#include "method.hpp"
-#include "region.hpp"
+#include "compositing/bounding.hpp"
+#include "compositing/method.hpp"
+#include "compositing/region.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "image.hpp"
+#include "compositing/image.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,8 +1,8 @@
 #pragma once
 // A W x H row-major image of premultiplied pixels, any size from 1 x 1 to 16384 x 16384.
 // A new image is blank and costs memory only where pixels are later written.
-#include "pixel_buffer.hpp"
-#include "region.hpp"
+#include "compositing/pixel_buffer.hpp"
+#include "compositing/region.hpp"
 
 #include <cstddef>
 #include <cstdint>

@@ -1,6 +1,6 @@
-#include "inprocess.hpp"
+#include "compositing/inprocess.hpp"
 
-#include "schedules/registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>

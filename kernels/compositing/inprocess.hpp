@@ -2,7 +2,7 @@
 // Runs a method's schedule for n processors inside one process: every exchange is a direct
 // hand-over of the Message. It returns the gathered final image and, per processor and round,
 // the work counters and message sizes: the work trace a simulator charges time for.
-#include "compositor.hpp"
+#include "compositing/compositor.hpp"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "memory_estimate.hpp"
+#include "compositing/memory_estimate.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "method.hpp"
+#include "compositing/method.hpp"
 
 #include <fmt/format.h>
 #include <stdexcept>

@@ -2,7 +2,7 @@
 // The over operator on premultiplied pixels: out = front + (1 - front.a) * back.
 // Inner loops are templated on which side is in front, so the branch is hoisted out of the
 // loop and GCC/Clang vectorise the body (four lanes per pixel).
-#include "pixel.hpp"
+#include "compositing/pixel.hpp"
 
 #include <cstddef>
 

@@ -4,7 +4,7 @@
 // zero page until written, so a sparse subimage or a compositor's screen costs memory only
 // where pixels are written, and nothing is zeroed by hand (calloc would memset a large block
 // that glibc's allocator serves from memory it reuses, touching every page of it).
-#include "pixel.hpp"
+#include "compositing/pixel.hpp"
 
 #include <algorithm>
 #include <cstddef>

@@ -1,6 +1,6 @@
-#include "reference.hpp"
+#include "compositing/reference.hpp"
 
-#include "over.hpp"
+#include "compositing/over.hpp"
 
 #include <algorithm>
 #include <cmath>

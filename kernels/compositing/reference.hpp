@@ -15,8 +15,8 @@
 // second-order terms are absorbed by writing k u as gamma_k = k u / (1 - k u). Where values
 // underflow into float's subnormal range relative error is no longer bounded by u: each rounding
 // then adds at most 2^-150 absolute, so both bounds add 6 n 2^-150.
-#include "image.hpp"
-#include "sparse_image.hpp"
+#include "compositing/image.hpp"
+#include "compositing/sparse_image.hpp"
 
 #include <array>
 #include <vector>

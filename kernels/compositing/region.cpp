@@ -1,4 +1,4 @@
-#include "region.hpp"
+#include "compositing/region.hpp"
 
 #include <stdexcept>
 #include <utility>

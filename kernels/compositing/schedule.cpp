@@ -1,4 +1,4 @@
-#include "schedule.hpp"
+#include "compositing/schedule.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>

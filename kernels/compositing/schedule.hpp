@@ -10,9 +10,9 @@
 // other children of that node, each a convex sub-volume, and the view orders those children
 // along the node's split axis. VisibilityOrder holds, per tree level, whether the lower-ranked
 // side faces the eye; a schedule turns that into the depth of every message it receives.
-#include "compositing_tree.hpp"
-#include "over.hpp"
-#include "region.hpp"
+#include "compositing/compositing_tree.hpp"
+#include "compositing/over.hpp"
+#include "compositing/region.hpp"
 
 #include <functional>
 #include <memory>

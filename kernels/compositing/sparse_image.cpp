@@ -1,4 +1,4 @@
-#include "sparse_image.hpp"
+#include "compositing/sparse_image.hpp"
 
 #include <fmt/format.h>
 #include <stdexcept>

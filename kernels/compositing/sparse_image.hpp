@@ -1,8 +1,8 @@
 #pragma once
 // A subimage kept sparse: its bounding rectangle, one span per row inside it (the MBR) and only
 // the pixels inside the spans. Memory is proportional to the covered area, not to the screen.
-#include "bounding.hpp"
-#include "image.hpp"
+#include "compositing/bounding.hpp"
+#include "compositing/image.hpp"
 
 #include <cstdint>
 #include <iosfwd>

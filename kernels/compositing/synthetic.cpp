@@ -1,4 +1,4 @@
-#include "synthetic.hpp"
+#include "compositing/synthetic.hpp"
 
 #include <algorithm>
 #include <cmath>

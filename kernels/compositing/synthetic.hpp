@@ -2,8 +2,8 @@
 // Seeded synthetic subimages for tests, benchmarks and the kernel demo. Deterministic across
 // platforms: a SplitMix64 generator and explicit float conversion (no std:: distributions,
 // whose output is implementation-defined).
-#include "image.hpp"
-#include "sparse_image.hpp"
+#include "compositing/image.hpp"
+#include "compositing/sparse_image.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,8 +1,8 @@
-#include "wire.hpp"
+#include "compositing/wire.hpp"
 
-#include "codec.hpp"
-#include "footprint.hpp"
-#include "rle.hpp"
+#include "compositing/codecs/codec.hpp"
+#include "compositing/footprint.hpp"
+#include "compositing/codecs/rle.hpp"
 
 #include <cstring>
 #include <fmt/format.h>

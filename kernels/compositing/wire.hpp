@@ -12,9 +12,9 @@
 //     MBR:  int32 first and last region row index j, then per row j in that range its span
 //           int32 x0, x1 (x1 <= x0: no pixels on that row).
 // Payload: raw and the byte codecs' block as they are; RLE in rle_serialize's format.
-#include "message.hpp"
-#include "method.hpp"
-#include "region.hpp"
+#include "compositing/message.hpp"
+#include "compositing/method.hpp"
+#include "compositing/region.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -7,7 +7,7 @@
 // sweep.
 // (Perspective is not offered: with a perspective eye the front/back order of deeper k-d
 // splits depends on where each split plane lies, not on the level alone.)
-#include "volume.hpp"
+#include "scene/volume.hpp"
 
 #include <array>
 

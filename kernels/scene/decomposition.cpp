@@ -1,4 +1,4 @@
-#include "decomposition.hpp"
+#include "scene/decomposition.hpp"
 
 namespace sortlast {
 

@@ -14,9 +14,9 @@
 // component along an axis is the same in voxel and physical space, so the front/back order
 // does not depend on the spacing (the ray caster maps rays into voxel space by dividing by the
 // spacing, which keeps every sign).
-#include "compositing_tree.hpp"
-#include "schedule.hpp"
-#include "volume.hpp"
+#include "compositing/compositing_tree.hpp"
+#include "compositing/schedule.hpp"
+#include "scene/volume.hpp"
 
 #include <array>
 #include <vector>

@@ -1,6 +1,6 @@
-#include "raycast.hpp"
+#include "scene/raycast.hpp"
 
-#include "parallel.hpp"
+#include "scene/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

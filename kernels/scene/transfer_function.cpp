@@ -1,4 +1,4 @@
-#include "transfer_function.hpp"
+#include "scene/transfer_function.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,8 +5,8 @@
 // values in the volume's unit (Hounsfield units for CT and phantoms; see volume.hpp), so one
 // HU transfer function means the same tissue on every volume. Classification after
 // interpolation.
-#include "pixel.hpp"
-#include "volume.hpp"
+#include "compositing/pixel.hpp"
+#include "scene/volume.hpp"
 
 #include <string>
 #include <vector>

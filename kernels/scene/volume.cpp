@@ -1,4 +1,4 @@
-#include "volume.hpp"
+#include "scene/volume.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,12 +3,12 @@
 // composites it (RLE: decode-and-composite in one pass). Input: byte 0 picks the method, bytes 1-2
 // (little-endian) the header's length, then the header, then the payload.
 // Every rejection must be an exception; anything else ASan/UBSan see is a bug.
-#include "compositor.hpp"
-#include "message.hpp"
-#include "method.hpp"
-#include "schedules/registry.hpp"
-#include "synthetic.hpp"
-#include "wire.hpp"
+#include "compositing/compositor.hpp"
+#include "compositing/message.hpp"
+#include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "compositing/synthetic.hpp"
+#include "compositing/wire.hpp"
 
 #include <cstdint>
 #include <exception>

@@ -2,11 +2,11 @@
 // rank 1 to rank 0 (header and payload, as fuzz_wire.cpp reads them), so fuzzing starts from
 // inputs that get through decode_header, decode_payload and absorb.
 //   make-wire-seeds DIR
-#include "compositor.hpp"
-#include "method.hpp"
-#include "schedules/registry.hpp"
-#include "synthetic.hpp"
-#include "wire.hpp"
+#include "compositing/compositor.hpp"
+#include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "compositing/synthetic.hpp"
+#include "compositing/wire.hpp"
 
 #include <cstdio>
 #include <fstream>

@@ -1,6 +1,6 @@
-#include "binary_swap.hpp"
+#include "compositing/schedules/binary_swap.hpp"
 
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 #include <fmt/format.h>
 #include <stdexcept>

@@ -3,8 +3,8 @@
 // with r XOR 2^(k-1); the one whose bit k-1 is 0 keeps the low half (block: alternating x, y)
 // or the even rows (interleaved) of the region it owns and sends the other half. The groups of
 // stage k are the level-k nodes of the binary tree.
-#include "method.hpp"
-#include "schedule.hpp"
+#include "compositing/method.hpp"
+#include "compositing/schedule.hpp"
 
 namespace sortlast {
 

@@ -2,7 +2,7 @@
 // the standard tree (pairs, a triple where a level has an odd count) receives the whole images
 // of the first processors of its other children and composites them; the others fall idle.
 // Processor 0 ends with the whole screen. Any n.
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 namespace sortlast {
 

@@ -1,7 +1,7 @@
 // Direct send: one round in which every processor sends every other the band of rows that
 // processor will own (its subimage clipped to it), and composites the n - 1 bands it receives
 // in depth order. Any n; the tree only orders the processors (the standard tree).
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 namespace sortlast {
 

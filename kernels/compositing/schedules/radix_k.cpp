@@ -4,7 +4,7 @@
 // splitting) and gives piece d_j to the member with digit d_j. k = 2 everywhere is
 // bswap-block. The tree has one k_j-ary level per round, refined into binary levels when k_j is
 // a power of two (so every power-of-two k-vector composites the binary tree's subimages).
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>

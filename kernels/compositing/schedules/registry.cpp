@@ -1,4 +1,4 @@
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 #include <fmt/format.h>
 #include <stdexcept>
@@ -14,7 +14,7 @@ struct Entry {
 const std::vector<Entry>& entries() {
   static const std::vector<Entry> list{
 #define SORTLAST_SCHEDULE(factory, pattern, summary) {&(factory), {(pattern), (summary)}},
-#include "schedule_list.def"
+#include "compositing/schedules/schedule_list.def"
 #undef SORTLAST_SCHEDULE
   };
   return list;

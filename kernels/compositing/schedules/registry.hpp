@@ -3,7 +3,7 @@
 // with one factory, listed by one line in schedule_list.def; the factory returns null for a
 // name that is not its own and throws std::invalid_argument for one it cannot run (e.g. an n
 // it does not allow).
-#include "schedule.hpp"
+#include "compositing/schedule.hpp"
 
 #include <memory>
 #include <string>
@@ -14,7 +14,7 @@ namespace sortlast {
 
 #define SORTLAST_SCHEDULE(factory, pattern, summary)                                               \
   std::unique_ptr<Schedule> factory(std::string_view name, const ScheduleRequest& request);
-#include "schedule_list.def"
+#include "compositing/schedules/schedule_list.def"
 #undef SORTLAST_SCHEDULE
 
 struct ScheduleInfo {

@@ -5,7 +5,7 @@
 // sizes allow it: for n = 2^s every band nests (it is binary swap splitting rows only). Where
 // a new band reaches outside the old one, the member of its own child group that owned those
 // rows sends them (Receive::replaces).
-#include "registry.hpp"
+#include "compositing/schedules/registry.hpp"
 
 #include <algorithm>
 #include <numeric>

@@ -1,0 +1,64 @@
+#include "scene/io/volume_io.hpp"
+
+#include "scene/io/voxel_decode.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <stdexcept>
+
+namespace sortlast {
+
+VoxelType parse_voxel_type(const std::string& name) {
+  if (name == "uint8") return VoxelType::U8;
+  if (name == "uint16") return VoxelType::U16;
+  if (name == "int16") return VoxelType::I16;
+  if (name == "float32") return VoxelType::F32;
+  throw std::invalid_argument(
+      fmt::format("voxel type '{}': expected uint8, uint16, int16 or float32", name));
+}
+
+const char* voxel_type_name(VoxelType type) {
+  switch (type) {
+  case VoxelType::U8:
+    return "uint8";
+  case VoxelType::U16:
+    return "uint16";
+  case VoxelType::I16:
+    return "int16";
+  case VoxelType::F32:
+    return "float32";
+  }
+  return "?";
+}
+
+Endian parse_endian(const std::string& name) {
+  if (name == "little") return Endian::Little;
+  if (name == "big") return Endian::Big;
+  throw std::invalid_argument(fmt::format("endianness '{}': expected little or big", name));
+}
+
+Volume load_raw(const RawSpec& spec) {
+  const auto dims = detail::checked_dims(spec.file, "dims",
+                                         {spec.dims[0], spec.dims[1], spec.dims[2]}, spec.type);
+  const std::uint64_t size = detail::regular_file_size(spec.file);
+  std::ifstream in(spec.file, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", spec.file));
+  const auto bytes = detail::read_payload(in, spec.file, size, false, dims, spec.type);
+  return detail::decode_voxels(spec.file, bytes, dims, spec.type, spec.endian, spec.value_max,
+                               spec.spacing);
+}
+
+Volume load_volume_file(const std::string& file, float value_max) {
+  std::string ext = std::filesystem::path(file).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".nrrd" || ext == ".nhdr") return load_nrrd(file, value_max);
+  if (ext == ".mha" || ext == ".mhd") return load_metaimage(file, value_max);
+  throw std::runtime_error(fmt::format(
+      "{}: unknown volume file extension '{}' (expected .nrrd, .nhdr, .mha or .mhd)", file, ext));
+}
+
+} // namespace sortlast

@@ -1,0 +1,41 @@
+#pragma once
+// Loading real volume data into the value convention of volume.hpp: headerless raw files
+// (dimensions, voxel type, endianness and spacing given by the caller), NRRD (raw or gzip
+// encoding, attached or detached data, `spacings` or `space directions`) and MetaImage
+// (.mha with LOCAL data, .mhd with a data file; optionally zlib-compressed). Voxel types
+// uint8, uint16, int16 and float32. Every problem is a one-line std::runtime_error naming the
+// file and what was wrong; sizes are checked (at most 2^31 voxels, byte counts that match)
+// before anything large is allocated.
+#include "scene/volume.hpp"
+
+#include <array>
+#include <string>
+
+namespace sortlast {
+
+enum class VoxelType { U8, U16, I16, F32 };
+enum class Endian { Little, Big };
+
+struct RawSpec {
+  std::string file;
+  std::array<int, 3> dims{0, 0, 0};
+  VoxelType type = VoxelType::U8;
+  Endian endian = Endian::Little;
+  float value_max = 0.0f; // 0: the type's maximum (255 or 65535); unsigned types only
+  Spacing spacing{1.0f, 1.0f, 1.0f};
+};
+
+Volume load_raw(const RawSpec& spec);
+// value_max > 0 overrides the normalisation of unsigned data (an error for int16 and float32,
+// whose storage map is fixed by the loader).
+Volume load_nrrd(const std::string& file, float value_max = 0.0f);
+Volume load_metaimage(const std::string& file, float value_max = 0.0f);
+// By extension: .nrrd/.nhdr, .mha/.mhd.
+Volume load_volume_file(const std::string& file, float value_max = 0.0f);
+
+// Throws std::invalid_argument for names other than uint8/uint16/int16/float32, little/big.
+VoxelType parse_voxel_type(const std::string& name);
+const char* voxel_type_name(VoxelType type);
+Endian parse_endian(const std::string& name);
+
+} // namespace sortlast

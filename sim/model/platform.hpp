@@ -1,0 +1,103 @@
+#pragma once
+// A parametric cluster platform: N dual-CPU nodes, each with one full-duplex NIC into a switch
+// (a FATPIPE backbone models a full-bisection crossbar/Clos, SHARED a hub-like bottleneck),
+// and a loopback for traffic between the two processors of one node. Parameters come from a
+// data file (platforms/*.toml); see load_platform. An optional [topology] replaces the star by
+// one of SimGrid's cluster zones (fat tree, torus, dragonfly); see TopologySpec.
+#include "sim/model/system_model.hpp"
+
+#include <optional>
+#include <string>
+#include <toml++/toml.h>
+#include <utility>
+#include <vector>
+
+namespace sortlast::sim {
+
+// [topology]: how the nodes are connected. Every kind has one host per node, named node-0 ...
+// in rank order, with a loopback link for traffic inside a node, and full-duplex links of the
+// platform's bandwidth_Bps (SPLITDUPLEX: each direction has its own). Latency: latency_s is
+// the one-way latency between the two nearest distinct hosts; every link of the topology
+// carries latency_s / nearest_links(), so a route of h links costs h x that.
+struct TopologySpec {
+  std::string kind = "star"; // star | fat-tree | torus | dragonfly
+
+  // fat-tree (SimGrid's FatTreeParams), per switch level i = 1..L from the leaves up, 0-based:
+  // down[i-1] elements below a level-i switch, up[i-1] level-i switches above an element of
+  // level i-1, link_count[i-1] parallel links between two connected elements. Hosts: the
+  // product of down. Routing: SimGrid's d-mod-k. A level-i switch (i < L) has
+  // down[i-1] x link_count[i-1] links down and up[i] x link_count[i] up: their ratio is its
+  // oversubscription.
+  std::vector<unsigned> down, up, link_count;
+  // torus: the size of each dimension; host id = x0 + d0 (x1 + d1 (x2 + ...)); dimension-order
+  // routing the short way round. Hosts: the product.
+  std::vector<unsigned long> dimensions;
+  // dragonfly: groups x chassis (per group) x routers (per chassis) x nodes (per router), and
+  // the parallel links (bandwidth multiplied) between groups (blue), between chassis of a group
+  // (black) and between routers of a chassis (green); a node's link to its router is one link.
+  // Host id = ((group x chassis + c) x routers + r) x nodes + n. SimGrid's minimal routing.
+  unsigned groups = 0, group_links = 1, chassis = 0, chassis_links = 1, routers = 0,
+           router_links = 1, nodes = 0;
+
+  bool star() const { return kind == "star"; }
+  // The hosts the topology defines (0 for the star: max_nodes decides).
+  int hosts() const;
+  // Links on the route between the two nearest distinct hosts: 2 (host-switch-host) for the
+  // star, fat-tree and dragonfly, 1 for the torus (neighbours are linked directly).
+  int nearest_links() const { return kind == "torus" ? 1 : 2; }
+  // Oversubscription of the fat tree's level-i switches, 1 <= i < levels.
+  double oversubscription(unsigned level) const;
+  // One line, e.g. "fat-tree down=[16,4] up=[1,4] link_count=[1,1]" (results and messages).
+  std::string describe() const;
+};
+
+struct PlatformSpec {
+  std::string name;
+  std::string file;
+  int max_nodes = 64; // for a [topology] other than the star: the hosts it defines
+  int cores_per_node = 2;
+  double host_speed_flops = 1e9; // compute is charged as seconds x speed, so only a scale
+  double bandwidth_Bps = 0;      // MPI-level bandwidth of a NIC link, per direction
+  double latency_s = 0;          // MPI-level one-way latency, split over the two NIC links
+  std::string backbone = "FATPIPE";
+  double backbone_bandwidth_Bps = 0; // 0: same as bandwidth_Bps
+  double loopback_bandwidth_Bps = 0;
+  double loopback_latency_s = 0;
+  // [network] bandwidth_range_Bps / latency_range_s: the published range within which
+  // `calibrate --network` may fit the MPI-level values (absent: any positive value);
+  // bounds_source says where the ranges come from (recorded in the calibration file)
+  std::optional<std::pair<double, double>> bandwidth_range_Bps, latency_range_s;
+  std::string network_bounds_source;
+  std::string smpi_bw_factor; // for the SMPI network model (SimGrid syntax), may be empty
+  std::string smpi_lat_factor;
+  std::string calibration; // default compute-cost file, relative to the platform file
+  NoiseSpec noise;         // [noise]: applied only when a scenario turns noise on
+  ProtocolSpec mpi;        // [mpi]: absent means the ideal protocol
+  TopologySpec topology;   // [topology]: absent means the star (backbone as above)
+};
+
+// `name_or_path`: a name under `platform_dir` (myrinet2000 -> platform_dir/myrinet2000.toml) or
+// a path to a .toml file. Throws std::runtime_error naming the file, line and key.
+// `patch` (a sweep point's values, e.g. {network = {bandwidth_Bps = 1e9}}) replaces keys of the
+// file's tables before they are read, so patched values are validated like the file's own.
+PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir,
+                           const toml::table* patch = nullptr);
+
+// Replaces, key by key and table by table, what `patch` holds in `root` (arrays and values are
+// replaced whole).
+void merge_toml(toml::table& root, const toml::table& patch);
+
+// The network models a scenario may ask for; throws std::invalid_argument for others.
+const std::string& check_network_model(const std::string& model);
+
+// The same platform as a SimGrid XML <cluster> (for the ns-3 model, which accepts nothing else;
+// it has no loopback, so one processor per node only). The star only: throws
+// std::invalid_argument for another topology.
+std::string cluster_xml(const PlatformSpec& spec, int nodes);
+
+// Builds the platform in the current SimGrid engine: hosts "node-0" ... "node-(nodes-1)". A
+// topology other than the star is built whole (SimGrid's zones need every leaf), hosts
+// "node-0" ... "node-(hosts-1)"; a run on fewer nodes uses the first `nodes` of them.
+void build_platform(const PlatformSpec& spec, int nodes);
+
+} // namespace sortlast::sim

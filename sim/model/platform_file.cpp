@@ -1,0 +1,446 @@
+#include "sim/model/platform.hpp"
+
+#include "sim/model/toml_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <fstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+#include <vector>
+
+namespace sortlast::sim {
+
+namespace {
+constexpr std::int64_t kMaxTopologyHosts = 1 << 20;
+
+double positive(const toml::table& t, const std::string& file, const char* section, const char* key,
+                bool required = true) {
+  const toml::node* n = t.get(key);
+  if (!n) {
+    if (required)
+      throw std::runtime_error(fmt::format("{}:{}: {}.{}: missing (a positive number)", file,
+                                           t.source().begin.line, section, key));
+    return 0.0;
+  }
+  // finite: an infinite rate would reach SimGrid, which aborts on it after the rendering
+  if (!n->is_number() || !(*n->value<double>() > 0.0) || !std::isfinite(*n->value<double>()))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a positive number", file,
+                                         n->source().begin.line, section, key));
+  return *n->value<double>();
+}
+
+// An optional [lo, hi] of positive finite numbers with lo <= hi.
+std::optional<std::pair<double, double>> range(const toml::table& t, const std::string& file,
+                                               const char* section, const char* key) {
+  const toml::node* n = t.get(key);
+  if (!n) return std::nullopt;
+  const auto interval = read_interval(*n, false);
+  if (!interval)
+    throw std::runtime_error(
+        fmt::format("{}:{}: {}.{}: expected [low, high], positive, low <= high", file,
+                    n->source().begin.line, section, key));
+  return interval;
+}
+
+// A count (nodes, cores): a whole number in [1, kMaxTopologyHosts], so that it cannot wrap when
+// it is stored as an int; 0 when it is absent and not required.
+int count(const toml::table& t, const std::string& file, const char* section, const char* key,
+          bool required = true) {
+  const double v = positive(t, file, section, key, required);
+  if (v != 0.0 && (v != std::floor(v) || v > double(kMaxTopologyHosts)))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a whole number in [1, {}]", file,
+                                         t.get(key)->source().begin.line, section, key,
+                                         kMaxTopologyHosts));
+  return static_cast<int>(v);
+}
+
+void reject_unknown(const toml::table& t, const std::string& file, const char* section,
+                    const std::vector<std::string>& known) {
+  for (auto&& [k, v] : t)
+    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
+      // a key patched in by a sweep has no line in this file (its own file names it)
+      const auto line = v.source().begin.line;
+      throw std::runtime_error(
+          fmt::format("{}{}: {}{}: unknown key", file, line ? fmt::format(":{}", line) : "",
+                      std::string(section) == "(top)" ? "" : std::string(section) + ".", k.str()));
+    }
+}
+double non_negative(const toml::table& t, const std::string& file, const char* section,
+                    const char* key) {
+  const toml::node* n = t.get(key);
+  if (!n) return 0.0;
+  if (!n->is_number() || !(*n->value<double>() >= 0.0) || !std::isfinite(*n->value<double>()))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a number >= 0", file,
+                                         n->source().begin.line, section, key));
+  return *n->value<double>();
+}
+
+NoiseSpec read_noise(const toml::node* node, const std::string& file) {
+  const toml::table* t = node->as_table();
+  if (!t)
+    throw std::runtime_error(
+        fmt::format("{}:{}: noise: expected a table", file, node->source().begin.line));
+  reject_unknown(*t, file, "noise",
+                 {"detour_period_s", "detour_duration_s", "compute_jitter", "message_jitter_s"});
+  NoiseSpec s;
+  s.detour_period_s = non_negative(*t, file, "noise", "detour_period_s");
+  s.detour_duration_s = non_negative(*t, file, "noise", "detour_duration_s");
+  s.compute_jitter = non_negative(*t, file, "noise", "compute_jitter");
+  s.message_jitter_s = non_negative(*t, file, "noise", "message_jitter_s");
+  if (s.detour_duration_s > 0 && !(s.detour_duration_s < s.detour_period_s))
+    throw std::runtime_error(
+        fmt::format("{}:{}: noise.detour_duration_s: expected less than detour_period_s ({} s)",
+                    file, t->get("detour_duration_s")->source().begin.line, s.detour_period_s));
+  return s;
+}
+
+ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
+  const toml::table* t = node->as_table();
+  if (!t)
+    throw std::runtime_error(
+        fmt::format("{}:{}: mpi: expected a table", file, node->source().begin.line));
+  reject_unknown(*t, file, "mpi", {"overhead_s", "eager_threshold_bytes", "control_bytes"});
+  ProtocolSpec s;
+  s.ideal = false;
+  s.overhead_s = non_negative(*t, file, "mpi", "overhead_s");
+  auto bytes = [&](const char* key, bool required) -> std::uint64_t {
+    const toml::node* e = t->get(key);
+    if (!e && !required) return 0;
+    if (!e || !e->is_integer() || *e->value<std::int64_t>() < 0)
+      throw std::runtime_error(fmt::format("{}:{}: mpi.{}: {}", file,
+                                           (e ? e->source() : t->source()).begin.line, key,
+                                           e ? "expected an integer >= 0" : "missing (bytes)"));
+    return static_cast<std::uint64_t>(*e->value<std::int64_t>());
+  };
+  s.eager_threshold_bytes = bytes("eager_threshold_bytes", true);
+  s.control_bytes = bytes("control_bytes", false);
+  return s;
+}
+
+// A positive integer key of [topology]; `fallback` when absent and not required.
+unsigned positive_int(const toml::table& t, const std::string& file, const char* key, bool required,
+                      unsigned fallback = 0) {
+  const toml::node* n = t.get(key);
+  if (!n) {
+    if (required)
+      throw std::runtime_error(fmt::format("{}:{}: topology.{}: missing (a positive integer)", file,
+                                           t.source().begin.line, key));
+    return fallback;
+  }
+  if (!n->is_integer() || *n->value<std::int64_t>() < 1 ||
+      *n->value<std::int64_t>() > kMaxTopologyHosts)
+    throw std::runtime_error(
+        fmt::format("{}:{}: topology.{}: expected a positive integer (at most {})", file,
+                    n->source().begin.line, key, kMaxTopologyHosts));
+  return static_cast<unsigned>(*n->value<std::int64_t>());
+}
+
+// An array of positive integers; empty when absent and not required.
+std::vector<unsigned> positive_ints(const toml::table& t, const std::string& file, const char* key,
+                                    bool required) {
+  const toml::node* n = t.get(key);
+  if (!n) {
+    if (required)
+      throw std::runtime_error(
+          fmt::format("{}:{}: topology.{}: missing (an array of positive integers)", file,
+                      t.source().begin.line, key));
+    return {};
+  }
+  const toml::array* a = n->as_array();
+  std::vector<unsigned> out;
+  if (a)
+    for (const toml::node& e : *a) {
+      if (!e.is_integer() || *e.value<std::int64_t>() < 1 ||
+          *e.value<std::int64_t>() > kMaxTopologyHosts) {
+        a = nullptr;
+        break;
+      }
+      out.push_back(static_cast<unsigned>(*e.value<std::int64_t>()));
+    }
+  if (!a || out.empty())
+    throw std::runtime_error(
+        fmt::format("{}:{}: topology.{}: expected an array of positive integers (at most {})", file,
+                    n->source().begin.line, key, kMaxTopologyHosts));
+  return out;
+}
+
+int line_of(const toml::table& t, const char* key) {
+  const toml::node* n = t.get(key);
+  return static_cast<int>((n ? n->source() : t.source()).begin.line);
+}
+
+// The fat tree: down, up, link_count and oversubscription, checked and completed.
+void read_fat_tree(const toml::table& t, const std::string& file, TopologySpec& s) {
+  reject_unknown(t, file, "topology",
+                 {"kind", "levels", "down", "up", "link_count", "oversubscription"});
+  s.down = positive_ints(t, file, "down", true);
+  const std::size_t levels = s.down.size();
+  if (t.get("levels") && positive_int(t, file, "levels", true) != levels)
+    throw std::runtime_error(fmt::format("{}:{}: topology.levels: expected {}, the length of down",
+                                         file, line_of(t, "levels"), levels));
+  auto sized = [&](const char* key, std::vector<unsigned> v) {
+    if (v.size() != levels)
+      throw std::runtime_error(fmt::format("{}:{}: topology.{}: expected {} values (one per level, "
+                                           "as down), got {}",
+                                           file, line_of(t, key), key, levels, v.size()));
+    return v;
+  };
+  s.link_count = t.get("link_count")
+                     ? sized("link_count", positive_ints(t, file, "link_count", true))
+                     : std::vector<unsigned>(levels, 1);
+  const double over = positive(t, file, "topology", "oversubscription", false);
+  if (t.get("up")) {
+    s.up = sized("up", positive_ints(t, file, "up", true));
+    if (over > 0)
+      for (unsigned i = 1; i < levels; ++i)
+        if (std::abs(s.oversubscription(i) - over) > 1e-9 * over)
+          throw std::runtime_error(fmt::format(
+              "{}:{}: topology.oversubscription: expected {}, what down, up and link_count give "
+              "at switch level {} (or leave it out)",
+              file, line_of(t, "oversubscription"), s.oversubscription(i), i));
+  } else {
+    // derived: one leaf switch above each host; above that, every switch level has `over`
+    // times fewer links up than down
+    const double o = over > 0 ? over : 1.0;
+    s.up.assign(levels, 1);
+    for (unsigned i = 1; i < levels; ++i) {
+      const double u = double(s.down[i - 1]) * s.link_count[i - 1] / (o * s.link_count[i]);
+      if (!(u >= 1) || std::abs(u - std::round(u)) > 1e-9)
+        throw std::runtime_error(fmt::format(
+            "{}:{}: topology.oversubscription: expected a value that leaves every switch level a "
+            "whole number of up-links (level {}: {} x {} links down / ({} x link_count {}) = {})",
+            file, line_of(t, "oversubscription"), i, s.down[i - 1], s.link_count[i - 1], o,
+            s.link_count[i], u));
+      s.up[i] = static_cast<unsigned>(std::lround(u));
+    }
+  }
+  if (levels == 1 && over > 0 && over != 1.0)
+    throw std::runtime_error(
+        fmt::format("{}:{}: topology.oversubscription: expected 1 (a one-level "
+                    "tree has no up-links)",
+                    file, line_of(t, "oversubscription")));
+}
+
+TopologySpec read_topology(const toml::node* node, const std::string& file) {
+  const toml::table* t = node->as_table();
+  if (!t)
+    throw std::runtime_error(
+        fmt::format("{}:{}: topology: expected a table", file, node->source().begin.line));
+  TopologySpec s;
+  const toml::node* k = t->get("kind");
+  if (k) {
+    if (!k->is_string())
+      throw std::runtime_error(
+          fmt::format("{}:{}: topology.kind: expected one of star, fat-tree, torus, dragonfly",
+                      file, k->source().begin.line));
+    s.kind = *k->value<std::string>();
+  }
+  if (s.kind == "star") {
+    reject_unknown(*t, file, "topology", {"kind"});
+  } else if (s.kind == "fat-tree") {
+    read_fat_tree(*t, file, s);
+  } else if (s.kind == "torus") {
+    reject_unknown(*t, file, "topology", {"kind", "dimensions"});
+    for (unsigned d : positive_ints(*t, file, "dimensions", true))
+      s.dimensions.push_back(d);
+  } else if (s.kind == "dragonfly") {
+    reject_unknown(*t, file, "topology",
+                   {"kind", "groups", "group_links", "chassis", "chassis_links", "routers",
+                    "router_links", "nodes"});
+    s.groups = positive_int(*t, file, "groups", true);
+    s.chassis = positive_int(*t, file, "chassis", true);
+    s.routers = positive_int(*t, file, "routers", true);
+    s.nodes = positive_int(*t, file, "nodes", true);
+    s.group_links = positive_int(*t, file, "group_links", false, 1);
+    s.chassis_links = positive_int(*t, file, "chassis_links", false, 1);
+    s.router_links = positive_int(*t, file, "router_links", false, 1);
+    if (s.groups > s.routers)
+      throw std::runtime_error(fmt::format(
+          "{}:{}: topology.groups: expected at most routers ({}): SimGrid's dragonfly links group "
+          "g to router g of every group's first chassis",
+          file, line_of(*t, "groups"), s.routers));
+  } else {
+    throw std::runtime_error(
+        fmt::format("{}:{}: topology.kind: '{}', expected one of star, fat-tree, torus, dragonfly",
+                    file, k->source().begin.line, s.kind));
+  }
+  if (!s.star()) {
+    // the product of the sizes, without overflow
+    double hosts = 1;
+    if (s.kind == "fat-tree")
+      for (unsigned d : s.down)
+        hosts *= d;
+    else if (s.kind == "torus")
+      for (unsigned long d : s.dimensions)
+        hosts *= double(d);
+    else
+      hosts = double(s.groups) * s.chassis * s.routers * s.nodes;
+    if (hosts > kMaxTopologyHosts)
+      throw std::runtime_error(fmt::format("{}:{}: topology: defines {} hosts, expected at most {}",
+                                           file, t->source().begin.line, hosts, kMaxTopologyHosts));
+  }
+  return s;
+}
+} // namespace
+
+int TopologySpec::hosts() const {
+  std::int64_t h = 1;
+  if (kind == "fat-tree")
+    for (unsigned d : down)
+      h *= d;
+  else if (kind == "torus")
+    for (unsigned long d : dimensions)
+      h *= static_cast<std::int64_t>(d);
+  else if (kind == "dragonfly")
+    h = std::int64_t{groups} * chassis * routers * nodes;
+  else
+    return 0;
+  return static_cast<int>(h);
+}
+
+double TopologySpec::oversubscription(unsigned level) const {
+  if (kind != "fat-tree" || level < 1 || level >= down.size()) return 1.0;
+  return double(down[level - 1]) * link_count[level - 1] / (double(up[level]) * link_count[level]);
+}
+
+std::string TopologySpec::describe() const {
+  if (kind == "fat-tree")
+    return fmt::format("fat-tree down=[{}] up=[{}] link_count=[{}]", fmt::join(down, ","),
+                       fmt::join(up, ","), fmt::join(link_count, ","));
+  if (kind == "torus") return fmt::format("torus dimensions=[{}]", fmt::join(dimensions, ","));
+  if (kind == "dragonfly")
+    return fmt::format("dragonfly groups={} ({} links) chassis={} ({} links) routers={} ({} links) "
+                       "nodes={}",
+                       groups, group_links, chassis, chassis_links, routers, router_links, nodes);
+  return kind;
+}
+
+const std::string& check_network_model(const std::string& model) {
+  static const std::vector<std::string> models{"CM02", "LV08", "SMPI", "ns-3"};
+  for (const std::string& m : models)
+    if (m == model) return m;
+  throw std::invalid_argument(
+      fmt::format("network model '{}': expected one of CM02, LV08, SMPI, ns-3", model));
+}
+
+namespace {
+// A platform file, not a calibration: it has a [platform] table (checked by its text, so that
+// listing the platforms does not parse every file).
+bool has_platform_table(const std::string& file) {
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("[platform]", 0) == 0) return true;
+  return false;
+}
+} // namespace
+
+void merge_toml(toml::table& root, const toml::table& patch) {
+  for (auto&& [key, value] : patch) {
+    toml::node* mine = root.get(key);
+    if (value.is_table() && mine && mine->is_table())
+      merge_toml(*mine->as_table(), *value.as_table());
+    else
+      root.insert_or_assign(key, value);
+  }
+}
+
+PlatformSpec load_platform(const std::string& name_or_path, const std::string& platform_dir,
+                           const toml::table* patch) {
+  const bool is_path = name_or_path.find('/') != std::string::npos ||
+                       std::filesystem::path(name_or_path).extension() == ".toml";
+  const std::string file =
+      is_path ? name_or_path
+              : (std::filesystem::path(platform_dir) / (name_or_path + ".toml")).string();
+  if (!std::filesystem::exists(file)) {
+    std::string known;
+    if (std::filesystem::is_directory(platform_dir))
+      for (const auto& e : std::filesystem::directory_iterator(platform_dir))
+        if (e.path().extension() == ".toml" && has_platform_table(e.path().string()))
+          known += (known.empty() ? "" : ", ") + e.path().stem().string();
+    throw std::runtime_error(fmt::format("platform '{}': no file {} (platforms in {}: {})",
+                                         name_or_path, file, platform_dir, known));
+  }
+  toml::table root = parse_toml_file(file, "platform file");
+  if (patch) merge_toml(root, *patch);
+  reject_unknown(root, file, "(top)", {"platform", "network", "noise", "mpi", "topology"});
+  const toml::table* p = root["platform"].as_table();
+  const toml::table* n = root["network"].as_table();
+  if (!p || !n)
+    throw std::runtime_error(fmt::format("{}: needs tables [platform] and [network]", file));
+  reject_unknown(*p, file, "platform",
+                 {"name", "max_nodes", "cores_per_node", "host_speed_flops", "calibration"});
+  reject_unknown(*n, file, "network",
+                 {"bandwidth_Bps", "latency_s", "backbone", "backbone_bandwidth_Bps",
+                  "loopback_bandwidth_Bps", "loopback_latency_s", "smpi_bw_factor",
+                  "smpi_lat_factor", "bandwidth_range_Bps", "latency_range_s", "bounds_source"});
+  PlatformSpec s;
+  s.file = file;
+  s.name = (*p)["name"].value_or(std::filesystem::path(file).stem().string());
+  if (const toml::node* t = root.get("topology")) s.topology = read_topology(t, file);
+  if (s.topology.star()) {
+    s.max_nodes = count(*p, file, "platform", "max_nodes");
+  } else {
+    // the topology's hosts are the limit; a max_nodes beside it must say the same
+    s.max_nodes = s.topology.hosts();
+    const double given = count(*p, file, "platform", "max_nodes", false);
+    if (given > 0 && given != s.max_nodes)
+      throw std::runtime_error(fmt::format(
+          "{}:{}: platform.max_nodes: expected {}, the hosts of the {} topology (or leave it out)",
+          file, line_of(*p, "max_nodes"), s.max_nodes, s.topology.kind));
+    for (const char* key : {"backbone", "backbone_bandwidth_Bps"})
+      if (n->get(key))
+        throw std::runtime_error(fmt::format(
+            "{}:{}: network.{}: expected only with the star topology (the {} has no backbone)",
+            file, line_of(*n, key), key, s.topology.kind));
+  }
+  s.cores_per_node = count(*p, file, "platform", "cores_per_node");
+  s.host_speed_flops = positive(*p, file, "platform", "host_speed_flops");
+  s.calibration = (*p)["calibration"].value_or(std::string());
+  if (!s.calibration.empty())
+    s.calibration =
+        (std::filesystem::path(file).parent_path() / s.calibration).lexically_normal().string();
+  s.bandwidth_Bps = positive(*n, file, "network", "bandwidth_Bps");
+  s.latency_s = positive(*n, file, "network", "latency_s");
+  s.backbone = (*n)["backbone"].value_or(std::string("FATPIPE"));
+  if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
+    throw std::runtime_error(
+        fmt::format("{}:{}: network.backbone: '{}', expected FATPIPE or SHARED", file,
+                    line_of(*n, "backbone"), s.backbone));
+  s.backbone_bandwidth_Bps = positive(*n, file, "network", "backbone_bandwidth_Bps", false);
+  if (s.backbone_bandwidth_Bps == 0) s.backbone_bandwidth_Bps = s.bandwidth_Bps;
+  if (!s.topology.star()) s.backbone = "none"; // results show it: the zone has no backbone
+  s.loopback_bandwidth_Bps = positive(*n, file, "network", "loopback_bandwidth_Bps");
+  s.loopback_latency_s = positive(*n, file, "network", "loopback_latency_s");
+  s.bandwidth_range_Bps = range(*n, file, "network", "bandwidth_range_Bps");
+  s.latency_range_s = range(*n, file, "network", "latency_range_s");
+  s.network_bounds_source = (*n)["bounds_source"].value_or(std::string());
+  s.smpi_bw_factor = (*n)["smpi_bw_factor"].value_or(std::string());
+  s.smpi_lat_factor = (*n)["smpi_lat_factor"].value_or(std::string());
+  if (const toml::node* t = root.get("noise")) s.noise = read_noise(t, file);
+  if (const toml::node* t = root.get("mpi")) s.mpi = read_protocol(t, file);
+  return s;
+}
+
+std::string cluster_xml(const PlatformSpec& spec, int nodes) {
+  // ns-3 accepts only XML <cluster> platforms: the same hosts, NICs and backbone, declared.
+  if (!spec.topology.star())
+    throw std::invalid_argument(fmt::format(
+        "platform {}: the ns-3 model runs the star topology only (an XML <cluster>); this one is "
+        "a {}",
+        spec.name, spec.topology.kind));
+  return fmt::format(
+      "<?xml version='1.0'?>\n<!DOCTYPE platform SYSTEM \"https://simgrid.org/simgrid.dtd\">\n"
+      "<platform version=\"4.1\">\n  <cluster id=\"{}\" prefix=\"node-\" suffix=\"\" "
+      "radical=\"0-{}\" "
+      "speed=\"{}f\" core=\"{}\" bw=\"{}Bps\" lat=\"{}s\" bb_bw=\"{}Bps\" bb_lat=\"0s\" "
+      "sharing_policy=\"SPLITDUPLEX\" bb_sharing_policy=\"{}\"/>\n</platform>\n",
+      spec.name, nodes - 1, spec.host_speed_flops, spec.cores_per_node, spec.bandwidth_Bps,
+      spec.latency_s / 2, spec.backbone_bandwidth_Bps, spec.backbone);
+}
+
+} // namespace sortlast::sim

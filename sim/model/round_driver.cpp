@@ -1,0 +1,111 @@
+#include "sim/model/round_driver.hpp"
+
+#include <algorithm>
+#include <fmt/format.h>
+#include <stdexcept>
+
+namespace sortlast::sim {
+
+void close_phase(StageTiming& t, const PhaseTimes& p, double end, double origin) {
+  double syn = p.start - p.begin, com = p.finish - p.start;
+  if (p.overhead > 0 || end != p.finish) {
+    // the CPU time of posting and receiving counts as transfer, on top of the span of the
+    // transfers themselves (overhead spent while other messages of the phase are in flight is
+    // counted in both, capped by the phase); the rest of the phase the processor waited (for a
+    // partner, a clear-to-send, data still in flight, or a post held up by jitter)
+    com = std::min(end - p.begin, (p.finish - p.start) + p.overhead);
+    syn = (end - p.begin) - com;
+  }
+  t.syn += syn;
+  t.com += com;
+  t.intervals.push_back({Phase::Wait, p.begin - origin, p.begin + syn - origin});
+  t.intervals.push_back({Phase::Transfer, p.begin + syn - origin, end - origin});
+}
+
+void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
+                Transport& tr, ActorTimeline& timeline) {
+  const double origin = tr.origin();
+  // where the last interval ended: never before the time zero (on a real machine a rank's
+  // clock, aligned to rank 0's within the offset estimate's error, may read a little earlier)
+  double mark = std::max(tr.clock(), origin);
+  // a clock reading that ends an interval begun at `begin`: never earlier (a simulator's clock
+  // never goes back; a real one read before the time zero is held at it)
+  auto reading = [&tr](double begin) { return std::max(tr.clock(), begin); };
+  // a phase as the transport saw it, begun where the previous interval ended
+  auto from = [](PhaseTimes p, double begin) {
+    p.begin = begin;
+    p.start = std::max(p.start, p.begin);
+    p.finish = std::max(p.finish, p.start);
+    return p;
+  };
+  for (int k = 1; k <= schedule.rounds(); ++k) {
+    const Round round = schedule.round(rank, k);
+    StageTiming t;
+    // every interval begins where the previous one ended, so a processor's intervals tile
+    // [origin, end] and its parts sum to its end: on a simulator no time passes between them;
+    // on a real machine the bookkeeping between phases (encoding a header, sorting what came)
+    // is counted in the phase that follows
+    const double copy_begin = mark;
+    t.start = copy_begin - origin;
+    if (k == 1 && copy_begin > origin) {
+      // a real rank that started after the common time zero (the broadcast reaching it) waited
+      t.syn += copy_begin - origin;
+      t.intervals.push_back({Phase::Wait, 0.0, t.start});
+      t.start = 0.0;
+    }
+
+    // the work, then its modelled cost: a simulator charges the cost (the kernels take no
+    // simulated time), a real machine has just spent the work's real time (compute is free)
+    PackedRound mine = work.pack(k);
+    tr.compute(costs.pack_seconds(mine.counters));
+    const double copy_end = reading(copy_begin);
+    t.cpy = copy_end - copy_begin;
+    // interval ends are all (clock - origin): consecutive intervals share their ends exactly
+    t.intervals.push_back({Phase::Copy, copy_begin - origin, copy_end - origin});
+    if (mine.messages.size() != round.sends.size())
+      throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank, k,
+                                         mine.messages.size(), round.sends.size()));
+
+    // header exchange: sizes and geometry, every direction at once
+    PayloadList payloads; // (to, bytes) of what I send
+    for (const PackedStage& m : mine.messages) {
+      t.bytes_sent += m.header_bytes + m.payload_bytes;
+      payloads.emplace_back(m.to, m.payload_bytes);
+    }
+    std::vector<std::unique_ptr<PackedStage>> theirs;
+    const PhaseTimes head = from(tr.exchange_headers(k, round, mine.messages, theirs), copy_end);
+    double last = reading(head.begin);
+    close_phase(t, head, last, origin);
+
+    // data exchange: only the messages that carry something
+    PhaseTimes data;
+    if (tr.exchange_payloads(k, payloads, theirs, data)) {
+      data = from(data, last);
+      last = reading(data.begin);
+      close_phase(t, data, last, origin);
+    }
+
+    // headers arrive in any order: composite in the schedule's
+    std::sort(theirs.begin(), theirs.end(),
+              [](const auto& a, const auto& b) { return a->from < b->from; });
+    std::vector<const PackedStage*> ordered;
+    for (const Receive& rc : round.receives) {
+      const auto it = std::lower_bound(theirs.begin(), theirs.end(), rc.from,
+                                       [](const auto& s, int from) { return s->from < from; });
+      if (it == theirs.end() || (*it)->from != rc.from)
+        throw std::logic_error(
+            fmt::format("processor {} round {}: no message from {}", rank, k, rc.from));
+      ordered.push_back(it->get());
+    }
+    const double absorb_begin = last, absorb_start = absorb_begin - origin;
+    tr.compute(costs.absorb_seconds(work.absorb(k, ordered)));
+    const double absorb_end = reading(absorb_begin);
+    t.cal = absorb_end - absorb_begin;
+    t.intervals.push_back({Phase::Composite, absorb_start, absorb_end - origin});
+    timeline.stages.push_back(t);
+    mark = absorb_end;
+  }
+  timeline.end = mark - origin;
+}
+
+} // namespace sortlast::sim

@@ -1,0 +1,54 @@
+#pragma once
+// The one class that owns the SimGrid engine and its configuration (one simulation per
+// process: SimGrid cannot reset an engine). It builds the platform, starts one actor per
+// processor and returns what each measured.
+#include "sim/model/cost_model.hpp"
+#include "sim/model/platform.hpp"
+#include "sim/model/precision.hpp"
+#include "compositing/schedule.hpp"
+#include "sim/model/timeline.hpp"
+#include "sim/model/work_source.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace sortlast::sim {
+
+struct SimulationConfig {
+  PlatformSpec platform;
+  EnginePrecision precision;
+  std::string model = "CM02";  // CM02 | LV08 | SMPI
+  bool crosstraffic = true;    // SimGrid's network/crosstraffic (acknowledgement flows)
+  int processors_per_node = 1; // 2: both CPUs of a node, sharing its NIC
+  CostModel costs;
+  bool noise = false;    // the platform's [noise] on (seeded per run) or off (deterministic)
+  std::string paje_file; // non-empty: SimGrid's own Paje trace of the actors (Vite, Paje)
+};
+
+class Simulation {
+public:
+  // Validates the configuration for n processors (throws std::invalid_argument before any
+  // simulation starts) and creates the engine.
+  Simulation(const SimulationConfig& config, int processors);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  // Runs one compositing: sources[r] feeds processor r. Returns one timeline per processor,
+  // measured from the clock at the call (its own origin). It may be called again on the same
+  // engine (cases one after another); a later case's times then lose at most one ulp of the
+  // engine's clock per clock reading (docs/numerics.md).
+  // `seed` draws the noise (when config.noise is on); it changes nothing otherwise.
+  std::vector<ActorTimeline> run(const Schedule& schedule,
+                                 std::vector<std::unique_ptr<WorkSource>>& sources,
+                                 std::uint64_t seed = 1);
+
+private:
+  SimulationConfig config_;
+  int processors_;
+  struct EngineHolder;
+  std::unique_ptr<EngineHolder> engine_;
+};
+
+} // namespace sortlast::sim

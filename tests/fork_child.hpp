@@ -1,7 +1,0 @@
-#pragma once
-// The tests run every simulation in a forked child (tools/app/fork_child.hpp).
-#include "app/fork_child.hpp"
-
-namespace sortlast::testing {
-using app::in_child;
-} // namespace sortlast::testing

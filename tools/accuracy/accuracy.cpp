@@ -1,0 +1,384 @@
+#include "tools/accuracy/accuracy.hpp"
+#include "tools/store/code_version.hpp"
+
+#include "sim/analytic/analytic_model.hpp"
+#include "sim/analytic/dag_model.hpp"
+#include "tools/run/fork_pool.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "tools/study/trace_io.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fmt/format.h>
+#include <map>
+
+namespace sortlast::app {
+
+namespace {
+using clock = std::chrono::steady_clock;
+double since(clock::time_point t) {
+  return std::chrono::duration<double>(clock::now() - t).count();
+}
+
+nlohmann::json breakdown_ms(const sim::Breakdown& b) {
+  return {{"cpy", b.cpy * 1e3}, {"syn", b.syn * 1e3}, {"com", b.com * 1e3},
+          {"cal", b.cal * 1e3}, {"fin", b.fin * 1e3}, {"all", b.all() * 1e3}};
+}
+
+std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int view,
+                       const std::string& method) {
+  return trace_file(r, cache, CaseSpec{method, n, view}); // the file run_case records
+}
+
+// The dag model over every view of one (method, n), from the recorded traces; `critical` gets
+// the critical path of view 0 (which processors and stages set T_all).
+sim::Breakdown dag_case(const Scenario& sc, SceneRenderer& r, const CacheOptions& cache,
+                        const MachineSpec& m, const std::string& method, int n,
+                        nlohmann::json& critical) {
+  sim::Breakdown mean;
+  const int views = sc.scene.sweep.views;
+  for (int v = 0; v < views; ++v) {
+    const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
+    const sim::DagResult d =
+        sim::dag_model(t.processors, m.platform, sc.run.processors_per_node, m.calibration.costs);
+    if (v == 0) {
+      critical = nlohmann::json::array();
+      for (const sim::CriticalStep& c : d.critical_path)
+        critical.push_back({{"rank", c.rank},
+                            {"stage", c.stage},
+                            {"phase", c.phase},
+                            {"start_ms", c.start * 1e3},
+                            {"end_ms", c.end * 1e3}});
+    }
+    for (const sim::Breakdown& b : d.per_processor) {
+      const double w = 1.0 / (double(views) * double(d.per_processor.size()));
+      mean.cpy += w * b.cpy, mean.syn += w * b.syn, mean.com += w * b.com, mean.cal += w * b.cal,
+          mean.fin += w * b.fin;
+    }
+  }
+  return mean;
+}
+
+// p and measured P0 of one (method, n), means over the views' traces.
+std::pair<double, double> sparsity_case(const Scenario& sc, SceneRenderer& r,
+                                        const CacheOptions& cache, const std::string& method,
+                                        int n) {
+  double p = 0, p0 = 0;
+  const int views = sc.scene.sweep.views;
+  for (int v = 0; v < views; ++v) {
+    const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
+    p += double(t.nonblank_final) / views;
+    p0 += t.nonblank_p0_mean / views;
+  }
+  return {p, p0};
+}
+
+nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
+  SceneRenderer renderer(sc.scene, o.run.cache);
+  const Method& m = method_by_name(o.fig11_method);
+  nlohmann::json out = nlohmann::json::array();
+  const int views = sc.scene.sweep.views;
+  for (int n : o.fig11_n) {
+    double sent = 0, bytes = 0, p = 0, p0 = 0;
+    for (int v = 0; v < views; ++v) {
+      StopOnSignal::throw_if_received();
+      const RenderedView rv = renderer.render(schedule_tree(m.schedule, n), v);
+      std::vector<Image> dense;
+      for (const SparseSubimage& s : rv.subimages) {
+        dense.push_back(s.to_dense());
+        p0 += double(s.nonblank()) / (double(n) * views);
+      }
+      const InProcessResult r = run_in_process(m, std::move(dense), rv.order);
+      p += double(r.final_image.count_nonblank()) / views;
+      for (const ProcessorTrace& t : r.processors)
+        for (const StageRecord& st : t.stages) {
+          // pixels that carry data: the non-blank ones with RLE, all footprint pixels without
+          sent += double(m.codec == Codec::Rle ? st.pack.copied : st.pixels_sent()) /
+                  (double(n) * views);
+          bytes += double(st.bytes_sent()) / (double(n) * views);
+        }
+    }
+    out.push_back({{"n", n},
+                   {"method", o.fig11_method},
+                   {"nonblank_final", p},
+                   {"nonblank_p0_mean", p0},
+                   {"nall_measured", sent},
+                   {"bytes_measured", bytes},
+                   {"nall_takeuchi_p0_model",
+                    n > 1 ? sim::takeuchi_nall(p, sim::p0_block_model(p, n), n) : 0.0},
+                   {"nall_takeuchi_p0_measured", n > 1 ? sim::takeuchi_nall(p, p0, n) : 0.0},
+                   {"nall_ma", n > 1 ? sim::ma_nall(p0, n) : 0.0}});
+  }
+  return out;
+}
+} // namespace
+
+// What a rung's prediction function gets: the scenario, the options, the resolved machine, the
+// methods to predict and a renderer over the scenario's cache (traces recorded by the warm-up).
+struct LadderContext {
+  const Scenario& sc;
+  const AccuracyOptions& o;
+  const MachineSpec& machine;
+  const std::vector<std::string>& methods;
+  SceneRenderer& renderer;
+};
+
+namespace {
+
+// The SimGrid rungs: the same cases under another network model (ns-3: SimGrid's packet-level
+// binding, on the same platform declared as an XML <cluster>).
+LadderPrediction simgrid_rung(const LadderContext& c, const std::string& network_model) {
+  RunOptions run = c.o.run;
+  run.overrides.model = network_model;
+  run.quiet = true;
+  LadderPrediction p;
+  const nlohmann::json r = run_scenario(c.sc, run);
+  for (const auto& rc : r["cases"])
+    p.cases.push_back({{"method", rc["method"]},
+                       {"n", rc["n"]},
+                       {"breakdown_ms", rc["breakdown_ms"]},
+                       {"wall_s", rc["wall_s"]}});
+  return p;
+}
+
+// The in-process rungs: one breakdown per (method, n), each timed on its own; `critical` may
+// receive a critical path for the case.
+template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Model&& model) {
+  LadderPrediction p;
+  for (int n : c.sc.run.n)
+    for (const std::string& method : c.methods) {
+      StopOnSignal::throw_if_received();
+      const auto tc = clock::now();
+      nlohmann::json critical;
+      const sim::Breakdown b = model(method, n, critical);
+      p.cases.push_back(
+          {{"method", method}, {"n", n}, {"breakdown_ms", breakdown_ms(b)}, {"wall_s", since(tc)}});
+      if (!critical.is_null()) p.cases.back()["critical_path_view0"] = critical;
+    }
+  return p;
+}
+
+// Takeuchi's closed form for N_all through the analytic cost model; `measured_p0`: P0 from the
+// traces, else from the block model p n^-2/3.
+LadderPrediction analytic_rung(const LadderContext& c, bool measured_p0) {
+  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json&) {
+    const auto [p, p0] = sparsity_case(c.sc, c.renderer, c.o.run.cache, method, n);
+    const double P0 = measured_p0 ? p0 : sim::p0_block_model(p, n);
+    return n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
+                                           c.machine.calibration.costs, c.machine.platform)
+                 : sim::Breakdown{};
+  });
+}
+
+LadderPrediction dag_rung(const LadderContext& c) {
+  if (!c.machine.platform.topology.star()) { // its routes are the star's (route_between)
+    LadderPrediction p;
+    p.status = fmt::format("skipped: the dag model knows the star topology only ({} is a {})",
+                           c.machine.platform.name, c.machine.platform.topology.kind);
+    return p;
+  }
+  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json& critical) {
+    return dag_case(c.sc, c.renderer, c.o.run.cache, c.machine, method, n, critical);
+  });
+}
+
+} // namespace
+
+// The ladder, fastest first: later entries are higher fidelity (the highest that ran and is
+// credible is the reference where the paper has no value).
+const std::vector<LadderModel>& ladder() {
+  static const std::vector<LadderModel> table{
+      {"analytic-p0model",
+       "Takeuchi's closed form, P0 from the block model p n^-2/3 (p from the traces)",
+       [](const LadderContext& c) { return analytic_rung(c, false); }},
+      {"analytic", "Takeuchi's closed form, P0 measured in the traces",
+       [](const LadderContext& c) { return analytic_rung(c, true); }},
+      {"dag",
+       "the work traces on a contention-free dependency graph (with its critical path); ideal "
+       "MPI protocol and no noise: it does not model the platform's [mpi] or [noise]",
+       [](const LadderContext& c) { return dag_rung(c); }},
+      {"simgrid-CM02", "the work traces replayed in SimGrid, CM02 flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "CM02"); }},
+      {"simgrid-LV08", "the work traces replayed in SimGrid, LV08 flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "LV08"); }},
+      {"simgrid-SMPI", "the work traces replayed in SimGrid, SMPI flow model",
+       [](const LadderContext& c) { return simgrid_rung(c, "SMPI"); }},
+      {"ns3", "the work traces replayed in SimGrid's ns-3 packet-level binding (TCP)",
+       [](const LadderContext& c) {
+         try {
+           return simgrid_rung(c, "ns-3");
+         } catch (const Interrupted&) {
+           throw; // Ctrl-C stops the ladder, not one rung
+         } catch (const std::exception& e) {
+           // only ns-3 is known to abort; anything else is a real error (the other rungs
+           // let theirs through)
+           LadderPrediction p;
+           p.status = fmt::format("failed: {}", e.what());
+           return p;
+         }
+       }},
+  };
+  return table;
+}
+
+const std::vector<std::string>& ladder_models() {
+  static const std::vector<std::string> models = [] {
+    std::vector<std::string> names;
+    for (const LadderModel& m : ladder())
+      names.push_back(m.name);
+    return names;
+  }();
+  return models;
+}
+
+const LadderModel& ladder_model(const std::string& name) {
+  for (const LadderModel& m : ladder())
+    if (m.name == name) return m;
+  throw std::invalid_argument(fmt::format("--models: unknown model '{}': expected some of {}", name,
+                                          fmt::join(ladder_models(), ", ")));
+}
+
+nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
+  const StopOnSignal stop; // a signal stops the ladder between two steps (fork_pool.hpp)
+  const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
+  std::vector<const LadderModel*> models;
+  for (const std::string& m : names)
+    models.push_back(&ladder_model(m));
+  const MachineSpec machine = resolve_machine(sc, o.run.overrides);
+  const std::vector<std::string>& methods = o.run.methods.empty() ? sc.run.methods : o.run.methods;
+
+  // Warm-up, not timed: render and record the work traces every model below reads.
+  RunOptions warm = o.run;
+  warm.overrides.model = "CM02";
+  warm.quiet = true;
+  run_scenario(sc, warm);
+
+  SceneRenderer renderer(sc.scene, o.run.cache);
+  const LadderContext context{sc, o, machine, methods, renderer};
+  nlohmann::json out;
+  out["scenario"] = sc.path;
+  out["code_version"] = code_version();
+  out["platform"] = machine.platform.name;
+  out["calibration_file"] = machine.calibration.file;
+  if (o.reference) out["reference"] = o.reference->file;
+  nlohmann::json rows = nlohmann::json::array();
+  for (const LadderModel* model : models) {
+    StopOnSignal::throw_if_received();
+    nlohmann::json row;
+    row["model"] = model->name;
+    const auto t0 = clock::now();
+    LadderPrediction p;
+    try {
+      p = model->predict(context);
+    } catch (const Interrupted&) {
+      throw;
+    } catch (const std::runtime_error& e) { // say which rung: "case ... timed out" alone does not
+      throw std::runtime_error(fmt::format("rung {}: {}", model->name, e.what()));
+    }
+    row["cases"] = p.cases;
+    if (!p.status.empty()) row["status"] = p.status;
+    row["wall_s"] = since(t0);
+    rows.push_back(row);
+  }
+  // ns-3 is known to be fragile here (TCP connection set-up, slow start, a bus model of the
+  // cluster): say plainly when it disagrees with the flow models by more than a factor of 3,
+  // and keep it out of the role of reference.
+  const nlohmann::json* cm02 = nullptr;
+  for (const auto& r : rows)
+    if (r["model"] == "simgrid-CM02") cm02 = &r;
+  for (auto& r : rows) {
+    if (r["model"] != "ns3" || r["cases"].empty() || !cm02) continue;
+    double worst = 1;
+    for (std::size_t i = 0; i < r["cases"].size() && i < (*cm02)["cases"].size(); ++i) {
+      const double a = r["cases"][i]["breakdown_ms"]["all"],
+                   b = (*cm02)["cases"][i]["breakdown_ms"]["all"];
+      if (a > 0 && b > 0) worst = std::max(worst, std::max(a / b, b / a));
+    }
+    r["ratio_to_cm02_worst"] = worst;
+    r["credible"] = worst <= 3.0;
+    if (worst > 3.0)
+      r["status"] = fmt::format("NOT CREDIBLE: up to {:.0f} x the CM02 time for the same trace "
+                                "(packet-level TCP on SimGrid's ns-3 cluster mapping)",
+                                worst);
+  }
+  // errors: against the paper where it has the case, else against the highest model that ran
+  const nlohmann::json* best = nullptr; // highest rung of the ladder that produced numbers
+  auto rung = [](const nlohmann::json& r) {
+    const auto& l = ladder_models();
+    return std::find(l.begin(), l.end(), r["model"].get<std::string>()) - l.begin();
+  };
+  for (const auto& r : rows)
+    if (!r["cases"].empty() && r.value("credible", true) && (!best || rung(r) > rung(*best)))
+      best = &r;
+  for (auto& r : rows) {
+    double sum = 0;
+    int count = 0;
+    for (auto& c : r["cases"]) {
+      const std::string method = c["method"];
+      const int n = c["n"];
+      double ref = std::nan("");
+      std::string against;
+      if (o.reference && o.reference->n == n && o.reference->rows.count(method)) {
+        ref = o.reference->rows.at(method).all;
+        against = "paper";
+      } else if (best) {
+        for (const auto& bc : (*best)["cases"])
+          if (bc["method"] == method && bc["n"] == n) ref = bc["breakdown_ms"]["all"];
+        against = (*best)["model"];
+      }
+      // n = 1 composites nothing: a model that also gives 0 is exact, not undefined
+      const double got = c["breakdown_ms"]["all"].get<double>();
+      const double err = ref > 0 ? got / ref - 1.0 : ref == 0 && got == 0 ? 0.0 : std::nan("");
+      c["error_vs_reference"] = err;
+      c["reference"] = against;
+      if (std::isfinite(err)) sum += std::fabs(err), ++count;
+    }
+    r["mean_abs_error"] = count ? sum / count : std::nan("");
+  }
+  out["models"] = rows;
+  out["fig11"] = fig11(sc, o);
+  StopOnSignal::throw_if_received(); // a signal in the last step still stops the command
+  return out;
+}
+
+std::string format_accuracy(const nlohmann::json& a) {
+  std::vector<const nlohmann::json*> rows;
+  for (const auto& r : a["models"])
+    rows.push_back(&r);
+  std::stable_sort(rows.begin(), rows.end(), [](const nlohmann::json* x, const nlohmann::json* y) {
+    return (*x)["wall_s"].get<double>() < (*y)["wall_s"].get<double>();
+  });
+  std::string s = fmt::format("accuracy of {} on {} (errors of T_all against {}), fastest first\n",
+                              a["scenario"].get<std::string>(), a["platform"].get<std::string>(),
+                              a.contains("reference") ? "the paper" : "the highest model that ran");
+  s += fmt::format("{:<18} {:>10} {:>12}   T_all per case, ms (error)\n", "model", "wall s",
+                   "mean |err|");
+  for (const auto* r : rows) {
+    s += fmt::format("{:<18} {:>10.3f} ", (*r)["model"].get<std::string>(),
+                     (*r)["wall_s"].get<double>());
+    if ((*r)["cases"].empty()) {
+      s += fmt::format("{:>12}   {}\n", "-", (*r).value("status", std::string()));
+      continue;
+    }
+    if (r->contains("status"))
+      s += fmt::format("{:>12}   {}\n{:<29} ", "", (*r)["status"].get<std::string>(), "");
+    s += fmt::format("{:>11.0f}%  ", 100 * (*r)["mean_abs_error"].get<double>());
+    for (const auto& c : (*r)["cases"])
+      s += fmt::format(" {} {:.1f} ({:+.0f}%)", c["method"].get<std::string>(),
+                       c["breakdown_ms"]["all"].get<double>(),
+                       100 * c["error_vs_reference"].get<double>());
+    s += "\n";
+  }
+  s += "\nFig. 11: pixels sent per processor, measured vs models (" +
+       a["fig11"][0]["method"].get<std::string>() + ")\n";
+  s += fmt::format("{:>5} {:>12} {:>14} {:>16} {:>10}\n", "n", "measured", "Takeuchi p0=pn^-2/3",
+                   "Takeuchi p0 meas.", "Ma");
+  for (const auto& f : a["fig11"])
+    s += fmt::format("{:>5} {:>12.0f} {:>14.0f} {:>16.0f} {:>10.0f}\n", f["n"].get<int>(),
+                     f["nall_measured"].get<double>(), f["nall_takeuchi_p0_model"].get<double>(),
+                     f["nall_takeuchi_p0_measured"].get<double>(), f["nall_ma"].get<double>());
+  return s;
+}
+
+} // namespace sortlast::app

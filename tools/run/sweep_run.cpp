@@ -1,0 +1,427 @@
+#include "tools/run/sweep_run.hpp"
+
+#include "tools/store/code_version.hpp"
+#include "tools/store/atomic_file.hpp"
+#include "sim/analytic/dag_model.hpp"
+#include "tools/run/fork_pool.hpp"
+#include "compositing/method.hpp"
+#include "tools/run/scenario_run.hpp"
+#include "compositing/schedules/registry.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <set>
+#include <unistd.h>
+
+namespace sortlast::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string shard_name(int k, int n) {
+  return fmt::format("{}/{}", k, n);
+}
+
+nlohmann::json header(const SweepFile& sw, int shard, int shards) {
+  return {{"sortlast_sweep", 1},
+          {"sweep", sw.path},
+          {"scenario", sw.scenario_files},
+          {"fingerprint", sw.fingerprint},
+          {"code_version", code_version()},
+          {"keys", sw.keys},
+          {"points", sw.points.size()},
+          {"shard", shard_name(shard, shards)}};
+}
+
+// A sweep file read back: its header and its complete records by point (a last line cut short
+// by a kill is dropped; any other unreadable line is an error naming the file and line).
+struct SweepRecords {
+  nlohmann::json header;
+  std::map<std::size_t, std::string> records; // point -> its line (without the newline)
+};
+
+SweepRecords read_records(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    throw std::runtime_error(fmt::format("{}: no such sweep results file", path));
+  if (std::filesystem::is_directory(path))
+    throw std::runtime_error(fmt::format("{}: is a directory, expected sweep results", path));
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot read the sweep results", path));
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  SweepRecords r;
+  std::size_t pos = 0, line = 0;
+  while (pos < text.size()) {
+    const std::size_t end = text.find('\n', pos);
+    ++line;
+    if (end == std::string::npos) break; // cut short: the point runs again
+    const std::string l = text.substr(pos, end - pos);
+    pos = end + 1;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(l);
+    } catch (const nlohmann::json::parse_error&) {
+      throw std::runtime_error(
+          fmt::format("{}:{}: not a JSON record (the file is damaged: remove it)", path, line));
+    }
+    if (line == 1) {
+      if (!j.is_object() || !j.contains("sortlast_sweep"))
+        throw std::runtime_error(fmt::format("{}:1: not a sortlast sweep file", path));
+      r.header = std::move(j);
+      continue;
+    }
+    if (!j.is_object() || !j.contains("point") || !j["point"].is_number_unsigned())
+      throw std::runtime_error(fmt::format("{}:{}: a record without \"point\"", path, line));
+    const auto point = j["point"].get<std::size_t>();
+    if (!r.records.emplace(point, l).second)
+      throw std::runtime_error(fmt::format("{}:{}: point {} appears twice", path, line, point));
+  }
+  if (r.header.is_null()) throw std::runtime_error(fmt::format("{}: empty sweep file", path));
+  return r;
+}
+
+void write_sorted(const std::string& out, const nlohmann::json& head,
+                  const std::map<std::size_t, std::string>& records) {
+  write_atomically(out, [&](std::ostream& os) {
+    os << head.dump() << '\n';
+    for (const auto& [point, line] : records)
+      os << line << '\n';
+  });
+}
+
+// Appends records to the results file, each flushed to the kernel as one write.
+class RecordStream {
+public:
+  explicit RecordStream(const std::string& path) : file_(std::fopen(path.c_str(), "ab")) {
+    if (!file_) throw std::runtime_error(fmt::format("{}: cannot append to it", path));
+  }
+  ~RecordStream() {
+    if (file_) std::fclose(file_);
+  }
+  RecordStream(const RecordStream&) = delete;
+  RecordStream& operator=(const RecordStream&) = delete;
+  void append(const std::string& line) {
+    const std::string l = line + '\n';
+    if (std::fwrite(l.data(), 1, l.size(), file_) != l.size() || std::fflush(file_) != 0)
+      throw std::runtime_error("cannot write a sweep record");
+  }
+
+private:
+  std::FILE* file_;
+};
+
+// Progress: a rewritten line on a terminal, a plain line every 10 s otherwise.
+class Progress {
+public:
+  Progress(std::size_t total, bool quiet)
+      : total_(total), quiet_(quiet), tty_(::isatty(2) != 0), t0_(Clock::now()), last_(t0_) {}
+  void update(std::size_t done, bool final = false) {
+    if (quiet_ || total_ == 0) return;
+    const auto now = Clock::now();
+    const double dt = std::chrono::duration<double>(now - last_).count();
+    if (!final && dt < (tty_ ? 0.5 : 10.0)) return;
+    last_ = now;
+    const double wall = since(t0_);
+    const double rate = wall > 0 ? double(done) / wall : 0;
+    const double eta = rate > 0 ? double(total_ - done) / rate : 0;
+    const std::string s =
+        fmt::format("points {}/{}, {:.1f}/s, ETA {}", done, total_, rate,
+                    eta >= 60 ? fmt::format("{}m{:02d}s", int(eta) / 60, int(eta) % 60)
+                              : fmt::format("{:.0f}s", eta));
+    if (tty_)
+      fmt::print(stderr, "\r{}{}", s, final ? "\n" : "   ");
+    else
+      fmt::print(stderr, "{}\n", s);
+  }
+
+private:
+  std::size_t total_;
+  bool quiet_, tty_;
+  Clock::time_point t0_, last_;
+};
+
+// The scene of a point: its base scenario file, with the screen and view count a point may set.
+std::string scene_signature(const Scenario& sc) {
+  return fmt::format("{} {}x{} views={}", sc.path, sc.scene.width, sc.scene.height,
+                     sc.scene.sweep.views);
+}
+
+// A dag-model case as the document a simulated case gives (case_runner.hpp's schema): the
+// ladder's task graph over the recorded trace, in this process.
+nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
+  const auto t0 = Clock::now();
+  if (!c.trace)
+    throw std::runtime_error(fmt::format(
+        "point {}: model \"dag\" reads the work traces from the cache (not with caching off)",
+        p.index));
+  const CaseTrace& trace = *c.trace;
+  const sim::DagResult d =
+      sim::dag_model(trace.processors, p.machine.platform, p.scenario.run.processors_per_node,
+                     p.machine.calibration.costs);
+  // the dag sends what the kernels counted: the trace's bytes
+  std::vector<std::vector<std::uint64_t>> bytes(trace.processors.front().stages.size());
+  for (std::size_t k = 0; k < bytes.size(); ++k)
+    for (const ProcessorTrace& pt : trace.processors)
+      bytes[k].push_back(pt.stages[k].bytes_sent());
+  return case_document(c.spec, {d.per_processor}, bytes, trace, true, since(t0));
+}
+
+} // namespace
+
+SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
+  const auto t0 = Clock::now();
+  const StopOnSignal stop; // one for the whole run: a signal during any phase stops it
+  if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
+    throw std::invalid_argument(
+        fmt::format("--shard {}: expected K/N with 1 <= K <= N", shard_name(o.shard, o.shards)));
+  const nlohmann::json head = header(sw, o.shard, o.shards);
+  SweepSummary summary;
+
+  // what is already done (--resume), checked to be this sweep's
+  std::map<std::size_t, std::string> records;
+  if (o.resume && std::filesystem::exists(o.out)) {
+    SweepRecords old = read_records(o.out);
+    for (const char* key : {"fingerprint", "code_version", "shard", "points"})
+      if (old.header.value(key, nlohmann::json()) != head[key])
+        throw std::runtime_error(fmt::format(
+            "{}: written by another {} ({} there, {} here): not resumed (remove it or choose "
+            "another --out)",
+            o.out, std::string(key) == "fingerprint" ? "sweep or scenario file" : key,
+            old.header.value(key, nlohmann::json()).dump(), head[key].dump()));
+    records = std::move(old.records);
+    summary.points_resumed = records.size();
+  }
+  write_sorted(o.out, head, records); // the header, and what survived, before anything runs
+
+  std::vector<const SweepPoint*> todo;
+  for (const SweepPoint& p : sw.points)
+    if (static_cast<int>(p.index % static_cast<std::size_t>(o.shards)) == o.shard - 1 &&
+        !records.count(p.index))
+      todo.push_back(&p);
+
+  // 1. subimages: one scene per screen and view count, rendered here once
+  std::map<std::string, std::unique_ptr<SceneRenderer>> renderers;
+  auto renderer_for = [&](const SweepPoint& p) -> SceneRenderer& {
+    auto& r = renderers[scene_signature(p.scenario)];
+    if (!r) r = std::make_unique<SceneRenderer>(p.scenario.scene, o.cache);
+    return *r;
+  };
+  std::set<std::string> rendered;
+  for (const SweepPoint* p : todo)
+    for (int n : p->scenario.run.n)
+      for (const std::string& m : p->scenario.run.methods) {
+        const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
+        const std::string key = scene_signature(p->scenario) + " " + tree.shape();
+        if (!rendered.insert(key).second) continue;
+        for (int v = 0; v < p->scenario.scene.sweep.views; ++v) {
+          const RenderedView rv = renderer_for(*p).render(tree, v);
+          if (!o.quiet && !rv.cache_hit)
+            fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", v + 1,
+                       p->scenario.scene.sweep.views, scene_signature(p->scenario), n,
+                       rv.volume_wall_s + rv.render_wall_s);
+        }
+      }
+
+  // the volumes the renders built are not needed again (camera and visibility come without
+  // them): dropped, so that the children below are forked from a small process
+  renderers.clear();
+
+  // 2. the cases' schedules and work traces, prepared once for every point that uses them
+  struct CaseRef {
+    const SweepPoint* point;
+    const PreparedCase* prepared;
+  };
+  std::map<std::string, std::unique_ptr<PreparedCase>> prepared;
+  std::map<std::string, const SweepPoint*> first_user;
+  std::vector<std::vector<CaseRef>> point_cases(todo.size());
+  auto case_key = [](const SweepPoint& p, const CaseSpec& c) {
+    return fmt::format("{} {} {} {}", scene_signature(p.scenario), c.method, c.n, c.view);
+  };
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    const SweepPoint& p = *todo[i];
+    for (int n : p.scenario.run.n)
+      for (const std::string& m : p.scenario.run.methods)
+        for (int v = 0; v < p.scenario.scene.sweep.views; ++v) {
+          const CaseSpec spec{m, n, v};
+          const std::string key = case_key(p, spec);
+          auto& slot = prepared[key];
+          if (!slot) {
+            slot = std::make_unique<PreparedCase>(
+                prepare_case(p.scenario, renderer_for(p), spec, o.cache));
+            first_user[key] = &p;
+          }
+          point_cases[i].push_back({&p, slot.get()});
+        }
+  }
+
+  // 3. work traces the cache lacks: recorded once (live, the kernels on the pixels), each on
+  // the first point's machine that needs it (the trace does not depend on the machine)
+  std::vector<std::string> missing;
+  for (const auto& [key, c] : prepared)
+    if (!c->trace) missing.push_back(key);
+  if (!missing.empty()) {
+    if (!o.quiet) fmt::print(stderr, "recording {} work traces\n", missing.size());
+    ForkJobs live;
+    live.count = missing.size();
+    live.work = [&](std::size_t i) {
+      const SweepPoint& p = *first_user[missing[i]];
+      MachineSpec machine = p.machine;
+      if (p.dag) machine.model = p.scenario.run.model; // recorded in SimGrid, whatever replays
+      simulate_prepared(p.scenario, machine, *prepared[missing[i]], renderer_for(p), o.cache);
+      return std::string();
+    };
+    live.label = [&](std::size_t i) { return missing[i]; };
+    live.on_done = [](std::size_t, std::string&&) {};
+    run_forked(live, o.jobs);
+    for (const std::string& key : missing) {
+      const SweepPoint& p = *first_user[key];
+      PreparedCase again = prepare_case(p.scenario, renderer_for(p), prepared[key]->spec, o.cache);
+      if (!again.trace && o.cache.enabled)
+        throw std::runtime_error(fmt::format("case {}: its work trace was not recorded", key));
+      *prepared[key] = std::move(again);
+    }
+  }
+
+  // 4. every point's cases, replayed in forked children; a point's record is written as soon
+  // as its last case is in
+  const auto r0 = Clock::now();
+  struct Job {
+    std::size_t point; // index into todo
+    std::size_t slot;  // index into the point's cases
+  };
+  std::vector<Job> jobs;
+  for (std::size_t i = 0; i < todo.size(); ++i)
+    if (!todo[i]->dag)
+      for (std::size_t k = 0; k < point_cases[i].size(); ++k)
+        jobs.push_back({i, k});
+  std::vector<std::vector<nlohmann::json>> docs(todo.size());
+  std::vector<std::size_t> missing_cases(todo.size());
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    docs[i].resize(point_cases[i].size());
+    missing_cases[i] = point_cases[i].size();
+  }
+  RecordStream stream(o.out);
+  Progress progress(todo.size(), o.quiet);
+  std::size_t points_done = 0;
+  ForkJobs fj;
+  fj.count = jobs.size();
+  fj.work = [&](std::size_t j) {
+    const CaseRef& c = point_cases[jobs[j].point][jobs[j].slot];
+    const auto c0 = Clock::now();
+    const SimulatedCase run = simulate_prepared(c.point->scenario, c.point->machine, *c.prepared,
+                                                renderer_for(*c.point), o.cache);
+    return case_document(c.prepared->spec, run, since(c0)).dump();
+  };
+  fj.label = [&](std::size_t j) {
+    const CaseRef& c = point_cases[jobs[j].point][jobs[j].slot];
+    return fmt::format("point {} {} n={} view={}", c.point->index, c.prepared->spec.method,
+                       c.prepared->spec.n, c.prepared->spec.view);
+  };
+  // a point's case is in: once they all are, the point's record is written
+  auto case_done = [&](std::size_t i, std::size_t slot, nlohmann::json&& doc) {
+    docs[i][slot] = std::move(doc);
+    ++summary.cases_run;
+    if (--missing_cases[i] > 0) return;
+    const SweepPoint& p = *todo[i];
+    std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+    double wall = 0;
+    for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
+      const CaseSpec& spec = point_cases[i][k].prepared->spec;
+      wall += docs[i][k]["wall_s"].get<double>();
+      grouped[{spec.n, spec.method}].push_back(std::move(docs[i][k]));
+    }
+    docs[i].clear();
+    docs[i].shrink_to_fit();
+    nlohmann::json record{{"point", p.index}, {"values", p.values}};
+    record["cases"] = nlohmann::json::array();
+    for (int n : p.scenario.run.n)
+      for (const std::string& m : p.scenario.run.methods)
+        record["cases"].push_back(aggregate_case(p.scenario, p.machine, grouped[{n, m}]));
+    record["wall_s"] = wall;
+    std::string line = record.dump();
+    stream.append(line);
+    records.emplace(p.index, std::move(line));
+    ++summary.points_run;
+    progress.update(++points_done);
+  };
+  fj.on_done = [&](std::size_t j, std::string&& text) {
+    nlohmann::json doc;
+    try {
+      doc = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw std::runtime_error(fmt::format("{}: unreadable result ({})", fj.label(j), e.what()));
+    }
+    check_case_result(doc, fj.label(j));
+    case_done(jobs[j].point, jobs[j].slot, std::move(doc));
+  };
+  {
+    // the dag points, here; then the others, forked
+    for (std::size_t i = 0; i < todo.size(); ++i)
+      if (todo[i]->dag)
+        for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
+          StopOnSignal::throw_if_received();
+          case_done(i, k, dag_case_document(*todo[i], *point_cases[i][k].prepared));
+        }
+  }
+  run_forked(fj, o.jobs);
+  progress.update(points_done, true);
+  summary.replay_wall_s = since(r0);
+  write_sorted(o.out, head, records); // in point order: the file an uninterrupted run writes
+  summary.wall_s = since(t0);
+  return summary;
+}
+
+void merge_sweeps(const std::vector<std::string>& files, const std::string& out) {
+  if (files.empty()) throw std::invalid_argument("merge: no shard files given");
+  nlohmann::json head;
+  std::string first;
+  std::map<std::size_t, std::string> records;
+  std::set<std::string> shards;
+  int of = 0;
+  for (const std::string& f : files) {
+    SweepRecords r = read_records(f);
+    const std::string shard = r.header.value("shard", std::string());
+    int k = 0, n = 0;
+    if (std::sscanf(shard.c_str(), "%d/%d", &k, &n) != 2 || k < 1 || k > n)
+      throw std::runtime_error(fmt::format("{}: header has no shard K/N", f));
+    if (head.is_null()) {
+      head = r.header;
+      first = f;
+      of = n;
+    }
+    for (const char* key : {"fingerprint", "code_version", "points"})
+      if (r.header.value(key, nlohmann::json()) != head[key])
+        throw std::runtime_error(
+            fmt::format("{}: {} {} differs from {}'s {}: not shards of one sweep run", f, key,
+                        r.header.value(key, nlohmann::json()).dump(), first, head[key].dump()));
+    if (n != of)
+      throw std::runtime_error(
+          fmt::format("{}: shard {} of a split into {}, {} is of {}", f, shard, n, first, of));
+    if (!shards.insert(shard).second)
+      throw std::runtime_error(fmt::format("{}: shard {} given twice", f, shard));
+    for (auto& [point, line] : r.records) {
+      if (static_cast<int>(point % static_cast<std::size_t>(n)) != k - 1)
+        throw std::runtime_error(
+            fmt::format("{}: point {} does not belong to shard {}", f, point, shard));
+      records.emplace(point, std::move(line));
+    }
+  }
+  const auto total = head["points"].get<std::size_t>();
+  if (records.size() != total)
+    throw std::runtime_error(fmt::format(
+        "merge: {} of {} points present ({} shards of {} given): run the missing shards, or "
+        "finish them with --resume",
+        records.size(), total, shards.size(), of));
+  head["shard"] = shard_name(1, 1);
+  write_sorted(out, head, records);
+}
+
+} // namespace sortlast::app

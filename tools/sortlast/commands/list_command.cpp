@@ -1,0 +1,71 @@
+// `sortlast list`: what the program knows, by kind (methods, schedules, codecs, platforms,
+// topologies, network models, volumes, transfer-function presets, sweep keys).
+#include "tools/sortlast/commands.hpp"
+
+#include "tools/accuracy/accuracy.hpp"
+#include "tools/study/scenario.hpp"
+#include "compositing/method.hpp"
+#include "scene/phantoms/phantoms.hpp"
+#include "sim/model/platform.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "scene/transfer_function.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fmt/format.h>
+
+namespace sortlast::cli {
+
+void register_list(CLI::App& app) {
+  auto platform_dir = std::make_shared<std::string>(app::source_tree_path("platforms"));
+  CLI::App* cmd = app.add_subcommand(
+      "list", "List methods, schedules, codecs, platforms, topologies, models, volumes, presets");
+  cmd->add_option("--platform-dir", *platform_dir, "where platform files are looked up")
+      ->capture_default_str();
+  cmd->callback([platform_dir] {
+    fmt::print("methods (aliases; any <schedule>-<rect>-<codec> also works):\n");
+    for (const Method& m : all_methods())
+      fmt::print("  {:<12} {}\n", m.name, m.canonical());
+    for (const Method& m : method_aliases())
+      if (std::none_of(all_methods().begin(), all_methods().end(),
+                       [&](const Method& s) { return s.name == m.name; }))
+        fmt::print("  {:<12} {}\n", m.name, m.canonical());
+    fmt::print("schedules:\n");
+    for (const ScheduleInfo& s : schedule_list())
+      fmt::print("  {:<32} {}\n", s.pattern, s.summary);
+    fmt::print("rectangles: none, BR, MBR\ncodecs:");
+    for (Codec c : {Codec::None, Codec::Rle, Codec::Zlib, Codec::Lz4})
+      fmt::print(" {}", to_string(c));
+    fmt::print("\nplatforms (in {}):\n", *platform_dir);
+    std::vector<std::filesystem::path> files;
+    if (std::filesystem::is_directory(*platform_dir))
+      for (const auto& e : std::filesystem::directory_iterator(*platform_dir))
+        if (e.path().extension() == ".toml") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      try { // calibration files sit beside the platforms: list only what loads as a platform
+        const sim::PlatformSpec p = sim::load_platform(f.string(), *platform_dir);
+        fmt::print("  {:<22} {:>9.1f} MB/s {:>7.1f} us, up to {} nodes\n", f.stem().string(),
+                   p.bandwidth_Bps / 1e6, p.latency_s * 1e6, p.max_nodes);
+      } catch (const std::exception&) {
+      }
+    }
+    fmt::print("topologies ([topology] kind): star (FATPIPE or SHARED backbone), fat-tree, torus, "
+               "dragonfly\n");
+    fmt::print("network models: CM02, LV08, SMPI, ns-3\naccuracy ladder:");
+    for (const std::string& m : app::ladder_models())
+      fmt::print(" {}", m);
+    fmt::print("\nvolumes:");
+    for (const std::string& v : phantom_names())
+      fmt::print(" {}", v);
+    fmt::print(" raw nrrd metaimage\ntransfer-function presets:");
+    for (const std::string& t : transfer_function_preset_names())
+      fmt::print(" {}", t);
+    fmt::print(
+        "\nsweep keys: scenario, n, method, views, screen, model, platform, processors_per_node, "
+        "noise, seeds, crosstraffic, \"network.KEY\", \"mpi.KEY\", \"noise.KEY\", "
+        "\"platform.KEY\", \"topology.KEY\", \"costs.NAME\"\n");
+  });
+}
+
+} // namespace sortlast::cli

@@ -1,0 +1,50 @@
+// `sortlast run SCENARIO.toml`: every case of a scenario, simulated, written as one JSON file.
+#include "tools/sortlast/commands.hpp"
+#include "tools/sortlast/machine_options.hpp"
+
+#include "tools/store/atomic_file.hpp"
+
+#include <fmt/format.h>
+
+namespace sortlast::cli {
+
+namespace {
+struct RunCommandOptions {
+  std::string scenario, out;
+  app::RunOptions run;
+};
+
+void print_summary(const nlohmann::json& results) {
+  fmt::print("{:<8} {:>5} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}   {}\n", "method", "n", "T_cpy",
+             "T_syn", "T_com", "T_cal", "T_fin", "T_all", "(ms, mean over processors and views)");
+  for (const auto& c : results["cases"]) {
+    const auto& b = c["breakdown_ms"];
+    fmt::print("{:<8} {:>5} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}\n",
+               c["method"].get<std::string>(), c["n"].get<int>(), b["cpy"].get<double>(),
+               b["syn"].get<double>(), b["com"].get<double>(), b["cal"].get<double>(),
+               b["fin"].get<double>(), b["all"].get<double>());
+  }
+}
+} // namespace
+
+void register_run(CLI::App& app) {
+  auto o = std::make_shared<RunCommandOptions>();
+  CLI::App* cmd =
+      app.add_subcommand("run", "Simulate every case of a scenario and write the results as JSON");
+  cmd->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
+  cmd->add_option("--out", o->out,
+                  "results file (default: the scenario's [output] json, else none)");
+  add_run_options(cmd, o->run);
+  cmd->callback([o] {
+    const app::Scenario sc = app::load_scenario(o->scenario);
+    const nlohmann::json results = app::run_scenario(sc, o->run);
+    const std::string out = !o->out.empty() ? o->out : sc.run.output;
+    if (!out.empty())
+      app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
+    print_summary(results);
+    fmt::print("wall {:.1f} s{}\n", results["wall_s"].get<double>(),
+               out.empty() ? "" : ", results in " + out);
+  });
+}
+
+} // namespace sortlast::cli

@@ -1,0 +1,79 @@
+// `sortlast sweep SWEEP.toml`: a base scenario run at every point of a grid, one JSON Lines
+// record per point, resumable and shardable; `sortlast merge` joins the shards' files.
+#include "tools/sortlast/commands.hpp"
+
+#include "tools/run/fork_pool.hpp"
+#include "tools/run/sweep_run.hpp"
+
+#include <fmt/format.h>
+
+namespace sortlast::cli {
+
+namespace {
+struct SweepCommandOptions {
+  std::string sweep, out, shard;
+  app::SweepOptions run;
+};
+
+// "K/N" with 1 <= K <= N (at parse time, so misuse exits 2)
+CLI::Validator shard_spec() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        int k = 0, n = 0;
+        char tail = 0;
+        if (std::sscanf(s.c_str(), "%d/%d%c", &k, &n, &tail) != 2 || k < 1 || n < 1 || k > n)
+          return "expected K/N with 1 <= K <= N, e.g. 2/8";
+        return {};
+      },
+      "K/N");
+}
+} // namespace
+
+void register_sweep(CLI::App& app) {
+  auto o = std::make_shared<SweepCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sweep", "Run a scenario at every point of a sweep file; one JSON Lines record per point");
+  cmd->add_option("sweep", o->sweep, "sweep file (TOML)")->required();
+  cmd->add_option("--out", o->out, "results, JSON Lines (default: SWEEP's name with .jsonl, here)");
+  cmd->add_flag("--resume", o->run.resume,
+                "continue an interrupted sweep: keep the points already in --out");
+  cmd->add_option("--shard", o->shard, "run the K-th of N disjoint parts (join with merge)")
+      ->check(shard_spec());
+  cmd->add_option("--jobs", o->run.jobs, "cases simulated in parallel (one process each)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--cache-dir", o->run.cache.directory, "subimage and work-trace cache")
+      ->capture_default_str();
+  cmd->add_flag("--quiet", o->run.quiet, "no progress on stderr");
+  cmd->callback([o] {
+    if (!o->shard.empty()) std::sscanf(o->shard.c_str(), "%d/%d", &o->run.shard, &o->run.shards);
+    const app::SweepFile sw = app::load_sweep(o->sweep);
+    app::SweepOptions run = o->run;
+    run.out = !o->out.empty()
+                  ? o->out
+                  : std::filesystem::path(o->sweep).stem().string() +
+                        (run.shards > 1 ? fmt::format("-{}of{}", run.shard, run.shards) : "") +
+                        ".jsonl";
+    const app::SweepSummary s = app::run_sweep(sw, run);
+    fmt::print("{} points run{} ({} cases), wall {:.1f} s ({:.1f} s replaying: {:.2f} ms per "
+               "case), results in {}\n",
+               s.points_run,
+               s.points_resumed ? fmt::format(", {} kept from before", s.points_resumed) : "",
+               s.cases_run, s.wall_s, s.replay_wall_s,
+               s.cases_run ? 1e3 * s.replay_wall_s / double(s.cases_run) : 0.0, run.out);
+  });
+}
+
+void register_merge(CLI::App& app) {
+  auto files = std::make_shared<std::vector<std::string>>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("merge", "Join the shard files of one sweep into one file");
+  cmd->add_option("--out", *out, "the joined file (as an unsharded run writes it)")->required();
+  cmd->add_option("shards", *files, "the shards' JSON Lines files")->required();
+  cmd->callback([files, out] {
+    app::merge_sweeps(*files, *out);
+    fmt::print("merged {} shard files into {}\n", files->size(), *out);
+  });
+}
+
+} // namespace sortlast::cli

@@ -1,0 +1,42 @@
+#pragma once
+// Options every simulating command shares: overrides of the scenario's machine, cache, jobs.
+#include "tools/run/scenario_run.hpp"
+
+#include <CLI/CLI.hpp>
+#include <memory>
+
+namespace sortlast::cli {
+
+inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
+  cmd->add_option("--model", o.model,
+                  "network model: CM02, LV08, SMPI or ns-3 (overrides the scenario)")
+      ->check(CLI::IsMember({"CM02", "LV08", "SMPI", "ns-3"}));
+  cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
+  // no CLI::ExistingFile: a missing file is a bad file (exit 1, named by the reader), not misuse
+  cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)");
+  cmd->add_option("--noise", o.noise,
+                  "the platform's system noise: on or off (overrides the scenario's run.noise)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--seeds", o.seeds,
+                  "noise draws per case (overrides run.seeds; results give mean and spread)")
+      ->check(CLI::Range(1, 1000));
+}
+
+inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {
+  add_machine_options(cmd, o.overrides);
+  cmd->add_option("--jobs", o.jobs, "cases simulated in parallel (one process each)")
+      ->check(CLI::Range(1, 256))
+      ->capture_default_str();
+  cmd->add_option("--cache-dir", o.cache.directory,
+                  "subimage and work-trace cache (default: $SORTLAST_CACHE_DIR, else "
+                  "$XDG_CACHE_HOME/sortlast, else ~/.cache/sortlast)")
+      ->capture_default_str();
+  cmd->add_option("--case-timeout", o.case_timeout_s,
+                  "wall seconds a case may run before it is killed and the run fails (0: none)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  // the path before fork_pool: `sortlast case` per case (benchmarks and equivalence tests)
+  cmd->add_flag("--per-process", o.per_process, "")->group("");
+}
+
+} // namespace sortlast::cli
