@@ -11,12 +11,12 @@
 // at 512 x 512: a rendered image's smooth colours; "blobs", one subimage of the random-blob
 // scene (synthetic.hpp): random colours, the hardest case for a byte codec.
 #include "compositing/bounding.hpp"
-#include "scene/camera.hpp"
 #include "compositing/codecs/codec.hpp"
 #include "compositing/footprint.hpp"
+#include "compositing/synthetic.hpp"
+#include "scene/camera.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "scene/raycast.hpp"
-#include "compositing/synthetic.hpp"
 #include "scene/transfer_function.hpp"
 
 #include <benchmark/benchmark.h>

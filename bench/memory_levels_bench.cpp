@@ -6,9 +6,9 @@
 #include "bench/memory_levels.hpp"
 
 #include "compositing/bounding.hpp"
+#include "compositing/codecs/rle.hpp"
 #include "compositing/footprint.hpp"
 #include "compositing/over.hpp"
-#include "compositing/codecs/rle.hpp"
 #include "compositing/synthetic.hpp"
 
 #include <algorithm>

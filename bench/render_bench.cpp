@@ -13,9 +13,9 @@
 // the best of the iterations, in wall time and in the process's CPU time (both threads). Where
 // the wall and CPU ratios of a variant disagree, the runs did not get the same share of the
 // machine (another job, or a vCPU sharing its core) and neither ratio should be trusted.
+#include "scene/raycast.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "scene/raycast.hpp"
 
 #include <algorithm>
 #include <benchmark/benchmark.h>

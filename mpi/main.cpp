@@ -5,11 +5,11 @@
 //   mpirun -np 8 build/sortlast-mpi scenarios/ci-mpi.toml --out results/ci-mpi-8.json
 //
 // Exit codes as sortlast's: 0 done, 1 a bad file or a failed check, 2 misuse.
-#include "tools/store/atomic_file.hpp"
-#include "tools/study/case_setup.hpp"
-#include "tools/store/code_version.hpp"
 #include "mpi/mpi_case.hpp"
 #include "mpi/mpi_transport.hpp"
+#include "tools/store/atomic_file.hpp"
+#include "tools/store/code_version.hpp"
+#include "tools/study/case_setup.hpp"
 
 #include <CLI/CLI.hpp>
 #include <chrono>

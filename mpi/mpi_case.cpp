@@ -1,11 +1,11 @@
 #include "mpi/mpi_case.hpp"
 
-#include "tools/study/trace_io.hpp"
 #include "compositing/compositor.hpp"
-#include "mpi/mpi_transport.hpp"
 #include "compositing/reference.hpp"
+#include "mpi/mpi_transport.hpp"
 #include "sim/model/round_driver.hpp"
 #include "sim/model/work_source.hpp"
+#include "tools/study/trace_io.hpp"
 
 #include <chrono>
 #include <climits>

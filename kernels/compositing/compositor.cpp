@@ -98,7 +98,7 @@ Message ProcessorCompositor::pack_one(const Region& region, WorkCounters& counte
       compress_bytes(method_.codec, m.raw.data(), static_cast<std::size_t>(in), m.compressed);
       std::vector<Pixel>().swap(m.raw); // the receiver gets only the compressed block
       m.payload_bytes = m.compressed.size();
-      (method_.codec == Codec::Zlib ? counters.zlib_compressed : counters.lz4_compressed) += in;
+      counters.compressed(method_.codec) += in;
     }
     counters.bytes_produced += m.payload_bytes;
   }
@@ -153,8 +153,7 @@ void ProcessorCompositor::absorb(int k, const std::vector<const Message*>& recei
         } catch (const std::runtime_error& e) {
           throw std::invalid_argument(fmt::format("processor {} stage {}: {}", rank_, k, e.what()));
         }
-        (method_.codec == Codec::Zlib ? counters.zlib_decompressed : counters.lz4_decompressed) +=
-            out;
+        counters.decompressed(method_.codec) += out;
         raw = &decompressed;
       }
       if (raw->size() != message.footprint.pixels)

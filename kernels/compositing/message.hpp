@@ -2,8 +2,8 @@
 // What one processor hands its partner at one stage: a small header (sizes and geometry) and the
 // data (raw pixels, an RLE stream, or the raw pixels packed and compressed by zlib or LZ4). Only
 // the sizes matter on a simulated network; the content is handed over by pointer.
-#include "compositing/footprint.hpp"
 #include "compositing/codecs/rle.hpp"
+#include "compositing/footprint.hpp"
 
 #include <cstdint>
 #include <vector>

@@ -1,5 +1,6 @@
 #include "compositing/method.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
 
@@ -34,6 +35,32 @@ std::string Method::canonical() const {
   return fmt::format("{}-{}-{}", schedule, to_string(rect), to_string(codec));
 }
 
+const std::vector<Codec>& all_codecs() {
+  static const std::vector<Codec> codecs{
+      Codec::None,
+      Codec::Rle,
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key) Codec::Enumerator,
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+  };
+  return codecs;
+}
+
+namespace {
+// "raw, RLE, zlib or LZ4": every codec's name, for messages
+std::string codec_names() {
+  std::string names;
+  const std::vector<Codec>& all = all_codecs();
+  for (std::size_t i = 0; i < all.size(); ++i)
+    names += fmt::format("{}{}",
+                         i == 0                ? ""
+                         : i + 1 == all.size() ? " or "
+                                               : ", ",
+                         to_string(all[i]));
+  return names;
+}
+} // namespace
+
 Method method_by_name(std::string_view name) {
   for (const Method& m : method_aliases())
     if (m.name == name) return m;
@@ -44,8 +71,8 @@ Method method_by_name(std::string_view name) {
       aliases += (aliases.empty() ? "" : ", ") + m.name;
     return std::invalid_argument(fmt::format(
         "unknown method '{}': expected one of {} or <schedule>-<rect>-<codec> with rect none, BR "
-        "or MBR and codec raw, RLE, zlib or LZ4 (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
-        name, aliases));
+        "or MBR and codec {} (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
+        name, aliases, codec_names()));
   };
   const std::size_t c = name.rfind('-');
   if (c == std::string_view::npos || c == 0) throw expected();
@@ -63,16 +90,11 @@ Method method_by_name(std::string_view name) {
     m.rect = RectMode::Multiple;
   else
     throw expected();
-  if (codec == "raw")
-    m.codec = Codec::None;
-  else if (codec == "RLE")
-    m.codec = Codec::Rle;
-  else if (codec == "zlib")
-    m.codec = Codec::Zlib;
-  else if (codec == "LZ4")
-    m.codec = Codec::Lz4;
-  else
-    throw expected();
+  const std::vector<Codec>& codecs = all_codecs();
+  const auto known =
+      std::find_if(codecs.begin(), codecs.end(), [&](Codec k) { return to_string(k) == codec; });
+  if (known == codecs.end()) throw expected();
+  m.codec = *known;
   return m;
 }
 
@@ -96,10 +118,11 @@ std::string_view to_string(Codec c) {
     return "raw";
   case Codec::Rle:
     return "RLE";
-  case Codec::Zlib:
-    return "zlib";
-  case Codec::Lz4:
-    return "LZ4";
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  case Codec::Enumerator:                                                                          \
+    return name;
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
   }
   return "?";
 }

@@ -14,9 +14,18 @@ namespace sortlast {
 enum class Splitting { Block, Interleaved };    // binary swap's two ways to halve a region
 enum class RectMode { None, Single, Multiple }; // no rectangle, one BR, one span per scanline
 // raw pixels, the study's RLE of blank runs, or a general-purpose byte codec applied to the
-// packed raw pixels (the footprint's float RGBA, blanks included): zlib (deflate at
-// kZlibLevel, codec.hpp) or LZ4 (its default fast mode).
-enum class Codec { None, Rle, Zlib, Lz4 };
+// packed raw pixels (the footprint's float RGBA, blanks included), one per line of
+// codecs/byte_codec_list.def: zlib (deflate at kZlibLevel, codecs/codec.hpp) and LZ4 (its
+// default fast mode).
+enum class Codec {
+  None,
+  Rle,
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key) Enumerator,
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+};
+// raw, RLE, then the byte codecs in their list's order
+const std::vector<Codec>& all_codecs();
 
 struct Method {
   std::string name;     // as the user wrote it (results report this name)
@@ -37,6 +46,6 @@ Method method_by_name(std::string_view name);
 
 std::string_view to_string(Splitting s);
 std::string_view to_string(RectMode m); // none | BR | MBR
-std::string_view to_string(Codec c);    // raw | RLE | zlib | LZ4
+std::string_view to_string(Codec c);    // raw | RLE | a byte codec's name (zlib | LZ4)
 
 } // namespace sortlast

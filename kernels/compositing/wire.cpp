@@ -1,8 +1,8 @@
 #include "compositing/wire.hpp"
 
 #include "compositing/codecs/codec.hpp"
-#include "compositing/footprint.hpp"
 #include "compositing/codecs/rle.hpp"
+#include "compositing/footprint.hpp"
 
 #include <cstring>
 #include <fmt/format.h>

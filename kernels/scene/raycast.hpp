@@ -10,9 +10,9 @@
 // sub-volume is shrunk to its visible bricks before rays are set up, rays that miss it are
 // never cast, and a segment stops once its opacity reaches 1 - 2^-20 (early termination; the
 // neglected light is below 2^-20 per segment).
+#include "compositing/sparse_image.hpp"
 #include "scene/camera.hpp"
 #include "scene/decomposition.hpp"
-#include "compositing/sparse_image.hpp"
 #include "scene/transfer_function.hpp"
 #include "scene/volume.hpp"
 

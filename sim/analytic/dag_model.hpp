@@ -12,8 +12,8 @@
 // It models neither the platform's MPI protocol (per-message overhead, eager / rendezvous) nor
 // its system noise (sim/model/system_model.hpp): it is the ideal-protocol, noise-free bound, and is
 // compared with SimGrid under that protocol.
-#include "sim/model/cost_model.hpp"
 #include "compositing/inprocess.hpp"
+#include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
 #include "sim/model/timeline.hpp"
 

@@ -19,8 +19,12 @@ const std::vector<std::string>& cost_parameter_names() {
 }
 
 const std::vector<std::string>& codec_cost_parameter_names() {
-  static const std::vector<std::string> names{"zlib_compress_per_byte", "zlib_decompress_per_byte",
-                                              "lz4_compress_per_byte", "lz4_decompress_per_byte"};
+  static const std::vector<std::string> names{
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+#key "_compress_per_byte", #key "_decompress_per_byte",
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+  };
   return names;
 }
 
@@ -40,10 +44,11 @@ double& cost_parameter(CostModel& m, const std::string& name) {
   if (name == "over_per_pixel") return m.over_per_pixel;
   if (name == "run_decode") return m.run_decode;
   if (name == "row_update") return m.row_update;
-  if (name == "zlib_compress_per_byte") return m.zlib_compress_per_byte;
-  if (name == "zlib_decompress_per_byte") return m.zlib_decompress_per_byte;
-  if (name == "lz4_compress_per_byte") return m.lz4_compress_per_byte;
-  if (name == "lz4_decompress_per_byte") return m.lz4_decompress_per_byte;
+#define SORTLAST_BYTE_CODEC(Enumerator, label, key)                                                \
+  if (name == #key "_compress_per_byte") return m.key##_compress_per_byte;                         \
+  if (name == #key "_decompress_per_byte") return m.key##_decompress_per_byte;
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
   throw std::invalid_argument("unknown cost parameter " + name);
 }
 

@@ -20,25 +20,34 @@ struct CostModel {
   double over_per_pixel = 0;
   double run_decode = 0;
   double row_update = 0;
-  // byte codecs, seconds per uncompressed byte: compressing on the send side (T_cpy),
-  // decompressing on the receive side (T_cal). Measured rates scaled to the target CPU, never
-  // fitted (no reference row uses a byte codec).
-  double zlib_compress_per_byte = 0;
-  double zlib_decompress_per_byte = 0;
-  double lz4_compress_per_byte = 0;
-  double lz4_decompress_per_byte = 0;
+  // byte codecs (compositing/codecs/byte_codec_list.def), seconds per uncompressed byte:
+  // key_compress_per_byte on the send side (T_cpy), key_decompress_per_byte on the receive side
+  // (T_cal). Measured rates scaled to the target CPU, never fitted (no reference row uses a
+  // byte codec).
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  double key##_compress_per_byte = 0;                                                              \
+  double key##_decompress_per_byte = 0;
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
 
+  // (summed left to right, codecs last: the order fixes the rounding)
   double pack_seconds(const WorkCounters& c) const {
-    return scan_per_pixel * double(c.scanned) + copy_per_pixel * double(c.copied) +
-           run_encode * double(c.runs_encoded) +
-           zlib_compress_per_byte * double(c.zlib_compressed) +
-           lz4_compress_per_byte * double(c.lz4_compressed);
+    double s = scan_per_pixel * double(c.scanned) + copy_per_pixel * double(c.copied) +
+               run_encode * double(c.runs_encoded);
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  s += key##_compress_per_byte * double(c.key##_compressed);
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+    return s;
   }
   double absorb_seconds(const WorkCounters& c) const {
-    return over_per_pixel * double(c.composited) + run_decode * double(c.runs_decoded) +
-           row_update * double(c.rows_updated) +
-           zlib_decompress_per_byte * double(c.zlib_decompressed) +
-           lz4_decompress_per_byte * double(c.lz4_decompressed);
+    double s = over_per_pixel * double(c.composited) + run_decode * double(c.runs_decoded) +
+               row_update * double(c.rows_updated);
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  s += key##_decompress_per_byte * double(c.key##_decompressed);
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+    return s;
   }
 };
 

@@ -3,8 +3,9 @@
 // (a FATPIPE backbone models a full-bisection crossbar/Clos, SHARED a hub-like bottleneck),
 // and a loopback for traffic between the two processors of one node. Parameters come from a
 // data file (platforms/*.toml); see load_platform. An optional [topology] replaces the star by
-// one of SimGrid's cluster zones (fat tree, torus, dragonfly); see TopologySpec.
+// one of SimGrid's cluster zones (fat tree, torus, dragonfly); see TopologySpec (topology.hpp).
 #include "sim/model/system_model.hpp"
+#include "sim/model/topology.hpp"
 
 #include <optional>
 #include <string>
@@ -13,43 +14,6 @@
 #include <vector>
 
 namespace sortlast::sim {
-
-// [topology]: how the nodes are connected. Every kind has one host per node, named node-0 ...
-// in rank order, with a loopback link for traffic inside a node, and full-duplex links of the
-// platform's bandwidth_Bps (SPLITDUPLEX: each direction has its own). Latency: latency_s is
-// the one-way latency between the two nearest distinct hosts; every link of the topology
-// carries latency_s / nearest_links(), so a route of h links costs h x that.
-struct TopologySpec {
-  std::string kind = "star"; // star | fat-tree | torus | dragonfly
-
-  // fat-tree (SimGrid's FatTreeParams), per switch level i = 1..L from the leaves up, 0-based:
-  // down[i-1] elements below a level-i switch, up[i-1] level-i switches above an element of
-  // level i-1, link_count[i-1] parallel links between two connected elements. Hosts: the
-  // product of down. Routing: SimGrid's d-mod-k. A level-i switch (i < L) has
-  // down[i-1] x link_count[i-1] links down and up[i] x link_count[i] up: their ratio is its
-  // oversubscription.
-  std::vector<unsigned> down, up, link_count;
-  // torus: the size of each dimension; host id = x0 + d0 (x1 + d1 (x2 + ...)); dimension-order
-  // routing the short way round. Hosts: the product.
-  std::vector<unsigned long> dimensions;
-  // dragonfly: groups x chassis (per group) x routers (per chassis) x nodes (per router), and
-  // the parallel links (bandwidth multiplied) between groups (blue), between chassis of a group
-  // (black) and between routers of a chassis (green); a node's link to its router is one link.
-  // Host id = ((group x chassis + c) x routers + r) x nodes + n. SimGrid's minimal routing.
-  unsigned groups = 0, group_links = 1, chassis = 0, chassis_links = 1, routers = 0,
-           router_links = 1, nodes = 0;
-
-  bool star() const { return kind == "star"; }
-  // The hosts the topology defines (0 for the star: max_nodes decides).
-  int hosts() const;
-  // Links on the route between the two nearest distinct hosts: 2 (host-switch-host) for the
-  // star, fat-tree and dragonfly, 1 for the torus (neighbours are linked directly).
-  int nearest_links() const { return kind == "torus" ? 1 : 2; }
-  // Oversubscription of the fat tree's level-i switches, 1 <= i < levels.
-  double oversubscription(unsigned level) const;
-  // One line, e.g. "fat-tree down=[16,4] up=[1,4] link_count=[1,1]" (results and messages).
-  std::string describe() const;
-};
 
 struct PlatformSpec {
   std::string name;
@@ -87,7 +51,14 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
 // replaced whole).
 void merge_toml(toml::table& root, const toml::table& patch);
 
-// The network models a scenario may ask for; throws std::invalid_argument for others.
+// The network models a scenario may ask for (network_model_list.def), in the list's order.
+struct NetworkModelInfo {
+  std::string name, rung, summary;
+  bool may_abort = false;
+};
+const std::vector<NetworkModelInfo>& network_models();
+std::vector<std::string> network_model_names();
+// `model` if it is one of them; throws std::invalid_argument naming them otherwise.
 const std::string& check_network_model(const std::string& model);
 
 // The same platform as a SimGrid XML <cluster> (for the ns-3 model, which accepts nothing else;

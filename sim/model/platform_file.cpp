@@ -1,6 +1,7 @@
 #include "sim/model/platform.hpp"
 
 #include "sim/model/toml_file.hpp"
+#include "sim/model/topologies/topology_keys.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -16,24 +17,6 @@
 namespace sortlast::sim {
 
 namespace {
-constexpr std::int64_t kMaxTopologyHosts = 1 << 20;
-
-double positive(const toml::table& t, const std::string& file, const char* section, const char* key,
-                bool required = true) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required)
-      throw std::runtime_error(fmt::format("{}:{}: {}.{}: missing (a positive number)", file,
-                                           t.source().begin.line, section, key));
-    return 0.0;
-  }
-  // finite: an infinite rate would reach SimGrid, which aborts on it after the rendering
-  if (!n->is_number() || !(*n->value<double>() > 0.0) || !std::isfinite(*n->value<double>()))
-    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a positive number", file,
-                                         n->source().begin.line, section, key));
-  return *n->value<double>();
-}
-
 // An optional [lo, hi] of positive finite numbers with lo <= hi.
 std::optional<std::pair<double, double>> range(const toml::table& t, const std::string& file,
                                                const char* section, const char* key) {
@@ -59,17 +42,6 @@ int count(const toml::table& t, const std::string& file, const char* section, co
   return static_cast<int>(v);
 }
 
-void reject_unknown(const toml::table& t, const std::string& file, const char* section,
-                    const std::vector<std::string>& known) {
-  for (auto&& [k, v] : t)
-    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
-      // a key patched in by a sweep has no line in this file (its own file names it)
-      const auto line = v.source().begin.line;
-      throw std::runtime_error(
-          fmt::format("{}{}: {}{}: unknown key", file, line ? fmt::format(":{}", line) : "",
-                      std::string(section) == "(top)" ? "" : std::string(section) + ".", k.str()));
-    }
-}
 double non_negative(const toml::table& t, const std::string& file, const char* section,
                     const char* key) {
   const toml::node* n = t.get(key);
@@ -122,110 +94,6 @@ ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
   return s;
 }
 
-// A positive integer key of [topology]; `fallback` when absent and not required.
-unsigned positive_int(const toml::table& t, const std::string& file, const char* key, bool required,
-                      unsigned fallback = 0) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required)
-      throw std::runtime_error(fmt::format("{}:{}: topology.{}: missing (a positive integer)", file,
-                                           t.source().begin.line, key));
-    return fallback;
-  }
-  if (!n->is_integer() || *n->value<std::int64_t>() < 1 ||
-      *n->value<std::int64_t>() > kMaxTopologyHosts)
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology.{}: expected a positive integer (at most {})", file,
-                    n->source().begin.line, key, kMaxTopologyHosts));
-  return static_cast<unsigned>(*n->value<std::int64_t>());
-}
-
-// An array of positive integers; empty when absent and not required.
-std::vector<unsigned> positive_ints(const toml::table& t, const std::string& file, const char* key,
-                                    bool required) {
-  const toml::node* n = t.get(key);
-  if (!n) {
-    if (required)
-      throw std::runtime_error(
-          fmt::format("{}:{}: topology.{}: missing (an array of positive integers)", file,
-                      t.source().begin.line, key));
-    return {};
-  }
-  const toml::array* a = n->as_array();
-  std::vector<unsigned> out;
-  if (a)
-    for (const toml::node& e : *a) {
-      if (!e.is_integer() || *e.value<std::int64_t>() < 1 ||
-          *e.value<std::int64_t>() > kMaxTopologyHosts) {
-        a = nullptr;
-        break;
-      }
-      out.push_back(static_cast<unsigned>(*e.value<std::int64_t>()));
-    }
-  if (!a || out.empty())
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology.{}: expected an array of positive integers (at most {})", file,
-                    n->source().begin.line, key, kMaxTopologyHosts));
-  return out;
-}
-
-int line_of(const toml::table& t, const char* key) {
-  const toml::node* n = t.get(key);
-  return static_cast<int>((n ? n->source() : t.source()).begin.line);
-}
-
-// The fat tree: down, up, link_count and oversubscription, checked and completed.
-void read_fat_tree(const toml::table& t, const std::string& file, TopologySpec& s) {
-  reject_unknown(t, file, "topology",
-                 {"kind", "levels", "down", "up", "link_count", "oversubscription"});
-  s.down = positive_ints(t, file, "down", true);
-  const std::size_t levels = s.down.size();
-  if (t.get("levels") && positive_int(t, file, "levels", true) != levels)
-    throw std::runtime_error(fmt::format("{}:{}: topology.levels: expected {}, the length of down",
-                                         file, line_of(t, "levels"), levels));
-  auto sized = [&](const char* key, std::vector<unsigned> v) {
-    if (v.size() != levels)
-      throw std::runtime_error(fmt::format("{}:{}: topology.{}: expected {} values (one per level, "
-                                           "as down), got {}",
-                                           file, line_of(t, key), key, levels, v.size()));
-    return v;
-  };
-  s.link_count = t.get("link_count")
-                     ? sized("link_count", positive_ints(t, file, "link_count", true))
-                     : std::vector<unsigned>(levels, 1);
-  const double over = positive(t, file, "topology", "oversubscription", false);
-  if (t.get("up")) {
-    s.up = sized("up", positive_ints(t, file, "up", true));
-    if (over > 0)
-      for (unsigned i = 1; i < levels; ++i)
-        if (std::abs(s.oversubscription(i) - over) > 1e-9 * over)
-          throw std::runtime_error(fmt::format(
-              "{}:{}: topology.oversubscription: expected {}, what down, up and link_count give "
-              "at switch level {} (or leave it out)",
-              file, line_of(t, "oversubscription"), s.oversubscription(i), i));
-  } else {
-    // derived: one leaf switch above each host; above that, every switch level has `over`
-    // times fewer links up than down
-    const double o = over > 0 ? over : 1.0;
-    s.up.assign(levels, 1);
-    for (unsigned i = 1; i < levels; ++i) {
-      const double u = double(s.down[i - 1]) * s.link_count[i - 1] / (o * s.link_count[i]);
-      if (!(u >= 1) || std::abs(u - std::round(u)) > 1e-9)
-        throw std::runtime_error(fmt::format(
-            "{}:{}: topology.oversubscription: expected a value that leaves every switch level a "
-            "whole number of up-links (level {}: {} x {} links down / ({} x link_count {}) = {})",
-            file, line_of(t, "oversubscription"), i, s.down[i - 1], s.link_count[i - 1], o,
-            s.link_count[i], u));
-      s.up[i] = static_cast<unsigned>(std::lround(u));
-    }
-  }
-  if (levels == 1 && over > 0 && over != 1.0)
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology.oversubscription: expected 1 (a one-level "
-                    "tree has no up-links)",
-                    file, line_of(t, "oversubscription")));
-}
-
 TopologySpec read_topology(const toml::node* node, const std::string& file) {
   const toml::table* t = node->as_table();
   if (!t)
@@ -235,97 +103,44 @@ TopologySpec read_topology(const toml::node* node, const std::string& file) {
   const toml::node* k = t->get("kind");
   if (k) {
     if (!k->is_string())
-      throw std::runtime_error(
-          fmt::format("{}:{}: topology.kind: expected one of star, fat-tree, torus, dragonfly",
-                      file, k->source().begin.line));
+      throw std::runtime_error(fmt::format("{}:{}: topology.kind: expected one of {}", file,
+                                           k->source().begin.line, topology_kind_names()));
     s.kind = *k->value<std::string>();
   }
-  if (s.kind == "star") {
-    reject_unknown(*t, file, "topology", {"kind"});
-  } else if (s.kind == "fat-tree") {
-    read_fat_tree(*t, file, s);
-  } else if (s.kind == "torus") {
-    reject_unknown(*t, file, "topology", {"kind", "dimensions"});
-    for (unsigned d : positive_ints(*t, file, "dimensions", true))
-      s.dimensions.push_back(d);
-  } else if (s.kind == "dragonfly") {
-    reject_unknown(*t, file, "topology",
-                   {"kind", "groups", "group_links", "chassis", "chassis_links", "routers",
-                    "router_links", "nodes"});
-    s.groups = positive_int(*t, file, "groups", true);
-    s.chassis = positive_int(*t, file, "chassis", true);
-    s.routers = positive_int(*t, file, "routers", true);
-    s.nodes = positive_int(*t, file, "nodes", true);
-    s.group_links = positive_int(*t, file, "group_links", false, 1);
-    s.chassis_links = positive_int(*t, file, "chassis_links", false, 1);
-    s.router_links = positive_int(*t, file, "router_links", false, 1);
-    if (s.groups > s.routers)
-      throw std::runtime_error(fmt::format(
-          "{}:{}: topology.groups: expected at most routers ({}): SimGrid's dragonfly links group "
-          "g to router g of every group's first chassis",
-          file, line_of(*t, "groups"), s.routers));
-  } else {
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology.kind: '{}', expected one of star, fat-tree, torus, dragonfly",
-                    file, k->source().begin.line, s.kind));
-  }
-  if (!s.star()) {
-    // the product of the sizes, without overflow
-    double hosts = 1;
-    if (s.kind == "fat-tree")
-      for (unsigned d : s.down)
-        hosts *= d;
-    else if (s.kind == "torus")
-      for (unsigned long d : s.dimensions)
-        hosts *= double(d);
-    else
-      hosts = double(s.groups) * s.chassis * s.routers * s.nodes;
-    if (hosts > kMaxTopologyHosts)
-      throw std::runtime_error(fmt::format("{}:{}: topology: defines {} hosts, expected at most {}",
-                                           file, t->source().begin.line, hosts, kMaxTopologyHosts));
-  }
+  const TopologyKind* kind = find_topology_kind(s.kind);
+  if (!kind)
+    throw std::runtime_error(fmt::format("{}:{}: topology.kind: '{}', expected one of {}", file,
+                                         k->source().begin.line, s.kind, topology_kind_names()));
+  kind->read(*t, file, s);
+  const double hosts = kind->hosts(s); // the product of the sizes, without overflow
+  if (hosts > kMaxTopologyHosts)
+    throw std::runtime_error(fmt::format("{}:{}: topology: defines {} hosts, expected at most {}",
+                                         file, t->source().begin.line, hosts, kMaxTopologyHosts));
   return s;
 }
 } // namespace
 
-int TopologySpec::hosts() const {
-  std::int64_t h = 1;
-  if (kind == "fat-tree")
-    for (unsigned d : down)
-      h *= d;
-  else if (kind == "torus")
-    for (unsigned long d : dimensions)
-      h *= static_cast<std::int64_t>(d);
-  else if (kind == "dragonfly")
-    h = std::int64_t{groups} * chassis * routers * nodes;
-  else
-    return 0;
-  return static_cast<int>(h);
+const std::vector<NetworkModelInfo>& network_models() {
+  static const std::vector<NetworkModelInfo> models{
+#define SORTLAST_NETWORK_MODEL(name, rung, summary, may_abort) {name, rung, summary, may_abort},
+#include "sim/model/network_model_list.def"
+#undef SORTLAST_NETWORK_MODEL
+  };
+  return models;
 }
 
-double TopologySpec::oversubscription(unsigned level) const {
-  if (kind != "fat-tree" || level < 1 || level >= down.size()) return 1.0;
-  return double(down[level - 1]) * link_count[level - 1] / (double(up[level]) * link_count[level]);
-}
-
-std::string TopologySpec::describe() const {
-  if (kind == "fat-tree")
-    return fmt::format("fat-tree down=[{}] up=[{}] link_count=[{}]", fmt::join(down, ","),
-                       fmt::join(up, ","), fmt::join(link_count, ","));
-  if (kind == "torus") return fmt::format("torus dimensions=[{}]", fmt::join(dimensions, ","));
-  if (kind == "dragonfly")
-    return fmt::format("dragonfly groups={} ({} links) chassis={} ({} links) routers={} ({} links) "
-                       "nodes={}",
-                       groups, group_links, chassis, chassis_links, routers, router_links, nodes);
-  return kind;
+std::vector<std::string> network_model_names() {
+  std::vector<std::string> names;
+  for (const NetworkModelInfo& m : network_models())
+    names.push_back(m.name);
+  return names;
 }
 
 const std::string& check_network_model(const std::string& model) {
-  static const std::vector<std::string> models{"CM02", "LV08", "SMPI", "ns-3"};
-  for (const std::string& m : models)
-    if (m == model) return m;
-  throw std::invalid_argument(
-      fmt::format("network model '{}': expected one of CM02, LV08, SMPI, ns-3", model));
+  for (const NetworkModelInfo& m : network_models())
+    if (m.name == model) return m.name;
+  throw std::invalid_argument(fmt::format("network model '{}': expected one of {}", model,
+                                          fmt::join(network_model_names(), ", ")));
 }
 
 namespace {

@@ -4,8 +4,8 @@
 // of the round (all posted together), exchange the data (only the non-empty messages, known
 // from the headers), composite in the schedule's order (compute). The transport decides how
 // messages travel and how compute is accounted; the timeline is measured the same way on all.
-#include "sim/model/cost_model.hpp"
 #include "compositing/schedule.hpp"
+#include "sim/model/cost_model.hpp"
 #include "sim/model/timeline.hpp"
 #include "sim/model/transport.hpp"
 #include "sim/model/work_source.hpp"

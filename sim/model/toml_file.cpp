@@ -1,5 +1,6 @@
 #include "sim/model/toml_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -37,6 +38,38 @@ std::optional<std::pair<double, double>> read_interval(const toml::node& node, b
   const auto low = number(0), high = number(1);
   if (!low || !high || !(*low <= *high)) return std::nullopt;
   return std::pair{*low, *high};
+}
+
+double positive(const toml::table& t, const std::string& file, const char* section, const char* key,
+                bool required) {
+  const toml::node* n = t.get(key);
+  if (!n) {
+    if (required)
+      throw std::runtime_error(fmt::format("{}:{}: {}.{}: missing (a positive number)", file,
+                                           t.source().begin.line, section, key));
+    return 0.0;
+  }
+  // finite: an infinite rate would reach SimGrid, which aborts on it after the rendering
+  if (!n->is_number() || !(*n->value<double>() > 0.0) || !std::isfinite(*n->value<double>()))
+    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a positive number", file,
+                                         n->source().begin.line, section, key));
+  return *n->value<double>();
+}
+
+void reject_unknown(const toml::table& t, const std::string& file, const char* section,
+                    const std::vector<std::string>& known) {
+  for (auto&& [k, v] : t)
+    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
+      // a key patched in by a sweep has no line in this file (its own file names it)
+      const auto line = v.source().begin.line;
+      throw std::runtime_error(
+          fmt::format("{}{}: {}{}: unknown key", file, line ? fmt::format(":{}", line) : "",
+                      std::string(section) == "(top)" ? "" : std::string(section) + ".", k.str()));
+    }
+}
+int line_of(const toml::table& t, const char* key) {
+  const toml::node* n = t.get(key);
+  return static_cast<int>((n ? n->source() : t.source()).begin.line);
 }
 
 } // namespace sortlast::sim

@@ -2,8 +2,8 @@
 // One compositing on a simulated machine, live or replayed: the wiring between the schedule,
 // the work sources, the actors and the engine. Live runs the kernels on the subimages inside
 // the actors and records the work trace; replay charges a recorded trace without a pixel.
-#include "sim/simgrid/simulation.hpp"
 #include "compositing/sparse_image.hpp"
+#include "sim/simgrid/simulation.hpp"
 
 #include <vector>
 

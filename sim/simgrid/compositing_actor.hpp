@@ -2,8 +2,8 @@
 // One processor of a compositing schedule as a SimGrid actor: the shared round driver
 // (round_driver.hpp) on the S4U transport (s4u_transport.hpp). The platform's protocol and the
 // host's noise (system_model.hpp) shape when each message flows and how long each step takes.
-#include "sim/model/cost_model.hpp"
 #include "compositing/schedule.hpp"
+#include "sim/model/cost_model.hpp"
 #include "sim/model/system_model.hpp"
 #include "sim/model/timeline.hpp"
 #include "sim/model/work_source.hpp"

@@ -2,10 +2,10 @@
 // The one class that owns the SimGrid engine and its configuration (one simulation per
 // process: SimGrid cannot reset an engine). It builds the platform, starts one actor per
 // processor and returns what each measured.
+#include "compositing/schedule.hpp"
 #include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
 #include "sim/model/precision.hpp"
-#include "compositing/schedule.hpp"
 #include "sim/model/timeline.hpp"
 #include "sim/model/work_source.hpp"
 

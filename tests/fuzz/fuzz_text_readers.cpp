@@ -3,15 +3,15 @@
 // result (JSON), results file as a calibration reference (JSON), reference table (TOML), the
 // subimage cache's body (binary). Each must take any bytes and either read them or throw an
 // exception naming the problem.
+#include "compositing/sparse_image.hpp"
+#include "sim/model/cost_model.hpp"
+#include "sim/model/platform.hpp"
+#include "tests/fuzz/fuzz_input.hpp"
+#include "tools/run/sweep_file.hpp"
 #include "tools/study/case_setup.hpp"
 #include "tools/study/reference_table.hpp"
 #include "tools/study/scenario.hpp"
-#include "tools/run/sweep_file.hpp"
 #include "tools/study/trace_io.hpp"
-#include "sim/model/cost_model.hpp"
-#include "tests/fuzz/fuzz_input.hpp"
-#include "sim/model/platform.hpp"
-#include "compositing/sparse_image.hpp"
 
 #include <exception>
 #include <sstream>

@@ -4,8 +4,8 @@
 // the rest is written as the data file "volume.raw" beside it (headers may name it, or carry
 // their data inline); for raw, bytes 1-6 are three little-endian uint16 dims (each at most 64),
 // byte 7 the voxel type and endianness, and the rest the file.
-#include "tests/fuzz/fuzz_input.hpp"
 #include "scene/io/volume_io.hpp"
+#include "tests/fuzz/fuzz_input.hpp"
 
 #include <algorithm>
 #include <cstring>

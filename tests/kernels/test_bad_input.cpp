@@ -1,8 +1,8 @@
 // Bad input must give a clear error naming what is wrong: never a crash or out-of-bounds read.
 #include "compositing/inprocess.hpp"
-#include "tests/support/naive.hpp"
 #include "compositing/schedules/binary_swap.hpp"
 #include "compositing/sparse_image.hpp"
+#include "tests/support/naive.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstring>

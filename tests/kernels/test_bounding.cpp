@@ -1,7 +1,7 @@
 #include "compositing/bounding.hpp"
 #include "compositing/footprint.hpp"
-#include "tests/support/naive.hpp"
 #include "compositing/sparse_image.hpp"
+#include "tests/support/naive.hpp"
 
 #include <catch2/catch.hpp>
 

@@ -1,15 +1,15 @@
 // The byte codecs (zlib, LZ4) after BR/MBR: names, exact final images, message sizes against the
 // libraries called here directly on the same packed buffers, their counters, the cost model's
 // charge for them, the calibration keys and the work trace's new fields.
-#include "tools/study/scenario.hpp"
-#include "tools/study/trace_io.hpp"
 #include "compositing/codecs/codec.hpp"
-#include "sim/model/cost_model.hpp"
 #include "compositing/inprocess.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "sim/model/cost_model.hpp"
 #include "tests/support/naive.hpp"
 #include "tests/support/orders.hpp"
-#include "compositing/schedules/registry.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tools/study/scenario.hpp"
+#include "tools/study/trace_io.hpp"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>

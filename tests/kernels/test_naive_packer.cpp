@@ -1,9 +1,9 @@
-// Message sizes against tests/support/naive_packer.hpp: every processor's header and payload bytes at
-// every stage, recomputed from the subimages with per-pixel loops, for every binary-swap method
+// Message sizes against tests/support/naive_packer.hpp: every processor's header and payload bytes
+// at every stage, recomputed from the subimages with per-pixel loops, for every binary-swap method
 // with a raw or RLE payload. The kernels' own counters and records are not consulted.
 #include "compositing/inprocess.hpp"
-#include "tests/support/naive_packer.hpp"
 #include "compositing/synthetic.hpp"
+#include "tests/support/naive_packer.hpp"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>

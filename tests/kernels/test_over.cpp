@@ -1,5 +1,5 @@
-#include "tests/support/naive.hpp"
 #include "compositing/over.hpp"
+#include "tests/support/naive.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

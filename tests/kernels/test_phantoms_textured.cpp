@@ -1,11 +1,11 @@
 // The textured phantoms (belly-v3, skull-v3) against the piecewise-constant ones they extend:
 // determinism, the old names' voxels unchanged, texture inside tissues, and what a compositor
 // sees through a clinical preset (blank pixels inside bounding rectangles and row spans).
-#include "tools/study/scene.hpp"
 #include "scene/decomposition.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "scene/raycast.hpp"
 #include "scene/transfer_function.hpp"
+#include "tools/study/scene.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -1,5 +1,5 @@
-#include "tests/support/naive.hpp"
 #include "compositing/region.hpp"
+#include "tests/support/naive.hpp"
 
 #include <catch2/catch.hpp>
 #include <set>

@@ -1,8 +1,8 @@
 // Scenes: phantoms, decomposition, camera and segmented ray casting.
 #include "scene/decomposition.hpp"
-#include "tests/support/naive.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "scene/raycast.hpp"
+#include "tests/support/naive.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

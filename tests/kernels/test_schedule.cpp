@@ -1,6 +1,6 @@
 #include "compositing/inprocess.hpp"
-#include "tests/support/naive.hpp"
 #include "compositing/schedules/binary_swap.hpp"
+#include "tests/support/naive.hpp"
 
 #include <catch2/catch.hpp>
 

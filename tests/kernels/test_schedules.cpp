@@ -1,13 +1,13 @@
 // Every compositing schedule through the one seam: trees, the generic round rule, final images
 // against the serial reference within the stated bound, and message sizes on dense images
 // against each schedule's closed form.
-#include "scene/camera.hpp"
-#include "scene/decomposition.hpp"
 #include "compositing/inprocess.hpp"
-#include "tests/support/naive.hpp"
-#include "tests/support/orders.hpp"
 #include "compositing/schedules/binary_swap.hpp"
 #include "compositing/schedules/registry.hpp"
+#include "scene/camera.hpp"
+#include "scene/decomposition.hpp"
+#include "tests/support/naive.hpp"
+#include "tests/support/orders.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -2,9 +2,9 @@
 // MetaImage .mha/.mhd (compressed and not), spacing, and the bad inputs a real data set can
 // bring (truncated or corrupt gzip, wrong sizes, absurd dimensions, unknown types, missing
 // files, directories). Every error must be one line naming the file and the problem.
+#include "scene/io/volume_io.hpp"
 #include "tests/support/memory_limit.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "scene/io/volume_io.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

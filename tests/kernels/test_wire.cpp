@@ -2,10 +2,10 @@
 // encoded and decoded as the MPI backend does, must give the receiver the same footprint and
 // pixels, so a schedule run through the wire ends with the very same image and work counters.
 #include "compositing/inprocess.hpp"
-#include "tests/support/orders.hpp"
 #include "compositing/schedules/registry.hpp"
 #include "compositing/synthetic.hpp"
 #include "compositing/wire.hpp"
+#include "tests/support/orders.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstring>

@@ -3,9 +3,9 @@
 // zero (as a rank's clock, aligned to rank 0's within an estimate's error, may). Whatever the
 // clock does, a processor's intervals must tile [0, end] and its parts sum to its end.
 #include "compositing/inprocess.hpp"
-#include "sim/model/round_driver.hpp"
 #include "compositing/schedules/registry.hpp"
 #include "compositing/synthetic.hpp"
+#include "sim/model/round_driver.hpp"
 
 #include <catch2/catch.hpp>
 

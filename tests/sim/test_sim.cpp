@@ -1,12 +1,12 @@
 // The SimGrid simulation: protocol timing against closed forms, live against replay,
 // the breakdown's invariants, and configuration errors. Each simulation runs in a child.
+#include "compositing/synthetic.hpp"
 #include "sim/analytic/analytic_model.hpp"
 #include "sim/analytic/dag_model.hpp"
-#include "tests/support/fork_child.hpp"
 #include "sim/analytic/network_bound.hpp"
-#include "tests/support/sim_helpers.hpp"
 #include "sim/simgrid/simulation.hpp"
-#include "compositing/synthetic.hpp"
+#include "tests/support/fork_child.hpp"
+#include "tests/support/sim_helpers.hpp"
 
 #include <catch2/catch.hpp>
 #include <cmath>

@@ -3,8 +3,8 @@
 // late on a long-running engine must give the times it gives at t = 0, within the loss the
 // engine's double clock implies. Each simulation runs in a forked child.
 #include "sim/model/cost_model.hpp"
-#include "tests/support/fork_child.hpp"
 #include "sim/model/platform.hpp"
+#include "tests/support/fork_child.hpp"
 #include "tests/support/sim_helpers.hpp"
 
 #include <catch2/catch.hpp>

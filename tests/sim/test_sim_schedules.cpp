@@ -1,10 +1,10 @@
 // Every schedule inside SimGrid: the actors run the same kernels as the in-process driver,
 // their trace replays to identical timings, and the dag model stays near the simulation.
-#include "sim/simgrid/case_run.hpp"
+#include "compositing/synthetic.hpp"
 #include "sim/analytic/dag_model.hpp"
+#include "sim/simgrid/case_run.hpp"
 #include "tests/support/fork_child.hpp"
 #include "tests/support/sim_helpers.hpp"
-#include "compositing/synthetic.hpp"
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>

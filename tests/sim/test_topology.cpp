@@ -2,10 +2,10 @@
 // bottlenecks against values computed by hand from its definition, one message's time on CM02,
 // the loopback, and the file's errors. Every engine runs in a child (SimGrid: one per process).
 #include "sim/analytic/dag_model.hpp"
-#include "tests/support/fork_child.hpp"
 #include "sim/model/platform.hpp"
-#include "tests/support/sim_helpers.hpp"
 #include "sim/simgrid/simulation.hpp"
+#include "tests/support/fork_child.hpp"
+#include "tests/support/sim_helpers.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <catch2/catch.hpp>

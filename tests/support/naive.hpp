@@ -1,9 +1,9 @@
 #pragma once
 // Plain, obviously correct implementations the kernels are tested against, and seeded helpers.
+#include "compositing/codecs/rle.hpp"
 #include "compositing/footprint.hpp"
 #include "compositing/image.hpp"
 #include "compositing/reference.hpp"
-#include "compositing/codecs/rle.hpp"
 #include "compositing/synthetic.hpp"
 
 #include <vector>

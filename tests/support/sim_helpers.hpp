@@ -1,11 +1,11 @@
 #pragma once
 // What the simulating tests share: a small test platform and costs, synthetic and kernel work
 // traces, and replaying a trace in SimGrid (call it inside testing::in_child) or in the dag.
-#include "sim/analytic/dag_model.hpp"
 #include "compositing/inprocess.hpp"
 #include "compositing/schedules/registry.hpp"
-#include "sim/simgrid/simulation.hpp"
 #include "compositing/synthetic.hpp"
+#include "sim/analytic/dag_model.hpp"
+#include "sim/simgrid/simulation.hpp"
 
 #include <memory>
 #include <nlohmann/json.hpp>

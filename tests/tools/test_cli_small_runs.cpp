@@ -1,11 +1,11 @@
 // Small end-to-end runs of the program: `sortlast sparsity` on a doughnut (a hole inside its
 // bounding rectangle, which MBR skips) and a box seen face on (a filled rectangle: nothing to
 // skip); `sortlast run` and `sortlast accuracy` at n = 1 and n = 2.
-#include "tools/study/scenario.hpp"
-#include "tools/study/scene.hpp"
 #include "compositing/method.hpp"
 #include "tests/support/naive_packer.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tools/study/scenario.hpp"
+#include "tools/study/scene.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

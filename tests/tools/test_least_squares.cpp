@@ -71,9 +71,9 @@ Oracle brute_force_nnls(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   return best;
 }
 
-// The solver nnls replaced (tools/calibrate/least_squares.cpp before Eigen), without its prior term:
-// solve the normal equations on the free unknowns, fix every negative one at 0 for good, repeat.
-// Needs A of full column rank.
+// The solver nnls replaced (tools/calibrate/least_squares.cpp before Eigen), without its prior
+// term: solve the normal equations on the free unknowns, fix every negative one at 0 for good,
+// repeat. Needs A of full column rank.
 Eigen::VectorXd old_fix_negatives_solver(const Eigen::MatrixXd& A, const Eigen::VectorXd& b) {
   const Eigen::Index n = A.cols();
   std::vector<bool> fixed(static_cast<std::size_t>(n), false);

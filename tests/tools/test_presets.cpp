@@ -1,9 +1,9 @@
 // Clinical transfer-function presets in Hounsfield units: what each makes visible, and how a
 // scenario names one.
+#include "scene/transfer_function.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "tests/support/temp_dir.hpp"
-#include "scene/transfer_function.hpp"
 
 #include <catch2/catch.hpp>
 

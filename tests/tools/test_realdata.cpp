@@ -1,9 +1,9 @@
 // Real CT volumes (label `realdata`): the head and chest CT in ../shared/data, which are not part
 // of the project (see that folder's README). Each test skips, with a warning saying so, where
 // the folder is absent (a user's own clone); tools/get-ct.sh makes the head CT from Debian.
+#include "scene/io/volume_io.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "scene/io/volume_io.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -1,10 +1,10 @@
 // `sortlast render --png`: the file, decoded with libpng, against the image composited here from
 // the same subimages: a per-pixel loop of the over formula in double, front to back in the view's
 // order, then over the scene's background and rounded to 8 bits.
-#include "tools/study/scenario.hpp"
-#include "tools/study/scene.hpp"
 #include "tests/support/naive.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tools/study/scenario.hpp"
+#include "tools/study/scene.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

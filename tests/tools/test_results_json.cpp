@@ -1,13 +1,13 @@
 // The case file between `sortlast case` and `sortlast run` (schema 3: named breakdown fields, noise
 // seeds, bytes per round), its reader's errors, and the accuracy ladder's registry.
+#include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "tests/support/naive_packer.hpp"
+#include "tests/support/temp_dir.hpp"
 #include "tools/accuracy/accuracy.hpp"
 #include "tools/run/case_runner.hpp"
 #include "tools/run/scenario_run.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/method.hpp"
-#include "tests/support/naive_packer.hpp"
-#include "compositing/schedules/registry.hpp"
-#include "tests/support/temp_dir.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -1,8 +1,8 @@
 // Scenario files: defaults, and a clear error naming file, line and key for bad input.
+#include "tests/support/temp_dir.hpp"
 #include "tools/run/case_runner.hpp"
 #include "tools/study/reference_table.hpp"
 #include "tools/study/scenario.hpp"
-#include "tests/support/temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 #include <cstdlib>

@@ -1,10 +1,10 @@
 // End to end: `sortlast run` on a reduced Table 2 scenario, checking the breakdown's
 // invariants, the image, the traffic, and that a replay from the work traces is identical.
+#include "compositing/method.hpp"
+#include "compositing/reference.hpp"
+#include "tests/support/naive_packer.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/method.hpp"
-#include "tests/support/naive_packer.hpp"
-#include "compositing/reference.hpp"
 
 #include <algorithm>
 #include <catch2/catch.hpp>

@@ -1,8 +1,8 @@
 // Scene inputs and the subimage cache: raw and NRRD volumes, cache hits, misses, invalidation.
-#include "tools/study/scene.hpp"
+#include "scene/io/volume_io.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "tests/support/temp_dir.hpp"
-#include "scene/io/volume_io.hpp"
+#include "tools/study/scene.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>

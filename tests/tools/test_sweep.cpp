@@ -1,9 +1,9 @@
 // Sweeps: the file's grid and points expand in a documented order, bad grids fail before
 // anything runs (naming file, line and key), an interrupted sweep resumes to the file an
 // uninterrupted one writes, shards merge to it, and forked cases equal per-process ones.
-#include "tools/run/sweep_file.hpp"
 #include "tests/support/json_fields.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tools/run/sweep_file.hpp"
 
 #include <catch2/catch.hpp>
 #include <chrono>

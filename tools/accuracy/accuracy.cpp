@@ -1,10 +1,10 @@
 #include "tools/accuracy/accuracy.hpp"
 #include "tools/store/code_version.hpp"
 
+#include "compositing/schedules/registry.hpp"
 #include "sim/analytic/analytic_model.hpp"
 #include "sim/analytic/dag_model.hpp"
 #include "tools/run/fork_pool.hpp"
-#include "compositing/schedules/registry.hpp"
 #include "tools/study/trace_io.hpp"
 
 #include <chrono>
@@ -186,39 +186,38 @@ LadderPrediction dag_rung(const LadderContext& c) {
 } // namespace
 
 // The ladder, fastest first: later entries are higher fidelity (the highest that ran and is
-// credible is the reference where the paper has no value).
+// credible is the reference where the paper has no value). The engine-free rungs, then one
+// SimGrid rung per network model (sim/model/network_model_list.def).
 const std::vector<LadderModel>& ladder() {
-  static const std::vector<LadderModel> table{
-      {"analytic-p0model",
-       "Takeuchi's closed form, P0 from the block model p n^-2/3 (p from the traces)",
-       [](const LadderContext& c) { return analytic_rung(c, false); }},
-      {"analytic", "Takeuchi's closed form, P0 measured in the traces",
-       [](const LadderContext& c) { return analytic_rung(c, true); }},
-      {"dag",
-       "the work traces on a contention-free dependency graph (with its critical path); ideal "
-       "MPI protocol and no noise: it does not model the platform's [mpi] or [noise]",
-       [](const LadderContext& c) { return dag_rung(c); }},
-      {"simgrid-CM02", "the work traces replayed in SimGrid, CM02 flow model",
-       [](const LadderContext& c) { return simgrid_rung(c, "CM02"); }},
-      {"simgrid-LV08", "the work traces replayed in SimGrid, LV08 flow model",
-       [](const LadderContext& c) { return simgrid_rung(c, "LV08"); }},
-      {"simgrid-SMPI", "the work traces replayed in SimGrid, SMPI flow model",
-       [](const LadderContext& c) { return simgrid_rung(c, "SMPI"); }},
-      {"ns3", "the work traces replayed in SimGrid's ns-3 packet-level binding (TCP)",
-       [](const LadderContext& c) {
-         try {
-           return simgrid_rung(c, "ns-3");
-         } catch (const Interrupted&) {
-           throw; // Ctrl-C stops the ladder, not one rung
-         } catch (const std::exception& e) {
-           // only ns-3 is known to abort; anything else is a real error (the other rungs
-           // let theirs through)
-           LadderPrediction p;
-           p.status = fmt::format("failed: {}", e.what());
-           return p;
-         }
-       }},
-  };
+  static const std::vector<LadderModel> table = [] {
+    std::vector<LadderModel> rungs{
+        {"analytic-p0model",
+         "Takeuchi's closed form, P0 from the block model p n^-2/3 (p from the traces)",
+         [](const LadderContext& c) { return analytic_rung(c, false); }},
+        {"analytic", "Takeuchi's closed form, P0 measured in the traces",
+         [](const LadderContext& c) { return analytic_rung(c, true); }},
+        {"dag",
+         "the work traces on a contention-free dependency graph (with its critical path); ideal "
+         "MPI protocol and no noise: it does not model the platform's [mpi] or [noise]",
+         [](const LadderContext& c) { return dag_rung(c); }},
+    };
+    for (const sim::NetworkModelInfo& m : sim::network_models())
+      rungs.push_back({m.rung, m.summary, [m](const LadderContext& c) {
+                         if (!m.may_abort) return simgrid_rung(c, m.name);
+                         try {
+                           return simgrid_rung(c, m.name);
+                         } catch (const Interrupted&) {
+                           throw; // Ctrl-C stops the ladder, not one rung
+                         } catch (const std::exception& e) {
+                           // a model known to abort fails its rung; anything else is a real
+                           // error (the other rungs let theirs through)
+                           LadderPrediction p;
+                           p.status = fmt::format("failed: {}", e.what());
+                           return p;
+                         }
+                       }});
+    return rungs;
+  }();
   return table;
 }
 

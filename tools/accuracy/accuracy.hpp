@@ -2,9 +2,10 @@
 // The ladder of models for one scenario: the same prediction at several fidelities, each with
 // its error against a reference (the paper's values where given, else the highest-fidelity
 // model that ran) and its own measured run time.
-#include "tools/study/reference_table.hpp"
 #include "tools/run/scenario_run.hpp"
+#include "tools/study/reference_table.hpp"
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -26,7 +27,7 @@ struct LadderPrediction {
 struct LadderModel {
   std::string name;
   std::string description;
-  LadderPrediction (*predict)(const LadderContext&);
+  std::function<LadderPrediction(const LadderContext&)> predict;
 };
 
 // The registry of the ladder, fastest first; later entries are higher fidelity.

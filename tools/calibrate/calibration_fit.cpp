@@ -1,11 +1,11 @@
 #include "tools/calibrate/calibration_fit.hpp"
 #include "tools/store/code_version.hpp"
 
-#include "tools/store/atomic_file.hpp"
-#include "tools/calibrate/least_squares.hpp"
-#include "sim/analytic/network_bound.hpp"
-#include "tools/run/scenario_run.hpp"
 #include "compositing/synthetic.hpp" // SplitMix64
+#include "sim/analytic/network_bound.hpp"
+#include "tools/calibrate/least_squares.hpp"
+#include "tools/run/scenario_run.hpp"
+#include "tools/store/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -585,7 +585,8 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
     os << "# Per-operation compute costs, in seconds: FITTED, not measured. Fitted to: "
        << o.target_description << "\n"
        << "# Written by: " << command << "\n"
-       << "# Method (tools/calibrate/calibration_fit.hpp): bounded least squares (Stark-Parker BVLS) "
+       << "# Method (tools/calibrate/calibration_fit.hpp): bounded least squares (Stark-Parker "
+          "BVLS) "
           "of the\n"
        << "# relative residuals of the rows' T_cpy, T_cal" << (o.network ? ", T_com" : "")
        << " against the work traces' counters, corrected\n"

@@ -27,8 +27,8 @@
 // their 5-95 % interval). With `cross_validation`, a fit through the engine on all the other
 // reference rows predicts each row (leave-one-row-out); it fits the parameters those rows
 // determine, whatever `fit` says.
-#include "tools/run/engine_cells.hpp"
 #include "tools/calibrate/identifiability.hpp"
+#include "tools/run/engine_cells.hpp"
 #include "tools/study/reference_table.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"

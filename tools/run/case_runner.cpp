@@ -1,7 +1,7 @@
 #include "tools/run/case_runner.hpp"
 
-#include "sim/simgrid/case_run.hpp"
 #include "compositing/reference.hpp"
+#include "sim/simgrid/case_run.hpp"
 #include "sim/simgrid/simulation.hpp"
 #include "tools/study/trace_io.hpp"
 

@@ -1,15 +1,15 @@
 #pragma once
 // One simulated case: one view of the scene, n processors, one method, on the scenario's
 // machine. Runs in a process of its own (SimGrid cannot reset its engine).
-#include "tools/study/case_setup.hpp"
-#include "sim/model/cost_model.hpp"
 #include "compositing/method.hpp"
+#include "compositing/schedule.hpp"
+#include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
+#include "sim/model/timeline.hpp"
+#include "sim/simgrid/simulation.hpp"
+#include "tools/study/case_setup.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/schedule.hpp"
-#include "sim/simgrid/simulation.hpp"
-#include "sim/model/timeline.hpp"
 #include "tools/study/trace_io.hpp"
 
 #include <memory>

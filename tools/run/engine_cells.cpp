@@ -1,9 +1,9 @@
 #include "tools/run/engine_cells.hpp"
 
-#include "sim/simgrid/case_run.hpp"
-#include "tools/run/fork_child.hpp"
 #include "compositing/method.hpp"
+#include "sim/simgrid/case_run.hpp"
 #include "sim/simgrid/simulation.hpp"
+#include "tools/run/fork_child.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>

@@ -4,9 +4,9 @@
 // The calibration evaluates its candidate parameters with it, so that it fits the model that
 // predicts. Traces and schedules are loaded once; every evaluation runs all of them in one
 // engine in a forked child (SimGrid runs one engine per process).
-#include "tools/run/case_runner.hpp"
 #include "compositing/schedule.hpp"
 #include "sim/model/timeline.hpp"
+#include "tools/run/case_runner.hpp"
 
 #include <memory>
 #include <stdexcept>

@@ -1,11 +1,11 @@
 #include "tools/run/scenario_run.hpp"
 #include "tools/store/code_version.hpp"
 
-#include "tools/store/atomic_file.hpp"
-#include "tools/run/fork_pool.hpp"
 #include "compositing/method.hpp"
-#include "tools/run/process_pool.hpp"
 #include "compositing/schedules/registry.hpp"
+#include "tools/run/fork_pool.hpp"
+#include "tools/run/process_pool.hpp"
+#include "tools/store/atomic_file.hpp"
 
 #include <array>
 #include <chrono>

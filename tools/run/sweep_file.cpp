@@ -2,8 +2,8 @@
 
 #include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
-#include "tools/study/scene.hpp"
 #include "sim/model/toml_file.hpp"
+#include "tools/study/scene.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -134,8 +134,8 @@ Axis read_axis(const std::string& file, const std::string& key, const toml::node
     const auto from = (*t)["from"].value<double>();
     const auto to = (*t)["to"].value<double>();
     // integers only: toml++ converts a float to int64 unchecked (UB out of range)
-    const auto points = (*t)["points"].is_integer() ? (*t)["points"].value<std::int64_t>()
-                                                    : std::nullopt;
+    const auto points =
+        (*t)["points"].is_integer() ? (*t)["points"].value<std::int64_t>() : std::nullopt;
     const std::string scale = (*t)["scale"].value_or(std::string("linear"));
     if (!from || !to || !points || !std::isfinite(*from) || !std::isfinite(*to))
       fail(file, a.line, where, "a range needs numbers from, to and an integer points");

@@ -1,12 +1,12 @@
 #include "tools/run/sweep_run.hpp"
 
-#include "tools/store/code_version.hpp"
-#include "tools/store/atomic_file.hpp"
+#include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
 #include "sim/analytic/dag_model.hpp"
 #include "tools/run/fork_pool.hpp"
-#include "compositing/method.hpp"
 #include "tools/run/scenario_run.hpp"
-#include "compositing/schedules/registry.hpp"
+#include "tools/store/atomic_file.hpp"
+#include "tools/store/code_version.hpp"
 
 #include <chrono>
 #include <cstdio>

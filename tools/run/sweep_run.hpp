@@ -10,8 +10,8 @@
 //    "shard": "K/N"}
 //   {"point": i, "values": {key: value}, "cases": [results cases, as `sortlast run` writes them],
 //    "wall_s"}
-#include "tools/study/scene.hpp"
 #include "tools/run/sweep_file.hpp"
+#include "tools/study/scene.hpp"
 
 #include <string>
 #include <vector>

@@ -1,22 +1,14 @@
 #pragma once
-// Each subcommand lives in its own file and registers itself on the top-level CLI11 app.
+// Each subcommand lives in its own file (commands/) and registers itself on the top-level CLI11
+// app; command_list.def lists them.
 #include <CLI/CLI.hpp>
 
 namespace sortlast::cli {
 
-void register_demo(CLI::App& app);
-void register_render(CLI::App& app);
-void register_sparsity(CLI::App& app);
-void register_case(CLI::App& app);
-void register_run(CLI::App& app);
-void register_table2(CLI::App& app);
-void register_calibrate(CLI::App& app);
-void register_accuracy(CLI::App& app);
-void register_timeline(CLI::App& app);
-void register_sweep(CLI::App& app);
-void register_merge(CLI::App& app);
-void register_list(CLI::App& app);
-void register_platform_xml(CLI::App& app);
+// one per line of command_list.def, each defined in commands/<name>_command.cpp
+#define SORTLAST_COMMAND(name) void register_##name(CLI::App& app);
+#include "tools/sortlast/command_list.def"
+#undef SORTLAST_COMMAND
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

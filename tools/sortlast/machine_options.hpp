@@ -1,16 +1,22 @@
 #pragma once
 // Options every simulating command shares: overrides of the scenario's machine, cache, jobs.
+#include "sim/model/platform.hpp"
 #include "tools/run/scenario_run.hpp"
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <string>
+#include <vector>
 
 namespace sortlast::cli {
 
 inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
-  cmd->add_option("--model", o.model,
-                  "network model: CM02, LV08, SMPI or ns-3 (overrides the scenario)")
-      ->check(CLI::IsMember({"CM02", "LV08", "SMPI", "ns-3"}));
+  const std::vector<std::string> models = sim::network_model_names();
+  std::string listed; // "CM02, LV08, SMPI or ns-3"
+  for (std::size_t i = 0; i < models.size(); ++i)
+    listed += (i == 0 ? "" : i + 1 == models.size() ? " or " : ", ") + models[i];
+  cmd->add_option("--model", o.model, "network model: " + listed + " (overrides the scenario)")
+      ->check(CLI::IsMember(models));
   cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
   // no CLI::ExistingFile: a missing file is a bad file (exit 1, named by the reader), not misuse
   cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)");

@@ -1,7 +1,7 @@
 // sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
-#include "tools/store/code_version.hpp"
 #include "tools/run/fork_pool.hpp"
 #include "tools/sortlast/commands.hpp"
+#include "tools/store/code_version.hpp"
 
 #include <CLI/CLI.hpp>
 #include <exception>
@@ -16,19 +16,9 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
                                         sortlast::app::code_version() + ")");
   app.require_subcommand(1);
-  sortlast::cli::register_demo(app);
-  sortlast::cli::register_render(app);
-  sortlast::cli::register_sparsity(app);
-  sortlast::cli::register_run(app);
-  sortlast::cli::register_table2(app);
-  sortlast::cli::register_calibrate(app);
-  sortlast::cli::register_accuracy(app);
-  sortlast::cli::register_timeline(app);
-  sortlast::cli::register_sweep(app);
-  sortlast::cli::register_merge(app);
-  sortlast::cli::register_list(app);
-  sortlast::cli::register_platform_xml(app);
-  sortlast::cli::register_case(app);
+#define SORTLAST_COMMAND(name) sortlast::cli::register_##name(app);
+#include "tools/sortlast/command_list.def"
+#undef SORTLAST_COMMAND
 
   // CLI11 reports a mistyped subcommand as "A subcommand is required"; name it instead.
   if (argc >= 2 && argv[1][0] != '-') {

@@ -1,11 +1,11 @@
 #include "tools/store/atomic_file.hpp"
 
+#include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
-#include <stdexcept>
-#include <csignal>
 #include <pthread.h>
+#include <stdexcept>
 #include <unistd.h>
 
 namespace sortlast::app {

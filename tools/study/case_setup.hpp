@@ -2,13 +2,13 @@
 // What a case is, independent of the engine that runs it: its spec, the machine it names, its
 // schedule, its work trace's key and file, and its case document (the simulator and the MPI
 // backend write the same one). No SimGrid here.
-#include "sim/model/cost_model.hpp"
 #include "compositing/method.hpp"
+#include "compositing/schedule.hpp"
+#include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
+#include "sim/model/timeline.hpp"
 #include "tools/study/scenario.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/schedule.hpp"
-#include "sim/model/timeline.hpp"
 #include "tools/study/trace_io.hpp"
 
 #include <memory>

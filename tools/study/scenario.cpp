@@ -3,9 +3,9 @@
 #include "compositing/image.hpp"
 #include "compositing/memory_estimate.hpp"
 #include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "sim/model/platform.hpp"
-#include "compositing/schedules/registry.hpp"
 #include "sim/model/toml_file.hpp"
 
 #include <algorithm>

@@ -2,9 +2,9 @@
 // A scenario file (TOML), validated and with defaults filled in. Every problem is a
 // ScenarioError whose message names the file, the line, the key and what was expected.
 #include "scene/camera.hpp"
-#include "sim/model/precision.hpp"
-#include "scene/transfer_function.hpp"
 #include "scene/io/volume_io.hpp"
+#include "scene/transfer_function.hpp"
+#include "sim/model/precision.hpp"
 
 #include <array>
 #include <cstdint>

@@ -1,8 +1,8 @@
 #include "tools/study/scene.hpp"
 
-#include "tools/store/checked_file.hpp"
-#include "scene/phantoms/phantoms.hpp"
 #include "scene/io/volume_io.hpp"
+#include "scene/phantoms/phantoms.hpp"
+#include "tools/store/checked_file.hpp"
 
 #include <cerrno>
 #include <chrono>

@@ -20,11 +20,13 @@ void to_json(nlohmann::json& j, const WorkCounters& c) {
        {"composited", c.composited},
        {"runs_decoded", c.runs_decoded},
        {"rows_updated", c.rows_updated},
-       {"bytes_produced", c.bytes_produced},
-       {"zlib_compressed", c.zlib_compressed},
-       {"zlib_decompressed", c.zlib_decompressed},
-       {"lz4_compressed", c.lz4_compressed},
-       {"lz4_decompressed", c.lz4_decompressed}};
+       {"bytes_produced", c.bytes_produced}};
+  // the byte codecs' counters, named after their list (codecs/byte_codec_list.def)
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  j[#key "_compressed"] = c.key##_compressed;                                                      \
+  j[#key "_decompressed"] = c.key##_decompressed;
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
 }
 void from_json(const nlohmann::json& j, WorkCounters& c) {
   c.scanned = j.at("scanned");
@@ -34,10 +36,11 @@ void from_json(const nlohmann::json& j, WorkCounters& c) {
   c.runs_decoded = j.at("runs_decoded");
   c.rows_updated = j.at("rows_updated");
   c.bytes_produced = j.at("bytes_produced");
-  c.zlib_compressed = j.at("zlib_compressed");
-  c.zlib_decompressed = j.at("zlib_decompressed");
-  c.lz4_compressed = j.at("lz4_compressed");
-  c.lz4_decompressed = j.at("lz4_decompressed");
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  c.key##_compressed = j.at(#key "_compressed");                                                   \
+  c.key##_decompressed = j.at(#key "_decompressed");
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
 }
 void to_json(nlohmann::json& j, const Region& r) {
   j = {{"x0", r.x0}, {"x1", r.x1}, {"y_first", r.y_first}, {"y_step", r.y_step}, {"rows", r.rows}};

@@ -1,9 +1,9 @@
 #pragma once
-// General-purpose byte codecs on a packed pixel buffer: zlib (deflate) and LZ4, through the
-// libraries' one-shot APIs (zlib compress2 / uncompress, LZ4_compress_default /
-// LZ4_decompress_safe). A message of a zlib or LZ4 method carries its footprint's pixels packed
-// as they are (16-byte float RGBA, blanks included, as Codec::None sends them) and compressed as
-// one block; the receiver decompresses into a buffer of the footprint's size and composites it.
+// General-purpose byte codecs on a packed pixel buffer. The registry is byte_codec_list.def
+// (zlib and LZ4 today, one file each in this folder, through the libraries' one-shot APIs). A
+// message of a byte-codec method carries its footprint's pixels packed as they are (16-byte float
+// RGBA, blanks included, as Codec::None sends them) and compressed as one block; the receiver
+// decompresses into a buffer of the footprint's size and composites it.
 #include "compositing/method.hpp"
 
 #include <cstddef>
@@ -17,7 +17,7 @@ namespace sortlast {
 // the CPU for a few per cent of size on float pixels (bench: codec/zlib6 beside codec/zlib1).
 constexpr int kZlibLevel = 1;
 
-// True for the byte codecs (zlib, LZ4), which compress the packed raw buffer.
+// True for the byte codecs (byte_codec_list.def), which compress the packed raw buffer.
 bool is_byte_codec(Codec c);
 
 // Compresses `size` bytes into `out` (resized to the compressed size). `level` is zlib's (only

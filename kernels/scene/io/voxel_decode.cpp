@@ -1,7 +1,7 @@
 #include "scene/io/voxel_decode.hpp"
 
-#include "scene/io/inflate.hpp"
 #include "compositing/memory_estimate.hpp"
+#include "scene/io/inflate.hpp"
 
 #include <algorithm>
 #include <cmath>

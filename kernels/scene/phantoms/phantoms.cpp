@@ -1,8 +1,8 @@
 #include "scene/phantoms/phantoms.hpp"
 
+#include "compositing/synthetic.hpp"
 #include "scene/parallel.hpp"
 #include "scene/phantoms/phantoms_textured.hpp"
-#include "compositing/synthetic.hpp"
 
 #include <cmath>
 #include <fmt/format.h>

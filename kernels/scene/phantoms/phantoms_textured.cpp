@@ -16,8 +16,8 @@
 // trabecular bone 150-450 (textured), cortical bone 1150-1500, teeth 2500.
 #include "scene/phantoms/phantoms_textured.hpp"
 
-#include "scene/parallel.hpp"
 #include "compositing/synthetic.hpp"
+#include "scene/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

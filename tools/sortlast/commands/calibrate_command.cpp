@@ -2,8 +2,8 @@
 // reference rows only and write the calibration file.
 #include "tools/sortlast/commands.hpp"
 
-#include "tools/calibrate/calibration_fit.hpp"
 #include "sim/model/platform.hpp"
+#include "tools/calibrate/calibration_fit.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -2,17 +2,18 @@
 // topologies, network models, volumes, transfer-function presets, sweep keys).
 #include "tools/sortlast/commands.hpp"
 
+#include "compositing/method.hpp"
+#include "compositing/schedules/registry.hpp"
+#include "scene/phantoms/phantoms.hpp"
+#include "scene/transfer_function.hpp"
+#include "sim/model/platform.hpp"
 #include "tools/accuracy/accuracy.hpp"
 #include "tools/study/scenario.hpp"
-#include "compositing/method.hpp"
-#include "scene/phantoms/phantoms.hpp"
-#include "sim/model/platform.hpp"
-#include "compositing/schedules/registry.hpp"
-#include "scene/transfer_function.hpp"
 
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 namespace sortlast::cli {
 
@@ -34,7 +35,7 @@ void register_list(CLI::App& app) {
     for (const ScheduleInfo& s : schedule_list())
       fmt::print("  {:<32} {}\n", s.pattern, s.summary);
     fmt::print("rectangles: none, BR, MBR\ncodecs:");
-    for (Codec c : {Codec::None, Codec::Rle, Codec::Zlib, Codec::Lz4})
+    for (Codec c : all_codecs())
       fmt::print(" {}", to_string(c));
     fmt::print("\nplatforms (in {}):\n", *platform_dir);
     std::vector<std::filesystem::path> files;
@@ -50,9 +51,10 @@ void register_list(CLI::App& app) {
       } catch (const std::exception&) {
       }
     }
-    fmt::print("topologies ([topology] kind): star (FATPIPE or SHARED backbone), fat-tree, torus, "
-               "dragonfly\n");
-    fmt::print("network models: CM02, LV08, SMPI, ns-3\naccuracy ladder:");
+    fmt::print("topologies ([topology] kind):\n");
+    for (const sim::TopologyKind& k : sim::topology_kinds())
+      fmt::print("  {:<10} {}\n", k.name, k.summary);
+    fmt::print("network models: {}\naccuracy ladder:", fmt::join(sim::network_model_names(), ", "));
     for (const std::string& m : app::ladder_models())
       fmt::print(" {}", m);
     fmt::print("\nvolumes:");

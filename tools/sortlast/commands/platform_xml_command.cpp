@@ -4,10 +4,10 @@
 // run on: its platform with the calibration's fitted network, as many nodes as its largest n.
 #include "tools/sortlast/commands.hpp"
 
+#include "sim/model/platform.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/study/case_setup.hpp"
 #include "tools/study/scenario.hpp"
-#include "sim/model/platform.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>

@@ -1,12 +1,12 @@
 // `sortlast render SCENARIO.toml`: render one view of a scenario's scene for n processors,
 // composite the subimages with the serial reference, and report the scene's sparsity.
-#include "tools/store/code_version.hpp"
 #include "tools/sortlast/commands.hpp"
+#include "tools/store/code_version.hpp"
 
+#include "compositing/reference.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/store/png_writer.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/reference.hpp"
 
 #include <chrono>
 #include <fmt/format.h>

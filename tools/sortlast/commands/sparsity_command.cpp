@@ -4,12 +4,12 @@
 // areas, the fraction of blank pixels inside the BR and inside the MBR spans, and the bytes each
 // method sends per processor (from the kernels' work counters, per stage and in all), with the
 // ratios that carry the study's signal: BSLMBR/BSLBR (MBR), BSLBRC/BSLBR and BSLMBRC/BSLMBR (RLE).
-#include "tools/store/code_version.hpp"
 #include "tools/sortlast/commands.hpp"
+#include "tools/store/code_version.hpp"
 
+#include "compositing/inprocess.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/study/scene.hpp"
-#include "compositing/inprocess.hpp"
 
 #include <chrono>
 #include <cmath>

@@ -1,5 +1,5 @@
 // `sortlast sweep SWEEP.toml`: a base scenario run at every point of a grid, one JSON Lines
-// record per point, resumable and shardable; `sortlast merge` joins the shards' files.
+// record per point, resumable and shardable (`sortlast merge` joins the shards' files).
 #include "tools/sortlast/commands.hpp"
 
 #include "tools/run/fork_pool.hpp"
@@ -61,18 +61,6 @@ void register_sweep(CLI::App& app) {
                s.points_resumed ? fmt::format(", {} kept from before", s.points_resumed) : "",
                s.cases_run, s.wall_s, s.replay_wall_s,
                s.cases_run ? 1e3 * s.replay_wall_s / double(s.cases_run) : 0.0, run.out);
-  });
-}
-
-void register_merge(CLI::App& app) {
-  auto files = std::make_shared<std::vector<std::string>>();
-  auto out = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("merge", "Join the shard files of one sweep into one file");
-  cmd->add_option("--out", *out, "the joined file (as an unsharded run writes it)")->required();
-  cmd->add_option("shards", *files, "the shards' JSON Lines files")->required();
-  cmd->callback([files, out] {
-    app::merge_sweeps(*files, *out);
-    fmt::print("merged {} shard files into {}\n", files->size(), *out);
   });
 }
 

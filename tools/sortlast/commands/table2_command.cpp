@@ -2,8 +2,8 @@
 #include "tools/sortlast/commands.hpp"
 #include "tools/sortlast/machine_options.hpp"
 
-#include "tools/store/atomic_file.hpp"
 #include "tools/calibrate/table_comparison.hpp"
+#include "tools/store/atomic_file.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>

@@ -4,8 +4,8 @@
 #include "tools/sortlast/commands.hpp"
 #include "tools/sortlast/machine_options.hpp"
 
-#include "tools/store/atomic_file.hpp"
 #include "tools/run/case_runner.hpp"
+#include "tools/store/atomic_file.hpp"
 #include "tools/store/code_version.hpp"
 
 #include <cstdlib>
