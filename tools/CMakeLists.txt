@@ -43,8 +43,8 @@ target_link_libraries(sortlast_study PUBLIC sortlast_store sortlast_kernels sort
 add_library(sortlast_run STATIC
   run/case_runner.cpp
   run/engine_cells.cpp
-  run/fork_pool.cpp
-  run/process_pool.cpp
+  run/process_pool_fork.cpp
+  run/process_pool_exec.cpp
   run/scenario_run.cpp
   run/sweep_file.cpp
   run/sweep_run.cpp

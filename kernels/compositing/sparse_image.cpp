@@ -64,11 +64,6 @@ std::uint64_t SparseSubimage::nonblank() const {
   return n;
 }
 
-std::size_t SparseSubimage::memory_bytes() const {
-  return sizeof(*this) + spans_.capacity() * sizeof(Span) +
-         offsets_.capacity() * sizeof(std::uint64_t) + pixels_.capacity() * sizeof(Pixel);
-}
-
 void SparseSubimage::validate(const std::string& what) const {
   for (int y = br_.y0; y < br_.y1 && !br_.empty(); ++y) {
     const Span sp = span(y);

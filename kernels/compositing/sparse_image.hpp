@@ -33,7 +33,6 @@ public:
   std::int64_t br_area() const { return br_.area(); }
   std::int64_t mbr_area() const { return static_cast<std::int64_t>(pixels_.size()); }
   std::uint64_t nonblank() const;
-  std::size_t memory_bytes() const;
   Image to_dense() const;
   // Throws std::invalid_argument naming `what` and the first invalid stored pixel (the blank
   // pixels outside the spans are valid by construction). O(stored pixels), not O(screen).

@@ -2,14 +2,6 @@
 
 namespace sortlast {
 
-void split_box(const Box3& box, int axis, Box3& low, Box3& high) {
-  const auto a = static_cast<std::size_t>(axis);
-  const int mid = box.lo[a] + (box.hi[a] - box.lo[a]) / 2;
-  low = high = box;
-  low.hi[a] = mid;
-  high.lo[a] = mid;
-}
-
 KdDecomposition::KdDecomposition(const Box3& volume, int n)
     : KdDecomposition(volume, CompositingTree::binary(n)) {}
 

@@ -48,7 +48,4 @@ private:
   std::vector<Box3> leaves_;
 };
 
-// Splits `box` on `axis` at the midpoint (low half gets the smaller part for odd extents).
-void split_box(const Box3& box, int axis, Box3& low, Box3& high);
-
 } // namespace sortlast

@@ -1,6 +1,5 @@
 // The process pools' per-child time limit: a hung child is killed and named, the others' results
 // stay valid, and the parent does not wait for the hung one (issue 24: accuracy waited forever).
-#include "tools/run/fork_pool.hpp"
 #include "tools/run/process_pool.hpp"
 
 #include <catch2/catch.hpp>

@@ -4,7 +4,7 @@
 #include "compositing/schedules/registry.hpp"
 #include "sim/analytic/analytic_model.hpp"
 #include "sim/analytic/dag_model.hpp"
-#include "tools/run/fork_pool.hpp"
+#include "tools/run/process_pool.hpp"
 #include "tools/study/trace_io.hpp"
 
 #include <chrono>
@@ -239,7 +239,7 @@ const LadderModel& ladder_model(const std::string& name) {
 }
 
 nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
-  const StopOnSignal stop; // a signal stops the ladder between two steps (fork_pool.hpp)
+  const StopOnSignal stop; // a signal stops the ladder between two steps (process_pool.hpp)
   const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
   std::vector<const LadderModel*> models;
   for (const std::string& m : names)

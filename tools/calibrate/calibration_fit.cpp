@@ -291,20 +291,13 @@ std::vector<std::string> fit_parameter_names(bool network) {
   return names;
 }
 
-FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
-                          const sim::PlatformSpec& platform, const FitOptions& o) {
-  if (o.rows.empty()) throw std::invalid_argument("calibrate: --rows names no reference row");
-  for (const std::string& row : o.rows)
-    if (!ref.rows.count(row))
-      throw std::invalid_argument(fmt::format("calibrate: {} has no row {}", ref.file, row));
-  const sim::Calibration priors = sim::load_calibration(o.priors);
-  const std::vector<std::string> names = fit_parameter_names(o.network);
-
-  // the work traces of every reference row, recorded first if the cache lacks any
+namespace {
+// The work traces of every reference row, recorded first if the cache lacks any.
+std::unique_ptr<EngineCells> reference_traces(const ReferenceTable& ref, const Scenario& sc,
+                                              const FitOptions& o) {
   auto load_traces = [&] { return std::make_unique<EngineCells>(sc, ref.order, ref.n, o.cache); };
-  std::unique_ptr<EngineCells> traces;
   try {
-    traces = load_traces();
+    return load_traces();
   } catch (const MissingTrace&) {
     RunOptions run;
     run.cache = o.cache;
@@ -315,15 +308,13 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     Scenario at_n = sc;
     at_n.run.n = {ref.n};
     run_scenario(at_n, run);
-    traces = load_traces();
+    return load_traces();
   }
-  const EngineCells& engine = *traces;
-  MachineSpec base;
-  base.platform = platform; // the platform file's network: the priors
-  base.calibration = priors;
-  base.calibration.network.reset();
-  base.model = sim::check_network_model(sc.run.model);
+}
 
+// Every parameter's prior: the priors file's costs, the platform's latency and 1 / bandwidth.
+std::vector<double> prior_values(const sim::Calibration& priors, const sim::PlatformSpec& platform,
+                                 const std::vector<std::string>& names, const FitOptions& o) {
   std::vector<double> prior(kAllParameters, 0.0);
   for (int j = 0; j < kCostParameters; ++j) {
     sim::CostModel c = priors.costs;
@@ -335,17 +326,20 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     if (!(prior[static_cast<std::size_t>(j)] > 0))
       throw std::invalid_argument(fmt::format("calibrate: the prior of {} in {} must be > 0",
                                               names[static_cast<std::size_t>(j)], o.priors));
+  return prior;
+}
 
-  // held-out rows follow the fitted ones in the engine's evaluations
-  std::vector<std::string> held;
-  for (const std::string& r : ref.order)
-    if (std::find(o.rows.begin(), o.rows.end(), r) == o.rows.end()) held.push_back(r);
-  std::vector<std::string> evaluated_rows = o.rows;
-  evaluated_rows.insert(evaluated_rows.end(), held.begin(), held.end());
-
-  // the bounds: the priors' [bounds] for the costs, the platform's ranges for the network
+// The bounds: the priors' [bounds] for the costs, the platform's ranges for the network; each
+// must hold its prior.
+struct Bounds {
+  std::vector<double> low, high;
+};
+Bounds parameter_bounds(const sim::Calibration& priors, const sim::PlatformSpec& platform,
+                        const std::vector<std::string>& names, const std::vector<double>& prior,
+                        const FitOptions& o) {
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<double> low(kAllParameters, 0.0), high(kAllParameters, inf);
+  Bounds b{std::vector<double>(kAllParameters, 0.0), std::vector<double>(kAllParameters, inf)};
+  std::vector<double>&low = b.low, &high = b.high;
   for (int j = 0; j < kCostParameters; ++j) {
     const auto it = priors.bounds.find(names[static_cast<std::size_t>(j)]);
     if (it == priors.bounds.end()) continue;
@@ -367,44 +361,38 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     low[ju] = std::min(low[ju], prior[ju]);
     high[ju] = std::max(high[ju], prior[ju]);
   }
+  return b;
+}
 
-  const Problem problem = make_problem(ref, engine, o.rows, prior, low, high, o.network);
-  const Solution main =
-      fit_through_engine(problem, engine, base, o, names, engine_rows(engine, evaluated_rows));
+// What the cells determine: the Jacobian's rank and condition at the prior, of the fitted
+// columns at the prior, and of the fitted columns at the solution.
+void analyse_identifiability(const Problem& problem, const Solution& main,
+                             const std::vector<double>& prior, FitResult& out) {
+  const std::vector<Features>& rows = main.rows;
+  std::vector<double> ones(problem.cells.size(), 1.0);
+  auto columns = [&](const Eigen::MatrixXd& J) {
+    Eigen::MatrixXd sub(J.rows(), static_cast<Eigen::Index>(main.fitted.size()));
+    for (std::size_t k = 0; k < main.fitted.size(); ++k)
+      sub.col(static_cast<Eigen::Index>(k)) = J.col(main.fitted[k]);
+    return sub;
+  };
+  const Eigen::MatrixXd at_prior = jacobian(problem, rows, ones, prior);
+  out.at_prior = analyse_jacobian(at_prior);
+  out.fitted_at_prior = analyse_jacobian(columns(at_prior));
+  out.fitted_set = analyse_jacobian(columns(jacobian(problem, rows, main.rho, main.theta)));
+}
 
-  FitResult out;
-  out.bounds_source = priors.bounds_source;
-  if (o.network && !platform.network_bounds_source.empty())
-    out.bounds_source += (out.bounds_source.empty() ? "" : "\n") + platform.network_bounds_source;
-  out.iterations = main.iterations;
-  out.engine_discrepancy = main.discrepancy;
-  {
-    const std::vector<Features>& rows = main.rows;
-    std::vector<double> ones(problem.cells.size(), 1.0);
-    auto columns = [&](const Eigen::MatrixXd& J) {
-      Eigen::MatrixXd sub(J.rows(), static_cast<Eigen::Index>(main.fitted.size()));
-      for (std::size_t k = 0; k < main.fitted.size(); ++k)
-        sub.col(static_cast<Eigen::Index>(k)) = J.col(main.fitted[k]);
-      return sub;
-    };
-    const Eigen::MatrixXd at_prior = jacobian(problem, rows, ones, prior);
-    out.at_prior = analyse_jacobian(at_prior);
-    out.fitted_at_prior = analyse_jacobian(columns(at_prior));
-    out.fitted_set = analyse_jacobian(columns(jacobian(problem, rows, main.rho, main.theta)));
-  }
-  const MachineSpec fitted = machine_for(base, main.theta, o.network);
-  out.costs = fitted.calibration.costs;
-  if (o.network)
-    out.network = sim::NetworkOverride{platform.name, main.theta[6], 1.0 / main.theta[7]};
-  for (std::size_t i = 0; i < problem.cells.size(); ++i) {
-    const Cell& c = problem.cells[i];
-    out.cells.push_back({o.rows[c.row], kCellParts[c.part], 1e3 * c.target,
-                         1e3 * breakdown_part(mean_breakdown(main.engine[c.row]), c.part)});
-  }
-
-  // bootstrap over views: parameter spread, and the held-out rows' T_all interval
+// Bootstrap over views: the parameters of each resample, and the held-out rows' T_all under
+// them (ms, per held-out row).
+struct Bootstrap {
   std::vector<std::vector<double>> thetas;
-  std::vector<std::vector<double>> held_all(held.size());
+  std::vector<std::vector<double>> held_all;
+};
+Bootstrap bootstrap_views(const Problem& problem, const Solution& main, const EngineCells& engine,
+                          const MachineSpec& base, const std::vector<std::string>& held,
+                          const std::vector<double>& prior, const FitOptions& o) {
+  Bootstrap out;
+  out.held_all.resize(held.size());
   SplitMix64 rng(0x5eed);
   for (int b = 0; b < o.bootstrap; ++b) {
     std::vector<int> sample;
@@ -415,70 +403,138 @@ FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
     for (const auto& per_view : problem.features)
       rows.push_back(mean_features(per_view, sample));
     const std::vector<double> theta = solve(problem, rows, main.rho, main.fitted, prior);
-    thetas.push_back(theta);
+    out.thetas.push_back(theta);
     if (!held.empty()) {
       const auto e =
           engine.evaluate(machine_for(base, theta, o.network), engine_rows(engine, held));
       for (std::size_t h = 0; h < held.size(); ++h)
-        held_all[h].push_back(1e3 * t_all(e[h]));
+        out.held_all[h].push_back(1e3 * t_all(e[h]));
     }
   }
+  return out;
+}
+
+// One fitted (or fixed) parameter as the results report it: prior, value, bounds, whether it
+// ended on one, and its bootstrap spread.
+FitResult::Parameter parameter_result(int j, const std::vector<std::string>& names,
+                                      const std::vector<double>& prior, const Bounds& bounds,
+                                      const Solution& main,
+                                      const std::vector<std::vector<double>>& thetas) {
+  const auto ju = static_cast<std::size_t>(j);
+  FitResult::Parameter par;
+  par.name = names[ju];
+  par.prior = prior[ju];
+  par.value = main.theta[ju];
+  par.fitted = std::find(main.fitted.begin(), main.fitted.end(), j) != main.fitted.end();
+  par.low = bounds.low[ju];
+  par.high = bounds.high[ju];
+  // bvls leaves an unknown on a bound exactly at it (x = bound / prior, theta = x * prior); an
+  // infinite bound (none given) is never reached
+  const auto near = [](double a, double b) {
+    return std::isfinite(b) && std::fabs(a - b) <= 1e-12 * std::fabs(b);
+  };
+  if (par.fitted && par.low < par.high) {
+    if (near(par.value, par.low)) par.at_bound = "low";
+    if (near(par.value, par.high)) par.at_bound = "high";
+  }
+  if (par.fitted && thetas.size() > 1) {
+    double m = 0, var = 0;
+    for (const auto& t : thetas)
+      m += t[ju] / double(thetas.size());
+    for (const auto& t : thetas)
+      var += (t[ju] - m) * (t[ju] - m);
+    par.spread = std::sqrt(var / double(thetas.size() - 1));
+  }
+  return par;
+}
+
+// Leave one row out: fit on every other reference row, predict the one left out.
+std::vector<FitResult::Prediction>
+leave_one_out(const ReferenceTable& ref, const EngineCells& engine, const MachineSpec& base,
+              const std::vector<double>& prior, const Bounds& bounds,
+              const std::vector<std::string>& names, const FitOptions& o) {
+  std::vector<FitResult::Prediction> out;
+  for (const std::string& left : ref.order) {
+    std::vector<std::string> train;
+    for (const std::string& r : ref.order)
+      if (r != left) train.push_back(r);
+    const Problem p = make_problem(ref, engine, train, prior, bounds.low, bounds.high, o.network);
+    std::vector<std::string> evaluated = train;
+    evaluated.push_back(left);
+    FitOptions auto_set = o;
+    auto_set.fit.clear(); // the identifiable set of these rows
+    const Solution s =
+        fit_through_engine(p, engine, base, auto_set, names, engine_rows(engine, evaluated));
+    out.push_back({left, ref.rows.at(left).all, 1e3 * t_all(s.engine[train.size()]), 0, 0});
+  }
+  return out;
+}
+} // namespace
+
+FitResult fit_calibration(const ReferenceTable& ref, const Scenario& sc,
+                          const sim::PlatformSpec& platform, const FitOptions& o) {
+  if (o.rows.empty()) throw std::invalid_argument("calibrate: --rows names no reference row");
+  for (const std::string& row : o.rows)
+    if (!ref.rows.count(row))
+      throw std::invalid_argument(fmt::format("calibrate: {} has no row {}", ref.file, row));
+  const sim::Calibration priors = sim::load_calibration(o.priors);
+  const std::vector<std::string> names = fit_parameter_names(o.network);
+  const std::unique_ptr<EngineCells> traces = reference_traces(ref, sc, o);
+  const EngineCells& engine = *traces;
+  MachineSpec base;
+  base.platform = platform; // the platform file's network: the priors
+  base.calibration = priors;
+  base.calibration.network.reset();
+  base.model = sim::check_network_model(sc.run.model);
+  const std::vector<double> prior = prior_values(priors, platform, names, o);
+
+  // held-out rows follow the fitted ones in the engine's evaluations
+  std::vector<std::string> held;
+  for (const std::string& r : ref.order)
+    if (std::find(o.rows.begin(), o.rows.end(), r) == o.rows.end()) held.push_back(r);
+  std::vector<std::string> evaluated_rows = o.rows;
+  evaluated_rows.insert(evaluated_rows.end(), held.begin(), held.end());
+
+  const Bounds bounds = parameter_bounds(priors, platform, names, prior, o);
+  const Problem problem =
+      make_problem(ref, engine, o.rows, prior, bounds.low, bounds.high, o.network);
+  const Solution main =
+      fit_through_engine(problem, engine, base, o, names, engine_rows(engine, evaluated_rows));
+
+  FitResult out;
+  out.bounds_source = priors.bounds_source;
+  if (o.network && !platform.network_bounds_source.empty())
+    out.bounds_source += (out.bounds_source.empty() ? "" : "\n") + platform.network_bounds_source;
+  out.iterations = main.iterations;
+  out.engine_discrepancy = main.discrepancy;
+  analyse_identifiability(problem, main, prior, out);
+  const MachineSpec fitted = machine_for(base, main.theta, o.network);
+  out.costs = fitted.calibration.costs;
+  if (o.network)
+    out.network = sim::NetworkOverride{platform.name, main.theta[6], 1.0 / main.theta[7]};
+  for (std::size_t i = 0; i < problem.cells.size(); ++i) {
+    const Cell& c = problem.cells[i];
+    out.cells.push_back({o.rows[c.row], kCellParts[c.part], 1e3 * c.target,
+                         1e3 * breakdown_part(mean_breakdown(main.engine[c.row]), c.part)});
+  }
+
+  const Bootstrap boot = bootstrap_views(problem, main, engine, base, held, prior, o);
   out.bootstrap = o.bootstrap;
-  for (int j = 0; j < static_cast<int>(names.size()); ++j) {
-    FitResult::Parameter par;
-    par.name = names[static_cast<std::size_t>(j)];
-    par.prior = prior[static_cast<std::size_t>(j)];
-    par.value = main.theta[static_cast<std::size_t>(j)];
-    par.fitted = std::find(main.fitted.begin(), main.fitted.end(), j) != main.fitted.end();
-    par.low = low[static_cast<std::size_t>(j)];
-    par.high = high[static_cast<std::size_t>(j)];
-    // bvls leaves an unknown on a bound exactly at it (x = bound / prior, theta = x * prior); an
-    // infinite bound (none given) is never reached
-    const auto near = [](double a, double b) {
-      return std::isfinite(b) && std::fabs(a - b) <= 1e-12 * std::fabs(b);
-    };
-    if (par.fitted && par.low < par.high) {
-      if (near(par.value, par.low)) par.at_bound = "low";
-      if (near(par.value, par.high)) par.at_bound = "high";
-    }
-    if (par.fitted && thetas.size() > 1) {
-      double m = 0, var = 0;
-      for (const auto& t : thetas)
-        m += t[static_cast<std::size_t>(j)] / double(thetas.size());
-      for (const auto& t : thetas)
-        var += (t[static_cast<std::size_t>(j)] - m) * (t[static_cast<std::size_t>(j)] - m);
-      par.spread = std::sqrt(var / double(thetas.size() - 1));
-    }
-    out.parameters.push_back(par);
-  }
+  for (int j = 0; j < static_cast<int>(names.size()); ++j)
+    out.parameters.push_back(parameter_result(j, names, prior, bounds, main, boot.thetas));
   for (std::size_t h = 0; h < held.size(); ++h) {
     FitResult::Prediction pr;
     pr.row = held[h];
     pr.paper_ms = ref.rows.at(held[h]).all;
     pr.predicted_ms = 1e3 * t_all(main.engine[o.rows.size() + h]);
-    if (!held_all[h].empty()) {
-      pr.low_ms = quantile(held_all[h], 0.05);
-      pr.high_ms = quantile(held_all[h], 0.95);
+    if (!boot.held_all[h].empty()) {
+      pr.low_ms = quantile(boot.held_all[h], 0.05);
+      pr.high_ms = quantile(boot.held_all[h], 0.95);
     }
     out.held_out.push_back(pr);
   }
-
-  // leave one row out: fit on every other reference row, predict the one left out
   if (o.cross_validation && ref.order.size() > 1)
-    for (const std::string& left : ref.order) {
-      std::vector<std::string> train;
-      for (const std::string& r : ref.order)
-        if (r != left) train.push_back(r);
-      const Problem p = make_problem(ref, engine, train, prior, low, high, o.network);
-      std::vector<std::string> evaluated = train;
-      evaluated.push_back(left);
-      FitOptions auto_set = o;
-      auto_set.fit.clear(); // the identifiable set of these rows
-      const Solution s =
-          fit_through_engine(p, engine, base, auto_set, names, engine_rows(engine, evaluated));
-      out.leave_one_out.push_back(
-          {left, ref.rows.at(left).all, 1e3 * t_all(s.engine[train.size()]), 0, 0});
-    }
+    out.leave_one_out = leave_one_out(ref, engine, base, prior, bounds, names, o);
   return out;
 }
 
@@ -498,8 +554,11 @@ std::vector<std::string> at_bound_lines(const FitResult& fit) {
   return lines;
 }
 
-void write_calibration(const std::string& path, const FitResult& fit, const FitOptions& o,
-                       const std::string& command) {
+namespace {
+// [calibration]: how the file was made (command, rows, priors, code version), which parameters
+// were fitted, which ended on a bound, and where the bounds and codec costs come from.
+toml::table calibration_meta(const FitResult& fit, const FitOptions& o,
+                             const std::string& command) {
   toml::table meta;
   meta.insert("command", command);
   toml::array rows;
@@ -525,6 +584,11 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   meta.insert("iterations", fit.iterations);
   meta.insert("engine_discrepancy", fit.engine_discrepancy);
   meta.insert("engine_tolerance", o.engine_tolerance);
+  return meta;
+}
+
+// [identifiability]: the Jacobian's rank and conditions (fit_calibration).
+toml::table identifiability_table(const FitResult& fit, const FitOptions& o) {
   toml::table ident;
   ident.insert("max_condition", o.max_condition);
   ident.insert("cells", static_cast<std::int64_t>(fit.cells.size()));
@@ -534,6 +598,47 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   ident.insert("fitted_rank", fit.fitted_set.rank);
   ident.insert("fitted_condition_at_prior", fit.fitted_at_prior.condition);
   ident.insert("fitted_condition", fit.fitted_set.condition);
+  return ident;
+}
+
+// The comment block at the top of a calibration file: what the values are and how they were
+// obtained.
+std::string calibration_header(const FitOptions& o, const std::string& command) {
+  std::ostringstream os;
+  os << "# Per-operation compute costs, in seconds: FITTED, not measured. Fitted to: "
+     << o.target_description << "\n"
+     << "# Written by: " << command << "\n"
+     << "# Method (tools/calibrate/calibration_fit.hpp): bounded least squares (Stark-Parker "
+        "BVLS) of the\n"
+     << "# relative residuals of the rows' T_cpy, T_cal" << (o.network ? ", T_com" : "")
+     << " against the work traces' counters, corrected\n"
+     << "# cell by cell to the SimGrid engine's replay until both agree to engine_tolerance.\n"
+     << "# Only [calibration].fitted were fitted (the parameters the cells determine, "
+        "[identifiability]);\n"
+     << "# fixed_at_prior keep their priors (costs from " << o.priors
+     << ", latency and bandwidth from\n# the platform file's [network]).\n"
+     << "# Each fitted parameter stays within [bounds] / [network_bounds] (their sources: "
+        "[calibration].bounds_source);\n# [calibration].at_bound lists those that ended on "
+        "one (the scene or the model is then wrong).\n"
+     << "# The byte codecs' costs (zlib_*, lz4_*_per_byte) are not fitted either (no reference "
+        "row\n# uses them): copied from the priors, with [calibration].codec_costs_source.\n"
+     << "# [fit]: per fitted cell [paper ms, engine ms]. [uncertainty]: per fitted parameter "
+        "[prior,\n"
+     << "# value, bootstrap standard deviation over views: surrogate refits of resampled views "
+        "with the\n# engine corrections frozen; the paper's cells stay fixed]. [held_out]: per "
+        "row not fitted [paper T_all,\n"
+     << "# predicted T_all, bootstrap 5 %, 95 %] in ms. [leave_one_out]: per reference row "
+        "[paper T_all,\n"
+     << "# T_all predicted by a fit through the engine on every other row, of the parameters "
+        "those rows\n# determine] in ms. Regenerate with the command above.\n\n";
+  return os.str();
+}
+} // namespace
+
+void write_calibration(const std::string& path, const FitResult& fit, const FitOptions& o,
+                       const std::string& command) {
+  const toml::table meta = calibration_meta(fit, o, command);
+  const toml::table ident = identifiability_table(fit, o);
   toml::table costs; // the fitted and fixed ones, and the byte codecs' (the priors', unfitted)
   for (const std::string& name : sim::all_cost_parameter_names()) {
     sim::CostModel copy = fit.costs;
@@ -581,36 +686,8 @@ void write_calibration(const std::string& path, const FitResult& fit, const FitO
   if (!loo.empty()) root.insert("leave_one_out", loo);
   std::ostringstream body;
   body << root;
-  write_atomically(path, [&](std::ostream& os) {
-    os << "# Per-operation compute costs, in seconds: FITTED, not measured. Fitted to: "
-       << o.target_description << "\n"
-       << "# Written by: " << command << "\n"
-       << "# Method (tools/calibrate/calibration_fit.hpp): bounded least squares (Stark-Parker "
-          "BVLS) "
-          "of the\n"
-       << "# relative residuals of the rows' T_cpy, T_cal" << (o.network ? ", T_com" : "")
-       << " against the work traces' counters, corrected\n"
-       << "# cell by cell to the SimGrid engine's replay until both agree to engine_tolerance.\n"
-       << "# Only [calibration].fitted were fitted (the parameters the cells determine, "
-          "[identifiability]);\n"
-       << "# fixed_at_prior keep their priors (costs from " << o.priors
-       << ", latency and bandwidth from\n# the platform file's [network]).\n"
-       << "# Each fitted parameter stays within [bounds] / [network_bounds] (their sources: "
-          "[calibration].bounds_source);\n# [calibration].at_bound lists those that ended on "
-          "one (the scene or the model is then wrong).\n"
-       << "# The byte codecs' costs (zlib_*, lz4_*_per_byte) are not fitted either (no reference "
-          "row\n# uses them): copied from the priors, with [calibration].codec_costs_source.\n"
-       << "# [fit]: per fitted cell [paper ms, engine ms]. [uncertainty]: per fitted parameter "
-          "[prior,\n"
-       << "# value, bootstrap standard deviation over views: surrogate refits of resampled views "
-          "with the\n# engine corrections frozen; the paper's cells stay fixed]. [held_out]: per "
-          "row not fitted [paper T_all,\n"
-       << "# predicted T_all, bootstrap 5 %, 95 %] in ms. [leave_one_out]: per reference row "
-          "[paper T_all,\n"
-       << "# T_all predicted by a fit through the engine on every other row, of the parameters "
-          "those rows\n# determine] in ms. Regenerate with the command above.\n\n"
-       << body.str() << '\n';
-  });
+  write_atomically(
+      path, [&](std::ostream& os) { os << calibration_header(o, command) << body.str() << '\n'; });
 }
 
 } // namespace sortlast::app

@@ -38,7 +38,7 @@ SimulatedCase simulate_case(const Scenario& scenario, const CaseSpec& spec,
                             const RunOverrides& overrides, const CacheOptions& cache);
 
 // What a case needs that does not depend on the machine, prepared once in a parent process and
-// inherited by the forked child that simulates it (fork_pool.hpp): the schedule for the view,
+// inherited by the forked child that simulates it (process_pool.hpp): the schedule for the view,
 // the work trace's key and file, and the trace itself when the cache holds a valid one.
 struct PreparedCase {
   CaseSpec spec;

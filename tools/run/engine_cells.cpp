@@ -3,7 +3,7 @@
 #include "compositing/method.hpp"
 #include "sim/simgrid/case_run.hpp"
 #include "sim/simgrid/simulation.hpp"
-#include "tools/run/fork_child.hpp"
+#include "tools/run/process_pool.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>

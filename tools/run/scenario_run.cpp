@@ -3,7 +3,6 @@
 
 #include "compositing/method.hpp"
 #include "compositing/schedules/registry.hpp"
-#include "tools/run/fork_pool.hpp"
 #include "tools/run/process_pool.hpp"
 #include "tools/store/atomic_file.hpp"
 
@@ -76,98 +75,83 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
 
   return grouped;
 }
-} // namespace
-
-nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
-  // Ctrl-C or SIGTERM at any phase (rendering, preparing, simulating) stops the run between two
-  // steps with Interrupted: no result is written, every finished cache entry stays usable
-  const StopOnSignal stop;
-  const auto t0 = std::chrono::steady_clock::now();
-  const MachineSpec machine = resolve_machine(sc, o.overrides);
-  const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
-  for (const std::string& m : methods)
-    for (int n : sc.run.n)
-      make_schedule(method_by_name(m).schedule, {sc.scene.width, sc.scene.height, n, rank_order()});
+// Renders once, here, what the children will read from the cache: one rendering per
+// decomposition the methods' schedules need (the binary tree for every power-of-two schedule
+// of a power-of-two n).
+void render_scenario(const Scenario& sc, const RunOptions& o,
+                     const std::vector<std::string>& methods) {
   const int views = sc.scene.sweep.views;
-
-  // Render once, here, what the children will read from the cache.
-  {
-    SceneRenderer renderer(sc.scene, o.cache);
-    for (int n : sc.run.n) {
-      // one rendering per decomposition the methods' schedules need (the binary tree for
-      // every power-of-two schedule of a power-of-two n)
-      std::set<std::string> shapes;
-      for (const std::string& m : methods) {
-        const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
-        if (!shapes.insert(tree.shape()).second) continue;
-        for (int v = 0; v < views; ++v) {
-          const RenderedView rv = renderer.render(tree, v);
-          StopOnSignal::throw_if_received();
-          if (!o.quiet && !rv.cache_hit)
-            fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
-                       rv.volume_wall_s + rv.render_wall_s);
-        }
+  SceneRenderer renderer(sc.scene, o.cache);
+  for (int n : sc.run.n) {
+    std::set<std::string> shapes;
+    for (const std::string& m : methods) {
+      const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
+      if (!shapes.insert(tree.shape()).second) continue;
+      for (int v = 0; v < views; ++v) {
+        const RenderedView rv = renderer.render(tree, v);
+        StopOnSignal::throw_if_received();
+        if (!o.quiet && !rv.cache_hit)
+          fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
+                     rv.volume_wall_s + rv.render_wall_s);
       }
     }
   }
+}
 
+// One forked child per case (process_pool.hpp): the scenario, schedules and work traces are
+// prepared here once and inherited; each child builds its own engine.
+std::map<std::pair<int, std::string>, std::vector<nlohmann::json>>
+run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& machine,
+                 const std::vector<std::string>& methods, const std::function<void()>& progress,
+                 std::size_t& total) {
+  const int views = sc.scene.sweep.views;
   std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
-  std::size_t done = 0, total = 0;
-  auto progress = [&] {
-    ++done;
-    if (!o.quiet && (done % 10 == 0 || done == total))
-      fmt::print(stderr, "simulated {}/{} cases\n", done, total);
-  };
-  if (o.per_process) {
-    grouped = run_cases_per_process(sc, o, methods, progress, total);
-  } else {
-    // one forked child per case (fork_pool.hpp): the scenario, schedules and work traces are
-    // prepared here once and inherited; each child builds its own engine
-    SceneRenderer renderer(sc.scene, o.cache);
-    std::vector<PreparedCase> cases;
-    for (int n : sc.run.n)
-      for (const std::string& m : methods)
-        for (int v = 0; v < views; ++v) {
-          cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache));
-          StopOnSignal::throw_if_received();
-        }
-    total = cases.size();
-    std::vector<nlohmann::json> docs(cases.size());
-    ForkJobs jobs;
-    jobs.count = cases.size();
-    jobs.work = [&](std::size_t i) {
-      const auto c0 = std::chrono::steady_clock::now();
-      const SimulatedCase run = simulate_prepared(sc, machine, cases[i], renderer, o.cache);
-      return case_document(
-                 cases[i].spec, run,
-                 std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count())
-          .dump();
-    };
-    jobs.label = [&](std::size_t i) {
-      return fmt::format("{} n={} view={}", cases[i].spec.method, cases[i].spec.n,
-                         cases[i].spec.view);
-    };
-    jobs.on_done = [&](std::size_t i, std::string&& text) {
-      nlohmann::json j;
-      try {
-        j = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw std::runtime_error(
-            fmt::format("case {}: unreadable result ({})", jobs.label(i), e.what()));
+  SceneRenderer renderer(sc.scene, o.cache);
+  std::vector<PreparedCase> cases;
+  for (int n : sc.run.n)
+    for (const std::string& m : methods)
+      for (int v = 0; v < views; ++v) {
+        cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache));
+        StopOnSignal::throw_if_received();
       }
-      check_case_result(j, jobs.label(i));
-      docs[i] = std::move(j);
-      progress();
-    };
-    jobs.timeout_s = o.case_timeout_s;
-    run_forked(jobs, o.jobs);
-    for (std::size_t i = 0; i < cases.size(); ++i)
-      grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));
-  }
+  total = cases.size();
+  std::vector<nlohmann::json> docs(cases.size());
+  ForkJobs jobs;
+  jobs.count = cases.size();
+  jobs.work = [&](std::size_t i) {
+    const auto c0 = std::chrono::steady_clock::now();
+    const SimulatedCase run = simulate_prepared(sc, machine, cases[i], renderer, o.cache);
+    return case_document(
+               cases[i].spec, run,
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count())
+        .dump();
+  };
+  jobs.label = [&](std::size_t i) {
+    return fmt::format("{} n={} view={}", cases[i].spec.method, cases[i].spec.n,
+                       cases[i].spec.view);
+  };
+  jobs.on_done = [&](std::size_t i, std::string&& text) {
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(text);
+    } catch (const nlohmann::json::parse_error& e) {
+      throw std::runtime_error(
+          fmt::format("case {}: unreadable result ({})", jobs.label(i), e.what()));
+    }
+    check_case_result(j, jobs.label(i));
+    docs[i] = std::move(j);
+    progress();
+  };
+  jobs.timeout_s = o.case_timeout_s;
+  run_forked(jobs, o.jobs);
+  for (std::size_t i = 0; i < cases.size(); ++i)
+    grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));
+  return grouped;
+}
 
+// The results' "machine": everything that fixes the simulated machine.
+nlohmann::json machine_document(const Scenario& sc, const MachineSpec& machine) {
   nlohmann::json r;
-  r["scenario"] = sc.path;
-  r["code_version"] = code_version();
   r["machine"] = {{"platform", machine.platform.name},
                   {"platform_file", machine.platform.file},
                   {"bandwidth_Bps", machine.platform.bandwidth_Bps},
@@ -209,6 +193,36 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
     costs[name] = sim::cost_parameter(copy, name);
   }
   r["machine"]["costs_s"] = costs;
+  return r["machine"];
+}
+
+} // namespace
+
+nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
+  // Ctrl-C or SIGTERM at any phase (rendering, preparing, simulating) stops the run between two
+  // steps with Interrupted: no result is written, every finished cache entry stays usable
+  const StopOnSignal stop;
+  const auto t0 = std::chrono::steady_clock::now();
+  const MachineSpec machine = resolve_machine(sc, o.overrides);
+  const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
+  for (const std::string& m : methods)
+    for (int n : sc.run.n)
+      make_schedule(method_by_name(m).schedule, {sc.scene.width, sc.scene.height, n, rank_order()});
+  render_scenario(sc, o, methods);
+
+  std::size_t done = 0, total = 0;
+  auto progress = [&] {
+    ++done;
+    if (!o.quiet && (done % 10 == 0 || done == total))
+      fmt::print(stderr, "simulated {}/{} cases\n", done, total);
+  };
+  auto grouped = o.per_process ? run_cases_per_process(sc, o, methods, progress, total)
+                               : run_cases_forked(sc, o, machine, methods, progress, total);
+
+  nlohmann::json r;
+  r["scenario"] = sc.path;
+  r["code_version"] = code_version();
+  r["machine"] = machine_document(sc, machine);
   r["cases"] = nlohmann::json::array();
   for (int n : sc.run.n)
     for (const std::string& m : methods)

@@ -3,7 +3,7 @@
 #include "compositing/method.hpp"
 #include "compositing/schedules/registry.hpp"
 #include "sim/analytic/dag_model.hpp"
-#include "tools/run/fork_pool.hpp"
+#include "tools/run/process_pool.hpp"
 #include "tools/run/scenario_run.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/store/code_version.hpp"
@@ -174,6 +174,232 @@ nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
   return case_document(c.spec, {d.per_processor}, bytes, trace, true, since(t0));
 }
 
+// One sweep run, in its phases; the state they share lives here.
+class SweepRun {
+public:
+  SweepRun(const SweepFile& sw, const SweepOptions& o)
+      : sw_(sw), o_(o), head_(header(sw, o.shard, o.shards)) {}
+
+  // What is already done (--resume), checked to be this sweep's; the header and what survived
+  // are written before anything runs. Then the points of this shard that remain.
+  void resume() {
+    if (o_.resume && std::filesystem::exists(o_.out)) {
+      SweepRecords old = read_records(o_.out);
+      for (const char* key : {"fingerprint", "code_version", "shard", "points"})
+        if (old.header.value(key, nlohmann::json()) != head_[key])
+          throw std::runtime_error(fmt::format(
+              "{}: written by another {} ({} there, {} here): not resumed (remove it or choose "
+              "another --out)",
+              o_.out, std::string(key) == "fingerprint" ? "sweep or scenario file" : key,
+              old.header.value(key, nlohmann::json()).dump(), head_[key].dump()));
+      records_ = std::move(old.records);
+      summary_.points_resumed = records_.size();
+    }
+    write_sorted(o_.out, head_, records_);
+    for (const SweepPoint& p : sw_.points)
+      if (static_cast<int>(p.index % static_cast<std::size_t>(o_.shards)) == o_.shard - 1 &&
+          !records_.count(p.index))
+        todo_.push_back(&p);
+  }
+
+  // 1. subimages: one scene per screen and view count, rendered here once. The volumes the
+  // renders built are dropped after (camera and visibility come without them), so that the
+  // children are forked from a small process.
+  void render_scenes() {
+    std::set<std::string> rendered;
+    for (const SweepPoint* p : todo_)
+      for (int n : p->scenario.run.n)
+        for (const std::string& m : p->scenario.run.methods) {
+          const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
+          const std::string key = scene_signature(p->scenario) + " " + tree.shape();
+          if (rendered.insert(key).second) render_views(*p, tree, n);
+        }
+    renderers_.clear();
+  }
+
+  // 2. the cases' schedules and work traces, prepared once for every point that uses them
+  void prepare_cases() {
+    point_cases_.resize(todo_.size());
+    for (std::size_t i = 0; i < todo_.size(); ++i) {
+      const SweepPoint& p = *todo_[i];
+      for (int n : p.scenario.run.n)
+        for (const std::string& m : p.scenario.run.methods)
+          for (int v = 0; v < p.scenario.scene.sweep.views; ++v) {
+            const CaseSpec spec{m, n, v};
+            const std::string key =
+                fmt::format("{} {} {} {}", scene_signature(p.scenario), m, n, v);
+            auto& slot = prepared_[key];
+            if (!slot) {
+              slot = std::make_unique<PreparedCase>(
+                  prepare_case(p.scenario, renderer_for(p), spec, o_.cache));
+              first_user_[key] = &p;
+            }
+            point_cases_[i].push_back({&p, slot.get()});
+          }
+    }
+  }
+
+  // 3. work traces the cache lacks: recorded once (live, the kernels on the pixels), each on
+  // the first point's machine that needs it (the trace does not depend on the machine)
+  void record_missing_traces() {
+    std::vector<std::string> missing;
+    for (const auto& [key, c] : prepared_)
+      if (!c->trace) missing.push_back(key);
+    if (missing.empty()) return;
+    if (!o_.quiet) fmt::print(stderr, "recording {} work traces\n", missing.size());
+    ForkJobs live;
+    live.count = missing.size();
+    live.work = [&](std::size_t i) {
+      const SweepPoint& p = *first_user_[missing[i]];
+      MachineSpec machine = p.machine;
+      if (p.dag) machine.model = p.scenario.run.model; // recorded in SimGrid, whatever replays
+      simulate_prepared(p.scenario, machine, *prepared_[missing[i]], renderer_for(p), o_.cache);
+      return std::string();
+    };
+    live.label = [&](std::size_t i) { return missing[i]; };
+    live.on_done = [](std::size_t, std::string&&) {};
+    run_forked(live, o_.jobs);
+    for (const std::string& key : missing) {
+      const SweepPoint& p = *first_user_[key];
+      PreparedCase again =
+          prepare_case(p.scenario, renderer_for(p), prepared_[key]->spec, o_.cache);
+      if (!again.trace && o_.cache.enabled)
+        throw std::runtime_error(fmt::format("case {}: its work trace was not recorded", key));
+      *prepared_[key] = std::move(again);
+    }
+  }
+
+  // 4. every point's cases: the dag points here, the others replayed in forked children; a
+  // point's record is written as soon as its last case is in
+  void replay() {
+    const auto r0 = Clock::now();
+    for (std::size_t i = 0; i < todo_.size(); ++i)
+      if (!todo_[i]->dag)
+        for (std::size_t k = 0; k < point_cases_[i].size(); ++k)
+          jobs_.push_back({i, k});
+    docs_.resize(todo_.size());
+    missing_cases_.resize(todo_.size());
+    for (std::size_t i = 0; i < todo_.size(); ++i) {
+      docs_[i].resize(point_cases_[i].size());
+      missing_cases_[i] = point_cases_[i].size();
+    }
+    stream_ = std::make_unique<RecordStream>(o_.out);
+    progress_ = std::make_unique<Progress>(todo_.size(), o_.quiet);
+    for (std::size_t i = 0; i < todo_.size(); ++i)
+      if (todo_[i]->dag)
+        for (std::size_t k = 0; k < point_cases_[i].size(); ++k) {
+          StopOnSignal::throw_if_received();
+          case_done(i, k, dag_case_document(*todo_[i], *point_cases_[i][k].prepared));
+        }
+    run_forked(replay_jobs(), o_.jobs);
+    progress_->update(points_done_, true);
+    summary_.replay_wall_s = since(r0);
+    write_sorted(o_.out, head_, records_); // in point order: the file an uninterrupted run writes
+  }
+
+  SweepSummary summary() const { return summary_; }
+
+private:
+  struct CaseRef {
+    const SweepPoint* point;
+    const PreparedCase* prepared;
+  };
+  struct Job {
+    std::size_t point; // index into todo_
+    std::size_t slot;  // index into the point's cases
+  };
+
+  SceneRenderer& renderer_for(const SweepPoint& p) {
+    auto& r = renderers_[scene_signature(p.scenario)];
+    if (!r) r = std::make_unique<SceneRenderer>(p.scenario.scene, o_.cache);
+    return *r;
+  }
+
+  void render_views(const SweepPoint& p, const CompositingTree& tree, int n) {
+    for (int v = 0; v < p.scenario.scene.sweep.views; ++v) {
+      const RenderedView rv = renderer_for(p).render(tree, v);
+      if (!o_.quiet && !rv.cache_hit)
+        fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", v + 1,
+                   p.scenario.scene.sweep.views, scene_signature(p.scenario), n,
+                   rv.volume_wall_s + rv.render_wall_s);
+    }
+  }
+
+  // The forked replay of jobs_: each child simulates one case and hands back its document.
+  ForkJobs replay_jobs() {
+    ForkJobs fj;
+    fj.count = jobs_.size();
+    fj.work = [this](std::size_t j) {
+      const CaseRef& c = point_cases_[jobs_[j].point][jobs_[j].slot];
+      const auto c0 = Clock::now();
+      const SimulatedCase run = simulate_prepared(c.point->scenario, c.point->machine, *c.prepared,
+                                                  renderer_for(*c.point), o_.cache);
+      return case_document(c.prepared->spec, run, since(c0)).dump();
+    };
+    fj.label = [this](std::size_t j) {
+      const CaseRef& c = point_cases_[jobs_[j].point][jobs_[j].slot];
+      return fmt::format("point {} {} n={} view={}", c.point->index, c.prepared->spec.method,
+                         c.prepared->spec.n, c.prepared->spec.view);
+    };
+    fj.on_done = [this, label = fj.label](std::size_t j, std::string&& text) {
+      nlohmann::json doc;
+      try {
+        doc = nlohmann::json::parse(text);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw std::runtime_error(fmt::format("{}: unreadable result ({})", label(j), e.what()));
+      }
+      check_case_result(doc, label(j));
+      case_done(jobs_[j].point, jobs_[j].slot, std::move(doc));
+    };
+    return fj;
+  }
+
+  // A point's case is in: once they all are, the point's record is written.
+  void case_done(std::size_t i, std::size_t slot, nlohmann::json&& doc) {
+    docs_[i][slot] = std::move(doc);
+    ++summary_.cases_run;
+    if (--missing_cases_[i] > 0) return;
+    const SweepPoint& p = *todo_[i];
+    std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+    double wall = 0;
+    for (std::size_t k = 0; k < point_cases_[i].size(); ++k) {
+      const CaseSpec& spec = point_cases_[i][k].prepared->spec;
+      wall += docs_[i][k]["wall_s"].get<double>();
+      grouped[{spec.n, spec.method}].push_back(std::move(docs_[i][k]));
+    }
+    docs_[i].clear();
+    docs_[i].shrink_to_fit();
+    nlohmann::json record{{"point", p.index}, {"values", p.values}};
+    record["cases"] = nlohmann::json::array();
+    for (int n : p.scenario.run.n)
+      for (const std::string& m : p.scenario.run.methods)
+        record["cases"].push_back(aggregate_case(p.scenario, p.machine, grouped[{n, m}]));
+    record["wall_s"] = wall;
+    std::string line = record.dump();
+    stream_->append(line);
+    records_.emplace(p.index, std::move(line));
+    ++summary_.points_run;
+    progress_->update(++points_done_);
+  }
+
+  const SweepFile& sw_;
+  const SweepOptions& o_;
+  const nlohmann::json head_;
+  SweepSummary summary_;
+  std::map<std::size_t, std::string> records_; // finished points' lines, by index
+  std::vector<const SweepPoint*> todo_;
+  std::map<std::string, std::unique_ptr<SceneRenderer>> renderers_;
+  std::map<std::string, std::unique_ptr<PreparedCase>> prepared_;
+  std::map<std::string, const SweepPoint*> first_user_;
+  std::vector<std::vector<CaseRef>> point_cases_;
+  std::vector<Job> jobs_; // the forked replays: every case of the points that are not dag
+  std::vector<std::vector<nlohmann::json>> docs_;
+  std::vector<std::size_t> missing_cases_;
+  std::unique_ptr<RecordStream> stream_;
+  std::unique_ptr<Progress> progress_;
+  std::size_t points_done_ = 0;
+};
+
 } // namespace
 
 SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
@@ -182,199 +408,13 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
   if (o.shards < 1 || o.shard < 1 || o.shard > o.shards)
     throw std::invalid_argument(
         fmt::format("--shard {}: expected K/N with 1 <= K <= N", shard_name(o.shard, o.shards)));
-  const nlohmann::json head = header(sw, o.shard, o.shards);
-  SweepSummary summary;
-
-  // what is already done (--resume), checked to be this sweep's
-  std::map<std::size_t, std::string> records;
-  if (o.resume && std::filesystem::exists(o.out)) {
-    SweepRecords old = read_records(o.out);
-    for (const char* key : {"fingerprint", "code_version", "shard", "points"})
-      if (old.header.value(key, nlohmann::json()) != head[key])
-        throw std::runtime_error(fmt::format(
-            "{}: written by another {} ({} there, {} here): not resumed (remove it or choose "
-            "another --out)",
-            o.out, std::string(key) == "fingerprint" ? "sweep or scenario file" : key,
-            old.header.value(key, nlohmann::json()).dump(), head[key].dump()));
-    records = std::move(old.records);
-    summary.points_resumed = records.size();
-  }
-  write_sorted(o.out, head, records); // the header, and what survived, before anything runs
-
-  std::vector<const SweepPoint*> todo;
-  for (const SweepPoint& p : sw.points)
-    if (static_cast<int>(p.index % static_cast<std::size_t>(o.shards)) == o.shard - 1 &&
-        !records.count(p.index))
-      todo.push_back(&p);
-
-  // 1. subimages: one scene per screen and view count, rendered here once
-  std::map<std::string, std::unique_ptr<SceneRenderer>> renderers;
-  auto renderer_for = [&](const SweepPoint& p) -> SceneRenderer& {
-    auto& r = renderers[scene_signature(p.scenario)];
-    if (!r) r = std::make_unique<SceneRenderer>(p.scenario.scene, o.cache);
-    return *r;
-  };
-  std::set<std::string> rendered;
-  for (const SweepPoint* p : todo)
-    for (int n : p->scenario.run.n)
-      for (const std::string& m : p->scenario.run.methods) {
-        const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
-        const std::string key = scene_signature(p->scenario) + " " + tree.shape();
-        if (!rendered.insert(key).second) continue;
-        for (int v = 0; v < p->scenario.scene.sweep.views; ++v) {
-          const RenderedView rv = renderer_for(*p).render(tree, v);
-          if (!o.quiet && !rv.cache_hit)
-            fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", v + 1,
-                       p->scenario.scene.sweep.views, scene_signature(p->scenario), n,
-                       rv.volume_wall_s + rv.render_wall_s);
-        }
-      }
-
-  // the volumes the renders built are not needed again (camera and visibility come without
-  // them): dropped, so that the children below are forked from a small process
-  renderers.clear();
-
-  // 2. the cases' schedules and work traces, prepared once for every point that uses them
-  struct CaseRef {
-    const SweepPoint* point;
-    const PreparedCase* prepared;
-  };
-  std::map<std::string, std::unique_ptr<PreparedCase>> prepared;
-  std::map<std::string, const SweepPoint*> first_user;
-  std::vector<std::vector<CaseRef>> point_cases(todo.size());
-  auto case_key = [](const SweepPoint& p, const CaseSpec& c) {
-    return fmt::format("{} {} {} {}", scene_signature(p.scenario), c.method, c.n, c.view);
-  };
-  for (std::size_t i = 0; i < todo.size(); ++i) {
-    const SweepPoint& p = *todo[i];
-    for (int n : p.scenario.run.n)
-      for (const std::string& m : p.scenario.run.methods)
-        for (int v = 0; v < p.scenario.scene.sweep.views; ++v) {
-          const CaseSpec spec{m, n, v};
-          const std::string key = case_key(p, spec);
-          auto& slot = prepared[key];
-          if (!slot) {
-            slot = std::make_unique<PreparedCase>(
-                prepare_case(p.scenario, renderer_for(p), spec, o.cache));
-            first_user[key] = &p;
-          }
-          point_cases[i].push_back({&p, slot.get()});
-        }
-  }
-
-  // 3. work traces the cache lacks: recorded once (live, the kernels on the pixels), each on
-  // the first point's machine that needs it (the trace does not depend on the machine)
-  std::vector<std::string> missing;
-  for (const auto& [key, c] : prepared)
-    if (!c->trace) missing.push_back(key);
-  if (!missing.empty()) {
-    if (!o.quiet) fmt::print(stderr, "recording {} work traces\n", missing.size());
-    ForkJobs live;
-    live.count = missing.size();
-    live.work = [&](std::size_t i) {
-      const SweepPoint& p = *first_user[missing[i]];
-      MachineSpec machine = p.machine;
-      if (p.dag) machine.model = p.scenario.run.model; // recorded in SimGrid, whatever replays
-      simulate_prepared(p.scenario, machine, *prepared[missing[i]], renderer_for(p), o.cache);
-      return std::string();
-    };
-    live.label = [&](std::size_t i) { return missing[i]; };
-    live.on_done = [](std::size_t, std::string&&) {};
-    run_forked(live, o.jobs);
-    for (const std::string& key : missing) {
-      const SweepPoint& p = *first_user[key];
-      PreparedCase again = prepare_case(p.scenario, renderer_for(p), prepared[key]->spec, o.cache);
-      if (!again.trace && o.cache.enabled)
-        throw std::runtime_error(fmt::format("case {}: its work trace was not recorded", key));
-      *prepared[key] = std::move(again);
-    }
-  }
-
-  // 4. every point's cases, replayed in forked children; a point's record is written as soon
-  // as its last case is in
-  const auto r0 = Clock::now();
-  struct Job {
-    std::size_t point; // index into todo
-    std::size_t slot;  // index into the point's cases
-  };
-  std::vector<Job> jobs;
-  for (std::size_t i = 0; i < todo.size(); ++i)
-    if (!todo[i]->dag)
-      for (std::size_t k = 0; k < point_cases[i].size(); ++k)
-        jobs.push_back({i, k});
-  std::vector<std::vector<nlohmann::json>> docs(todo.size());
-  std::vector<std::size_t> missing_cases(todo.size());
-  for (std::size_t i = 0; i < todo.size(); ++i) {
-    docs[i].resize(point_cases[i].size());
-    missing_cases[i] = point_cases[i].size();
-  }
-  RecordStream stream(o.out);
-  Progress progress(todo.size(), o.quiet);
-  std::size_t points_done = 0;
-  ForkJobs fj;
-  fj.count = jobs.size();
-  fj.work = [&](std::size_t j) {
-    const CaseRef& c = point_cases[jobs[j].point][jobs[j].slot];
-    const auto c0 = Clock::now();
-    const SimulatedCase run = simulate_prepared(c.point->scenario, c.point->machine, *c.prepared,
-                                                renderer_for(*c.point), o.cache);
-    return case_document(c.prepared->spec, run, since(c0)).dump();
-  };
-  fj.label = [&](std::size_t j) {
-    const CaseRef& c = point_cases[jobs[j].point][jobs[j].slot];
-    return fmt::format("point {} {} n={} view={}", c.point->index, c.prepared->spec.method,
-                       c.prepared->spec.n, c.prepared->spec.view);
-  };
-  // a point's case is in: once they all are, the point's record is written
-  auto case_done = [&](std::size_t i, std::size_t slot, nlohmann::json&& doc) {
-    docs[i][slot] = std::move(doc);
-    ++summary.cases_run;
-    if (--missing_cases[i] > 0) return;
-    const SweepPoint& p = *todo[i];
-    std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
-    double wall = 0;
-    for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
-      const CaseSpec& spec = point_cases[i][k].prepared->spec;
-      wall += docs[i][k]["wall_s"].get<double>();
-      grouped[{spec.n, spec.method}].push_back(std::move(docs[i][k]));
-    }
-    docs[i].clear();
-    docs[i].shrink_to_fit();
-    nlohmann::json record{{"point", p.index}, {"values", p.values}};
-    record["cases"] = nlohmann::json::array();
-    for (int n : p.scenario.run.n)
-      for (const std::string& m : p.scenario.run.methods)
-        record["cases"].push_back(aggregate_case(p.scenario, p.machine, grouped[{n, m}]));
-    record["wall_s"] = wall;
-    std::string line = record.dump();
-    stream.append(line);
-    records.emplace(p.index, std::move(line));
-    ++summary.points_run;
-    progress.update(++points_done);
-  };
-  fj.on_done = [&](std::size_t j, std::string&& text) {
-    nlohmann::json doc;
-    try {
-      doc = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::runtime_error(fmt::format("{}: unreadable result ({})", fj.label(j), e.what()));
-    }
-    check_case_result(doc, fj.label(j));
-    case_done(jobs[j].point, jobs[j].slot, std::move(doc));
-  };
-  {
-    // the dag points, here; then the others, forked
-    for (std::size_t i = 0; i < todo.size(); ++i)
-      if (todo[i]->dag)
-        for (std::size_t k = 0; k < point_cases[i].size(); ++k) {
-          StopOnSignal::throw_if_received();
-          case_done(i, k, dag_case_document(*todo[i], *point_cases[i][k].prepared));
-        }
-  }
-  run_forked(fj, o.jobs);
-  progress.update(points_done, true);
-  summary.replay_wall_s = since(r0);
-  write_sorted(o.out, head, records); // in point order: the file an uninterrupted run writes
+  SweepRun run(sw, o);
+  run.resume();
+  run.render_scenes();
+  run.prepare_cases();
+  run.record_missing_traces();
+  run.replay();
+  SweepSummary summary = run.summary();
   summary.wall_s = since(t0);
   return summary;
 }

@@ -1,5 +1,5 @@
 // sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
-#include "tools/run/fork_pool.hpp"
+#include "tools/run/process_pool.hpp"
 #include "tools/sortlast/commands.hpp"
 #include "tools/store/code_version.hpp"
 

@@ -203,6 +203,56 @@ double mean(const std::vector<double>& v) {
 }
 } // namespace
 
+namespace {
+// The spread over the noise draws: per seed the mean over views (and processors); the sample
+// standard deviation of those per part (0 for one seed).
+nlohmann::json seed_spread_ms(const std::vector<nlohmann::json>& views, std::size_t seeds) {
+  const nlohmann::json& first = views.front();
+  std::vector<std::array<double, 6>> per_seed(seeds, std::array<double, 6>{});
+  for (const nlohmann::json& v : views) {
+    const auto& draws = v.at("breakdown_ms_per_seed");
+    if (draws.size() != seeds)
+      throw std::runtime_error(fmt::format("{} n = {}: views disagree on the number of seeds",
+                                           first["method"].get<std::string>(), first["n"].dump()));
+    for (std::size_t k = 0; k < seeds; ++k)
+      for (int i = 0; i < 6; ++i)
+        per_seed[k][static_cast<std::size_t>(i)] +=
+            draws[k].at(kBreakdownParts[i]).get<double>() / double(views.size());
+  }
+  nlohmann::json bstd_ms;
+  for (int i = 0; i < 6; ++i) {
+    double m = 0, var = 0;
+    for (const auto& x : per_seed)
+      m += x[static_cast<std::size_t>(i)] / double(seeds);
+    for (const auto& x : per_seed)
+      var += (x[static_cast<std::size_t>(i)] - m) * (x[static_cast<std::size_t>(i)] - m);
+    bstd_ms[kBreakdownParts[i]] = seeds > 1 ? std::sqrt(var / double(seeds - 1)) : 0.0;
+  }
+  return bstd_ms;
+}
+
+// Adds one view's per-round bytes statistics across processors (max, mean, standard
+// deviation), each divided by the number of views.
+void add_round_bytes(const nlohmann::json& v, std::size_t rounds, std::size_t views,
+                     std::vector<double>& bmax, std::vector<double>& bmean,
+                     std::vector<double>& bstd) {
+  for (std::size_t k = 0; k < rounds; ++k) {
+    std::vector<double> b;
+    for (const auto& x : v["bytes_per_round_per_proc"][k])
+      b.push_back(x.get<double>());
+    const double m = mean(b);
+    double var = 0, mx = 0;
+    for (double x : b) {
+      var += (x - m) * (x - m) / double(b.size());
+      mx = std::max(mx, x);
+    }
+    bmax[k] += mx / double(views);
+    bmean[k] += m / double(views);
+    bstd[k] += std::sqrt(var) / double(views);
+  }
+}
+} // namespace
+
 nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
                               const std::vector<nlohmann::json>& views) {
   nlohmann::json c;
@@ -240,20 +290,7 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
     if (v.at("bytes_per_round_per_proc").size() != rounds)
       throw std::runtime_error(fmt::format("{} n = {}: views disagree on the number of rounds",
                                            first["method"].get<std::string>(), first["n"].dump()));
-    for (std::size_t k = 0; k < rounds; ++k) {
-      std::vector<double> b;
-      for (const auto& x : v["bytes_per_round_per_proc"][k])
-        b.push_back(x.get<double>());
-      const double m = mean(b);
-      double var = 0, mx = 0;
-      for (double x : b) {
-        var += (x - m) * (x - m) / double(b.size());
-        mx = std::max(mx, x);
-      }
-      bmax[k] += mx / double(views.size());
-      bmean[k] += m / double(views.size());
-      bstd[k] += std::sqrt(var) / double(views.size());
-    }
+    add_round_bytes(v, rounds, views.size(), bmax, bmean, bstd);
     error = std::max(error, v["image_max_abs_error"].get<double>());
     nonblank += v["nonblank_final"].get<double>() / double(views.size());
     p0 += v["nonblank_p0_mean"].get<double>() / double(views.size());
@@ -265,29 +302,8 @@ nlohmann::json aggregate_case(const Scenario& sc, const MachineSpec& machine,
   for (int i = 0; i < 6; ++i)
     b[kBreakdownParts[i]] = parts[i];
   c["breakdown_ms"] = b;
-  // spread over the noise draws: per seed the mean over views (and processors); the sample
-  // standard deviation of those (0 for one seed)
   const std::size_t seeds = first.value("seeds", std::size_t{1});
-  std::vector<std::array<double, 6>> per_seed(seeds, std::array<double, 6>{});
-  for (const nlohmann::json& v : views) {
-    const auto& draws = v.at("breakdown_ms_per_seed");
-    if (draws.size() != seeds)
-      throw std::runtime_error(fmt::format("{} n = {}: views disagree on the number of seeds",
-                                           first["method"].get<std::string>(), first["n"].dump()));
-    for (std::size_t k = 0; k < seeds; ++k)
-      for (int i = 0; i < 6; ++i)
-        per_seed[k][static_cast<std::size_t>(i)] +=
-            draws[k].at(kBreakdownParts[i]).get<double>() / double(views.size());
-  }
-  nlohmann::json bstd_ms;
-  for (int i = 0; i < 6; ++i) {
-    double m = 0, var = 0;
-    for (const auto& x : per_seed)
-      m += x[static_cast<std::size_t>(i)] / double(seeds);
-    for (const auto& x : per_seed)
-      var += (x[static_cast<std::size_t>(i)] - m) * (x[static_cast<std::size_t>(i)] - m);
-    bstd_ms[kBreakdownParts[i]] = seeds > 1 ? std::sqrt(var / double(seeds - 1)) : 0.0;
-  }
+  const nlohmann::json bstd_ms = seed_spread_ms(views, seeds);
   c["breakdown_ms_std"] = bstd_ms;
   c["seeds"] = seeds;
   c["noise"] = machine.noise ? "on" : "off";

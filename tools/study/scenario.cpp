@@ -146,9 +146,8 @@ std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t,
   return pts;
 }
 
-SceneSpec read_scene(const std::string& file, const toml::table& t) {
-  Reader r(file, t, "scene");
-  SceneSpec s;
+// [scene] volume, and for phantoms their size and seed. Returns whether it is a phantom.
+bool read_volume(Reader& r, SceneSpec& s) {
   const auto volume = r.get<std::string>("volume", "a string");
   if (!volume)
     r.fail(nullptr, "volume", "missing (a phantom name, \"raw\", \"nrrd\" or \"metaimage\")");
@@ -178,6 +177,11 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   }
   if (auto seed = r.get<std::int64_t>("seed", "an integer"))
     s.seed = static_cast<std::uint64_t>(*seed);
+  return phantom;
+}
+
+// [scene] screen and the view sweep (orbit or elevation path, tilt).
+void read_views(Reader& r, SceneSpec& s) {
   if (auto screen = r.get_list<int>("screen", "[width, height]", 2); !screen.empty()) {
     require(r, "screen",
             screen.size() == 2 && screen[0] >= 1 && screen[1] >= 1 && screen[0] <= kMaxImageSide &&
@@ -216,6 +220,10 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
             "expected a camera roll in [-180, 180] degrees");
     s.sweep.tilt_deg = *t;
   }
+}
+
+// [scene] framing and sampling: pixel_size or zoom, step, background.
+void read_framing(Reader& r, SceneSpec& s) {
   s.pixel_size = s.volume == "cube" ? 1.0f : 0.0f; // the study's cube is small on screen
   if (auto ps = r.get<float>("pixel_size", "a number (0 fits the volume)")) {
     require(r, "pixel_size", std::isfinite(*ps) && *ps >= 0.0f,
@@ -244,6 +252,10 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
             "expected [r, g, b] in [0, 1]");
     s.background = {bg[0], bg[1], bg[2]};
   }
+}
+
+// [scene] value_max and rescale (files only).
+void read_values(Reader& r, SceneSpec& s, bool phantom) {
   if (auto vm = r.get<float>("value_max", "a positive number")) {
     require(r, "value_max", std::isfinite(*vm) && *vm > 0.0f, "expected a finite positive number");
     s.value_max = *vm;
@@ -255,6 +267,10 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
     require(r, "rescale", !phantom, "only for volumes from files (phantoms are in HU already)");
     s.rescale = ValueMap{rs[0], rs[1]};
   }
+}
+
+// [scene.raw], [scene.nrrd], [scene.metaimage]: the volume's file, relative to the scenario.
+void read_volume_files(Reader& r, const std::string& file, SceneSpec& s) {
   const auto dir = std::filesystem::path(file).parent_path();
   auto resolve = [&](const std::string& f) { return (dir / f).lexically_normal().string(); };
   if (const toml::table* raw = r.subtable("raw")) {
@@ -313,8 +329,10 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
       r.fail(nullptr, k, fmt::format("missing table [scene.{}] with file", k));
     }
   }
-  s.raw.value_max = s.value_max;
-  // transfer_function = "PRESET" (a named HU preset) or a [scene.transfer_function] table
+}
+
+// transfer_function = "PRESET" (a named HU preset) or a [scene.transfer_function] table.
+void read_scene_transfer_function(Reader& r, SceneSpec& s) {
   if (const toml::node* tfn = r.node("transfer_function"); tfn && tfn->is_string()) {
     try {
       apply_transfer_function_preset(s, *tfn->value<std::string>());
@@ -329,19 +347,24 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   } else if (const toml::table* tf = r.subtable("transfer_function")) {
     s.transfer_function = read_transfer_function(r, *tf, s.tf_units);
   }
+}
+
+SceneSpec read_scene(const std::string& file, const toml::table& t) {
+  Reader r(file, t, "scene");
+  SceneSpec s;
+  const bool phantom = read_volume(r, s);
+  read_views(r, s);
+  read_framing(r, s);
+  read_values(r, s, phantom);
+  read_volume_files(r, file, s);
+  s.raw.value_max = s.value_max;
+  read_scene_transfer_function(r, s);
   r.reject_unknown();
   return s;
 }
 
-RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec& scene,
-                 const toml::table* platform_patch) {
-  Reader r(file, t, "run");
-  RunSpec run;
-  const auto dir = std::filesystem::path(file).parent_path();
-  run.platform_dir = default_platform_dir(file);
-  if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
-  for (int v : run.n)
-    if (v < 1 || v > 4096) r.fail(r.node("n"), "n", fmt::format("{} is not in [1, 4096]", v));
+// [run] methods: every name known, and every one's schedule allowing every n.
+void read_methods(Reader& r, RunSpec& run) {
   if (const toml::node* m = r.node("methods")) {
     const toml::array* arr = m->as_array();
     if (!arr || arr->empty()) r.fail(m, "methods", "expected a list of method names");
@@ -363,13 +386,11 @@ RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec&
       run.methods.push_back(*e.value<std::string>());
     }
   }
-  if (run.methods.empty()) // the study's seven, all binary swap
-    for (int v : run.n)
-      if (!is_power_of_two(v))
-        r.fail(r.node("n"), "n",
-               fmt::format("{} is not a power of two (the default methods are binary swap; name "
-                           "methods such as 23swap-MBR-RLE for other n)",
-                           v));
+}
+
+// [run] the machine: network model, platform, reference, costs, processors per node,
+// crosstraffic, noise, seeds and SimGrid's precisions.
+void read_machine(Reader& r, const std::filesystem::path& dir, RunSpec& run) {
   if (auto model = r.get<std::string>("model", "a network model name")) {
     try {
       run.model = sim::check_network_model(*model);
@@ -408,8 +429,12 @@ RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec&
             "expected SimGrid's sharing precision in (0, 1] (default 1e-5)");
     run.precision.sharing = *p;
   }
-  r.reject_unknown();
-  // the platform must exist and be large enough, before anything is simulated
+}
+
+// Before anything is simulated or rendered: the platform exists and has the nodes every n
+// needs, and the machine can hold every frame (refused with its estimate).
+void check_run_fits(Reader& r, const std::filesystem::path& dir, const SceneSpec& scene,
+                    const toml::table* platform_patch, RunSpec& run) {
   try {
     const std::string path_like = run.platform.find('/') != std::string::npos
                                       ? (dir / run.platform).lexically_normal().string()
@@ -427,10 +452,31 @@ RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec&
     if (dynamic_cast<const ScenarioError*>(&err)) throw;
     r.fail(r.node("platform"), "platform", err.what());
   }
-  // before anything is rendered: a frame the machine cannot hold is refused with its estimate
   for (int n : run.n)
     if (const std::string refusal = frame_refusal(scene, n); !refusal.empty())
       r.fail(r.node("n"), "n", refusal);
+}
+
+RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec& scene,
+                 const toml::table* platform_patch) {
+  Reader r(file, t, "run");
+  RunSpec run;
+  const auto dir = std::filesystem::path(file).parent_path();
+  run.platform_dir = default_platform_dir(file);
+  if (auto n = r.get_list<int>("n", "a list of processor counts", 1); !n.empty()) run.n = n;
+  for (int v : run.n)
+    if (v < 1 || v > 4096) r.fail(r.node("n"), "n", fmt::format("{} is not in [1, 4096]", v));
+  read_methods(r, run);
+  if (run.methods.empty()) // the study's seven, all binary swap
+    for (int v : run.n)
+      if (!is_power_of_two(v))
+        r.fail(r.node("n"), "n",
+               fmt::format("{} is not a power of two (the default methods are binary swap; name "
+                           "methods such as 23swap-MBR-RLE for other n)",
+                           v));
+  read_machine(r, dir, run);
+  r.reject_unknown();
+  check_run_fits(r, dir, scene, platform_patch, run);
   return run;
 }
 

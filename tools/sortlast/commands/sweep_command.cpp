@@ -2,7 +2,7 @@
 // record per point, resumable and shardable (`sortlast merge` joins the shards' files).
 #include "tools/sortlast/commands.hpp"
 
-#include "tools/run/fork_pool.hpp"
+#include "tools/run/process_pool.hpp"
 #include "tools/run/sweep_run.hpp"
 
 #include <fmt/format.h>

@@ -1,7 +1,5 @@
 #include "tools/run/process_pool.hpp"
 
-#include "tools/run/fork_pool.hpp"
-
 #include <cerrno>
 #include <chrono>
 #include <csignal>

@@ -1,5 +1,4 @@
-#include "tools/run/fork_pool.hpp"
-#include "tools/run/process_pool.hpp" // the wall-time limit both pools apply
+#include "tools/run/process_pool.hpp"
 
 #include <cerrno>
 #include <chrono>
