@@ -15,6 +15,11 @@ option(SORTLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SORTLAST_BUILD_BENCH "Build the Google Benchmark binary sortlast-bench" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# The dev preset (CMakePresets.json) turns warnings into errors, so a new warning fails fast.
+option(SORTLAST_WERROR "Treat compiler warnings as errors" OFF)
+if(SORTLAST_WERROR)
+  add_compile_options(-Werror)
+endif()
 # The SMPI cross-check loads the MPI program as a shared module, once per simulated rank
 # (mpi/CMakeLists.txt): the static libraries it links must be position-independent, and
 # statics defined in headers must not be merged across the ranks' copies (GCC's unique symbols).

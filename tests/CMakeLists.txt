@@ -68,13 +68,14 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
 catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
 # Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in four cases): label
 # `heavy`. Each peaks at 6.2-6.3 GiB and checks its own peak against an 8 GiB budget
-# (kHeavyBudgetGiB in kernels/test_numerics.cpp); the lock runs them one at a time, beside light tests
-# only, so what CTest -j2 may hold at once stays under 9 GiB of the 24 GiB machine.
+# (kHeavyBudgetGiB in kernels/test_numerics.cpp), so two at once under CTest -j2 hold at most
+# 16 GiB of the 24 GiB machine. (A lock that ran them one at a time made their 340 s chain the
+# Release pass's wall time.)
 catch_discover_tests(sortlast-tests TEST_SPEC "[heavy]" TEST_PREFIX "heavy: "
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS heavy TIMEOUT 900
-                                RESOURCE_LOCK screen-4096-memory COST 10000)
-# (COST: CTest starts the chain of four first, so the rest of the suite runs beside it on the
-# other core, instead of the four running alone at the end of a fresh build's first run)
+                                COST 10000)
+# (COST: CTest starts the four first, so the rest of the suite fills the cores after them,
+# instead of the four running alone at the end of a fresh build's first run)
 # Real CT volumes from ../shared/data (not part of the project): where absent, a case warns
 # "SKIPPED: <file> not found" and CTest reports it as skipped, not passed.
 catch_discover_tests(sortlast-tests TEST_SPEC "[realdata]" TEST_PREFIX "realdata: "

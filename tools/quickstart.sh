@@ -8,8 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/setup.sh
-cmake -S . -B build
-cmake --build build -j"${JOBS:-2}" --target sortlast  # the program only (tools/test.sh builds the tests)
+cmake --preset release  # CMakePresets.json: Release into build/
+cmake --build --preset release -j"${JOBS:-2}" --target sortlast  # the program only (tools/test.sh builds the tests)
 build/sortlast table2 --jobs "${JOBS:-2}"
 # the Table 2 figures, drawn by Debian's interpreter (python3-matplotlib), whatever python3 is first
 /usr/bin/python3 tools/plot.py table2 results/table2.json --png results/table2.png

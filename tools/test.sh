@@ -1,25 +1,25 @@
 #!/usr/bin/env bash
-# Quick-start command (2): set up, build, and run the whole test suite.
+# Quick-start command (2): set up, check style, build, and run the whole test suite.
 #   1. installs the Debian packages (tools/setup.sh),
-#   2. builds Release into build/ and runs every CTest test (labels: unit, scenario, heavy, mpi,
-#      realdata),
-#   3. builds again with clang, AddressSanitizer + UBSan (-O1) and the libFuzzer targets into
-#      build-asan/ (no benchmarks, no MPI backend: their tests are not in this pass), and runs the
-#      `unit` tests and every fuzz target for a fixed budget (label `fuzz`, tests/fuzz/README.md).
+#   2. configures the `release` preset (CMakePresets.json) into build/, then runs
+#      tools/lint.sh: clang-format, the layering of the includes, and clang-tidy on the files
+#      changed since the previous commit; it fails fast, before the long passes,
+#   3. builds build/ and runs every CTest test (labels: unit, scenario, heavy, mpi, realdata),
+#   4. builds the `asan-fuzz` preset (clang, AddressSanitizer + UBSan at -O1, the libFuzzer
+#      targets; no benchmarks, no MPI backend: their tests are not in this pass) into
+#      build-asan/, and runs the `unit` tests and every fuzz target for a fixed budget (label
+#      `fuzz`, tests/fuzz/README.md).
 # Exits non-zero on the first failure. .ci/run runs exactly this script.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 jobs=${JOBS:-2}
 
 tools/setup.sh
+cmake --preset release # configure first: the lint step's clang-tidy reads its compile database
+tools/lint.sh
+cmake --build --preset release -j"$jobs"
+ctest --preset release -j"$jobs"
 
-cmake -S . -B build
-cmake --build build -j"$jobs"
-ctest --test-dir build --output-on-failure -j"$jobs"
-
-# (the compiler on the command line: a build-asan configured with GCC before is reconfigured)
-cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++ -DSORTLAST_FUZZ=ON \
-  -DSORTLAST_BUILD_BENCH=OFF -DSORTLAST_MPI=OFF
-cmake --build build-asan -j"$jobs"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$jobs" -L "unit|fuzz"
+cmake --preset asan-fuzz
+cmake --build --preset asan-fuzz -j"$jobs"
+ctest --preset asan-fuzz -j"$jobs"

@@ -1,0 +1,75 @@
+#!/usr/bin/env bash
+# The style and layering checks, fast (tools/test.sh runs this before the long passes):
+#   1. clang-format: every tracked C++ file is formatted (.clang-format); prints the files that
+#      are not (fix: clang-format -i FILE).
+#   2. layering: each library includes only the layers below it (docs/architecture.md):
+#      kernels/ no sim/, tools/ or SimGrid; sim/model and sim/analytic no SimGrid and nothing of
+#      sim/simgrid or tools/; tools/store and tools/study no SimGrid, sim/simgrid or the tools
+#      layers above them (the MPI backend links them without SimGrid).
+#   3. clang-tidy (.clang-tidy's checks, warnings as errors) on the C++ files changed since
+#      LINT_BASE (default: the previous commit), when a build's compile_commands.json is there.
+# Exits non-zero on the first check that fails.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "lint: clang-format"
+mapfile -t sources < <(git ls-files '*.cpp' '*.hpp' | while read -r f; do [ -f "$f" ] && echo "$f"; done)
+unformatted=$(clang-format --dry-run "${sources[@]}" 2>&1 | sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: warning:.*/\1/p' | sort -u)
+if [ -n "$unformatted" ]; then
+  echo "lint: not clang-formatted (clang-format -i FILE):" >&2
+  echo "$unformatted" >&2
+  exit 1
+fi
+
+echo "lint: layering"
+layer_violations() { # folder, forbidden include pattern (extended regex)
+  git ls-files "$1" | grep -E '\.(cpp|hpp|def)$' | while read -r f; do [ -f "$f" ] && echo "$f"; done |
+    xargs -r grep -HnE "^#include [<\"]($2)" || true
+}
+bad=$(
+  layer_violations kernels 'sim/|tools/|simgrid/|mpi'
+  layer_violations sim/model 'sim/simgrid/|sim/analytic/|tools/|simgrid/|mpi'
+  layer_violations sim/analytic 'sim/simgrid/|tools/|simgrid/|mpi'
+  layer_violations tools/store 'sim/|tools/(study|run|calibrate|accuracy|sortlast)/|simgrid/'
+  layer_violations tools/study 'sim/simgrid/|sim/analytic/|tools/(run|calibrate|accuracy|sortlast)/|simgrid/'
+)
+if [ -n "$bad" ]; then
+  echo "lint: includes across the layers (docs/architecture.md):" >&2
+  echo "$bad" >&2
+  exit 1
+fi
+
+base=${LINT_BASE:-HEAD~1}
+db=${LINT_BUILD:-build}/compile_commands.json
+if ! command -v clang-tidy >/dev/null || [ ! -f "$db" ]; then
+  echo "lint: clang-tidy skipped (no clang-tidy or no $db)"
+  exit 0
+fi
+mapfile -t changed < <(git diff --name-only --diff-filter=AM "$base" -- '*.cpp' 2>/dev/null || true)
+if [ "${#changed[@]}" -eq 0 ]; then
+  echo "lint: clang-tidy: no C++ file changed since $base"
+  exit 0
+fi
+# about 10 s a file on 2 cores: a sweeping change (a reformat, a move) is checked by asking
+max=${LINT_TIDY_MAX:-25}
+if [ "${#changed[@]}" -gt "$max" ]; then
+  echo "lint: clang-tidy skipped: ${#changed[@]} C++ files changed since $base, more than $max" \
+    "(LINT_TIDY_MAX=${#changed[@]} tools/lint.sh checks them all)"
+  exit 0
+fi
+# clang does not know GCC's -fno-gnu-unique (CMakeLists.txt): a copy of the database without it
+tidy_dir=$(mktemp -d)
+trap 'rm -rf "$tidy_dir"' EXIT
+python3 - "$db" "$tidy_dir/compile_commands.json" <<'PY'
+import json, sys
+entries = json.load(open(sys.argv[1]))
+for e in entries:
+    e["command"] = e["command"].replace(" -fno-gnu-unique", "")
+json.dump(entries, open(sys.argv[2], "w"))
+PY
+echo "lint: clang-tidy on ${#changed[@]} file(s) changed since $base"
+in_db=()
+for f in "${changed[@]}"; do
+  grep -q "\"file\": \"$PWD/$f\"" "$tidy_dir/compile_commands.json" && in_db+=("$f")
+done
+[ "${#in_db[@]}" -eq 0 ] || clang-tidy -p "$tidy_dir" --quiet --warnings-as-errors='*' "${in_db[@]}"
