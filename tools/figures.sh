@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # Regenerates every figure and table that depends on the Table 2 scene or its calibration, from
 # the committed scenarios and platforms/piii-1ghz.toml (after a build):
-#   docs/figures/table2.png, docs/breakdown-table2.png, docs/fig9-table2.png   (sortlast table2)
-#   docs/timeline-bs-n32.png, docs/timeline-bslmbrc-n32.png                    (sortlast timeline)
+#   docs/figures/table2.png, docs/figures/breakdown-table2.png, docs/figures/fig9-table2.png,
+#   docs/results.md's Table 2 block                                            (sortlast table2)
+#   docs/figures/timeline-bs-n32.png, docs/figures/timeline-bslmbrc-n32.png                    (sortlast timeline)
 #   docs/schedules-table.md                                                    (tools/schedules-table.sh)
 #   docs/figures/crossover-network.png                       (sweep scenarios/whatif-network.toml)
 #   docs/figures/fig8.png                                    (sweep scenarios/fig8.toml)
 #   results/whatif-codecs-{myrinet,fastethernet}.json        (scenarios/whatif-codecs.toml)
-#   docs/accuracy-table2.png, docs/fig11-belly.png            (sortlast accuracy, the model ladder)
+#   docs/figures/accuracy-table2.png, docs/figures/fig11-belly.png            (sortlast accuracy, the model ladder)
 # About 25-35 minutes on 2 cores from a cold cache (fig8 renders 3 volumes at six n); later
 # runs replay. Usage: tools/figures.sh [step ...] with steps table2 timelines schedules codecs
 # crossover fig8 accuracy (default: all, in that order).
@@ -23,15 +24,25 @@ for step in "${steps[@]}"; do
   echo "figures: $step" >&2
   case "$step" in
   table2)
-    "$bin" table2 --jobs "$jobs"
+    "$bin" table2 --jobs "$jobs" | tee results/table2.txt
+    # docs/results.md's generated block: the table as the run printed it (wall time aside)
+    /usr/bin/python3 - results/table2.txt docs/results.md <<'PY'
+import re, sys
+table = "".join(l for l in open(sys.argv[1]) if not l.startswith("wall "))
+doc = open(sys.argv[2]).read()
+block = "<!-- table2:begin -->\n```\n" + table + "```\n<!-- table2:end -->"
+new = re.sub(r"<!-- table2:begin -->.*?<!-- table2:end -->", lambda m: block, doc, flags=re.S)
+open(sys.argv[2] + ".tmp", "w").write(new)
+PY
+    mv docs/results.md.tmp docs/results.md
     $plot table2 results/table2.json --png docs/figures/table2.png
-    $plot breakdown results/table2.json --png docs/breakdown-table2.png
-    $plot fig9 results/table2.json --png docs/fig9-table2.png ;;
+    $plot breakdown results/table2.json --png docs/figures/breakdown-table2.png
+    $plot fig9 results/table2.json --png docs/figures/fig9-table2.png ;;
   timelines)
     for m in BS BSLMBRC; do
       lower=$(echo "$m" | tr '[:upper:]' '[:lower:]')
       "$bin" timeline scenarios/table2.toml --n 32 --method "$m" --view 0 \
-        --json "results/timeline-$lower-n32.json" --png "docs/timeline-$lower-n32.png"
+        --json "results/timeline-$lower-n32.json" --png "docs/figures/timeline-$lower-n32.png"
     done ;;
   schedules) tools/schedules-table.sh ;;
   codecs)
@@ -49,8 +60,8 @@ for step in "${steps[@]}"; do
   accuracy)
     "$bin" accuracy scenarios/table2.toml --fig11-n 2,4,8,16,32,64 --jobs "$jobs" \
       --out results/accuracy-table2.json
-    $plot accuracy results/accuracy-table2.json --png docs/accuracy-table2.png
-    $plot fig11 results/accuracy-table2.json --png docs/fig11-belly.png ;;
+    $plot accuracy results/accuracy-table2.json --png docs/figures/accuracy-table2.png
+    $plot fig11 results/accuracy-table2.json --png docs/figures/fig11-belly.png ;;
   *) echo "figures: unknown step '$step'" >&2; exit 2 ;;
   esac
 done

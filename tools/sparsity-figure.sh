@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates docs/sparsity.png and its data (docs/sparsity/*.json): the sparsity signature of
+# Regenerates docs/figures/sparsity.png and its data (docs/sparsity/*.json): the sparsity signature of
 # the real CT volumes (../shared/data, see its README) and of the phantoms, per preset, at
 # n = 8 and 64, 12 views, 512 x 512. About 10 minutes on 2 cores with a cold cache. The phantom's
 # zoom-1 lines use Table 2's volume at the whole-box framing (zoom and elevation unset), beside the
@@ -48,4 +48,4 @@ rm -f scenarios/.sparsity-belly-v2.toml
   "$out/skull-v3_ct-bone.json=skull-v3, ct-bone" \
   "$out/belly-v2_default.json=belly (v2, solid)" \
   "$out/skull-v2_default.json=skull (v2, solid)" \
-  --n 64 --png docs/sparsity.png
+  --n 64 --png docs/figures/sparsity.png
