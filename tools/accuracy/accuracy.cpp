@@ -242,6 +242,7 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   const StopOnSignal stop; // a signal stops the ladder between two steps (process_pool.hpp)
   const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
   std::vector<const LadderModel*> models;
+  models.reserve(names.size());
   for (const std::string& m : names)
     models.push_back(&ladder_model(m));
   const MachineSpec machine = resolve_machine(sc, o.run.overrides);

@@ -16,6 +16,7 @@ pid_t spawn(const ChildJob& job) {
   std::vector<std::string> args{"sortlast"};
   args.insert(args.end(), job.args.begin(), job.args.end());
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args)
     argv.push_back(a.data());
   argv.push_back(nullptr);

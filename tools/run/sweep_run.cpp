@@ -44,6 +44,9 @@ nlohmann::json header(const SweepFile& sw, int shard, int shards) {
 
 // A sweep file read back: its header and its complete records by point (a last line cut short
 // by a kill is dropped; any other unreadable line is an error naming the file and line).
+// (clang-tidy 14 flags the implicit move members of a struct holding a json and a map as
+// throwing; nothing here relies on them not throwing)
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct SweepRecords {
   nlohmann::json header;
   std::map<std::size_t, std::string> records; // point -> its line (without the newline)

@@ -9,11 +9,10 @@ namespace sortlast {
 
 bool is_byte_codec(Codec c) {
   switch (c) {
-#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
-  case Codec::Enumerator:                                                                          \
-    return true;
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key) case Codec::Enumerator:
 #include "compositing/codecs/byte_codec_list.def"
 #undef SORTLAST_BYTE_CODEC
+    return true;
   default:
     return false;
   }
