@@ -72,4 +72,12 @@ in_db=()
 for f in "${changed[@]}"; do
   grep -q "\"file\": \"$PWD/$f\"" "$tidy_dir/compile_commands.json" && in_db+=("$f")
 done
-[ "${#in_db[@]}" -eq 0 ] || clang-tidy -p "$tidy_dir" --quiet --warnings-as-errors='*' "${in_db[@]}"
+[ "${#in_db[@]}" -eq 0 ] && exit 0
+# (without clang-tidy's "N warnings generated." lines: those are the headers' suppressed ones)
+set +e
+clang-tidy -p "$tidy_dir" --quiet --warnings-as-errors='*' "${in_db[@]}" 2>&1 |
+  grep -v ' warnings\? generated\.$'
+status=${PIPESTATUS[0]}
+set -e
+[ "$status" -eq 0 ] && echo "lint: clang-tidy: quiet"
+exit "$status"
