@@ -7,6 +7,7 @@ set(SORTLAST_FUZZ_RUNS 2000 CACHE STRING "libFuzzer runs per file-reading target
 
 function(sortlast_fuzz_target name)
   add_executable(${name} ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}) # "tests/fuzz/fuzz_input.hpp"
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
 endfunction()
 
