@@ -2,8 +2,8 @@
 # Quick-start command (1): set up, build, and run the main job: reproduce the study's Table 2
 # (textured belly, 512 x 512, 12 views, n = 64, Myrinet-2000, all seven methods) and print it
 # beside the paper's, with the relative error of every cell and the held-out error.
-# First run on a fresh 2-core machine: packages about 1 minute, the build about 5 minutes, then
-# table2 about 70 s (volume, 12 renders, 84 cases recorded live); later runs replay the cached
+# First run on a fresh 2-core machine: packages about 1 minute, the build about 3 minutes, then
+# table2 about 75 s (volume, 12 renders, 84 cases recorded live); later runs replay the cached
 # subimages and work traces in seconds.
 set -euo pipefail
 cd "$(dirname "$0")/.."
