@@ -13,6 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 echo "lint: clang-format"
+command -v clang-format >/dev/null || { echo "lint: clang-format not found (tools/setup.sh installs it)" >&2; exit 1; }
 mapfile -t sources < <(git ls-files '*.cpp' '*.hpp' | while read -r f; do [ -f "$f" ] && echo "$f"; done)
 unformatted=$(clang-format --dry-run "${sources[@]}" 2>&1 | sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: warning:.*/\1/p' | sort -u)
 if [ -n "$unformatted" ]; then

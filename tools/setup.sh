@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   clang libclang-rt-14-dev  # the sanitizer pass and the libFuzzer targets (tools/test.sh)
+  clang-format clang-tidy   # tools/lint.sh (the first step of tools/test.sh)
   libsimgrid-dev          # SimGrid 3.32: the discrete-event engine (found via pkg-config)
   libfmt-dev              # formatting
   libboost-graph-dev      # task-graph model (dag)
