@@ -12,9 +12,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# The tracked files of the given pathspecs that exist in the work tree (a file deleted but not
+# yet committed is still tracked).
+tracked_files() { git ls-files "$@" | while read -r f; do [ -f "$f" ] && echo "$f"; done || true; }
+
 echo "lint: clang-format"
 command -v clang-format >/dev/null || { echo "lint: clang-format not found (tools/setup.sh installs it)" >&2; exit 1; }
-mapfile -t sources < <(git ls-files '*.cpp' '*.hpp' | while read -r f; do [ -f "$f" ] && echo "$f"; done)
+mapfile -t sources < <(tracked_files '*.cpp' '*.hpp')
 unformatted=$(clang-format --dry-run "${sources[@]}" 2>&1 | sed -n 's/^\([^:]*\):[0-9]*:[0-9]*: warning:.*/\1/p' | sort -u)
 if [ -n "$unformatted" ]; then
   echo "lint: not clang-formatted (clang-format -i FILE):" >&2
@@ -24,8 +28,7 @@ fi
 
 echo "lint: layering"
 layer_violations() { # folder, forbidden include pattern (extended regex)
-  git ls-files "$1" | grep -E '\.(cpp|hpp|def)$' | while read -r f; do [ -f "$f" ] && echo "$f"; done |
-    xargs -r grep -HnE "^#include [<\"]($2)" || true
+  tracked_files "$1" | grep -E '\.(cpp|hpp|def)$' | xargs -r grep -HnE "^#include [<\"]($2)" || true
 }
 bad=$(
   layer_violations kernels 'sim/|tools/|simgrid/|mpi'
