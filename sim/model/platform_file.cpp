@@ -18,75 +18,55 @@ namespace sortlast::sim {
 
 namespace {
 // An optional [lo, hi] of positive finite numbers with lo <= hi.
-std::optional<std::pair<double, double>> range(const toml::table& t, const std::string& file,
-                                               const char* section, const char* key) {
-  const toml::node* n = t.get(key);
+std::optional<std::pair<double, double>> range(TomlReader& r, const char* key) {
+  const toml::node* n = r.node(key);
   if (!n) return std::nullopt;
   const auto interval = read_interval(*n, false);
-  if (!interval)
-    throw std::runtime_error(
-        fmt::format("{}:{}: {}.{}: expected [low, high], positive, low <= high", file,
-                    n->source().begin.line, section, key));
+  if (!interval) r.fail(n, key, "expected [low, high], positive, low <= high");
   return interval;
 }
 
 // A count (nodes, cores): a whole number in [1, kMaxTopologyHosts], so that it cannot wrap when
 // it is stored as an int; 0 when it is absent and not required.
-int count(const toml::table& t, const std::string& file, const char* section, const char* key,
-          bool required = true) {
-  const double v = positive(t, file, section, key, required);
+int count(TomlReader& r, const char* key, bool required = true) {
+  const double v = r.positive(key, required);
   if (v != 0.0 && (v != std::floor(v) || v > double(kMaxTopologyHosts)))
-    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a whole number in [1, {}]", file,
-                                         t.get(key)->source().begin.line, section, key,
-                                         kMaxTopologyHosts));
+    r.fail(r.node(key), key, fmt::format("expected a whole number in [1, {}]", kMaxTopologyHosts));
   return static_cast<int>(v);
 }
 
-double non_negative(const toml::table& t, const std::string& file, const char* section,
-                    const char* key) {
-  const toml::node* n = t.get(key);
-  if (!n) return 0.0;
-  if (!n->is_number() || !(*n->value<double>() >= 0.0) || !std::isfinite(*n->value<double>()))
-    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a number >= 0", file,
-                                         n->source().begin.line, section, key));
-  return *n->value<double>();
+// A table of the file's top level (`root`): "FILE:LINE: KEY: expected a table" when it is not.
+TomlReader table_reader(const TomlReader& root, const toml::node* node, const char* key) {
+  const toml::table* t = node->as_table();
+  if (!t) root.fail(node, key, "expected a table");
+  return root.nested(*t, key);
 }
 
-NoiseSpec read_noise(const toml::node* node, const std::string& file) {
-  const toml::table* t = node->as_table();
-  if (!t)
-    throw std::runtime_error(
-        fmt::format("{}:{}: noise: expected a table", file, node->source().begin.line));
-  reject_unknown(*t, file, "noise",
-                 {"detour_period_s", "detour_duration_s", "compute_jitter", "message_jitter_s"});
+NoiseSpec read_noise(const TomlReader& root, const toml::node* node) {
+  TomlReader r = table_reader(root, node, "noise");
+  r.reject_unknown({"detour_period_s", "detour_duration_s", "compute_jitter", "message_jitter_s"});
   NoiseSpec s;
-  s.detour_period_s = non_negative(*t, file, "noise", "detour_period_s");
-  s.detour_duration_s = non_negative(*t, file, "noise", "detour_duration_s");
-  s.compute_jitter = non_negative(*t, file, "noise", "compute_jitter");
-  s.message_jitter_s = non_negative(*t, file, "noise", "message_jitter_s");
+  s.detour_period_s = r.non_negative("detour_period_s");
+  s.detour_duration_s = r.non_negative("detour_duration_s");
+  s.compute_jitter = r.non_negative("compute_jitter");
+  s.message_jitter_s = r.non_negative("message_jitter_s");
   if (s.detour_duration_s > 0 && !(s.detour_duration_s < s.detour_period_s))
-    throw std::runtime_error(
-        fmt::format("{}:{}: noise.detour_duration_s: expected less than detour_period_s ({} s)",
-                    file, t->get("detour_duration_s")->source().begin.line, s.detour_period_s));
+    r.fail(r.node("detour_duration_s"), "detour_duration_s",
+           fmt::format("expected less than detour_period_s ({} s)", s.detour_period_s));
   return s;
 }
 
-ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
-  const toml::table* t = node->as_table();
-  if (!t)
-    throw std::runtime_error(
-        fmt::format("{}:{}: mpi: expected a table", file, node->source().begin.line));
-  reject_unknown(*t, file, "mpi", {"overhead_s", "eager_threshold_bytes", "control_bytes"});
+ProtocolSpec read_protocol(const TomlReader& root, const toml::node* node) {
+  TomlReader r = table_reader(root, node, "mpi");
+  r.reject_unknown({"overhead_s", "eager_threshold_bytes", "control_bytes"});
   ProtocolSpec s;
   s.ideal = false;
-  s.overhead_s = non_negative(*t, file, "mpi", "overhead_s");
+  s.overhead_s = r.non_negative("overhead_s");
   auto bytes = [&](const char* key, bool required) -> std::uint64_t {
-    const toml::node* e = t->get(key);
+    const toml::node* e = r.node(key);
     if (!e && !required) return 0;
     if (!e || !e->is_integer() || *e->value<std::int64_t>() < 0)
-      throw std::runtime_error(fmt::format("{}:{}: mpi.{}: {}", file,
-                                           (e ? e->source() : t->source()).begin.line, key,
-                                           e ? "expected an integer >= 0" : "missing (bytes)"));
+      r.fail(e, key, e ? "expected an integer >= 0" : "missing (bytes)");
     return static_cast<std::uint64_t>(*e->value<std::int64_t>());
   };
   s.eager_threshold_bytes = bytes("eager_threshold_bytes", true);
@@ -94,28 +74,23 @@ ProtocolSpec read_protocol(const toml::node* node, const std::string& file) {
   return s;
 }
 
-TopologySpec read_topology(const toml::node* node, const std::string& file) {
-  const toml::table* t = node->as_table();
-  if (!t)
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology: expected a table", file, node->source().begin.line));
+TopologySpec read_topology(const TomlReader& root, const toml::node* node) {
+  TomlReader r = table_reader(root, node, "topology");
   TopologySpec s;
-  const toml::node* k = t->get("kind");
+  const toml::node* k = r.node("kind");
   if (k) {
     if (!k->is_string())
-      throw std::runtime_error(fmt::format("{}:{}: topology.kind: expected one of {}", file,
-                                           k->source().begin.line, topology_kind_names()));
+      r.fail(k, "kind", fmt::format("expected one of {}", topology_kind_names()));
     s.kind = *k->value<std::string>();
   }
   const TopologyKind* kind = find_topology_kind(s.kind);
   if (!kind)
-    throw std::runtime_error(fmt::format("{}:{}: topology.kind: '{}', expected one of {}", file,
-                                         k->source().begin.line, s.kind, topology_kind_names()));
-  kind->read(*t, file, s);
+    r.fail(k, "kind", fmt::format("'{}', expected one of {}", s.kind, topology_kind_names()));
+  kind->read(r, s);
   const double hosts = kind->hosts(s); // the product of the sizes, without overflow
   if (hosts > kMaxTopologyHosts)
-    throw std::runtime_error(fmt::format("{}:{}: topology: defines {} hosts, expected at most {}",
-                                         file, t->source().begin.line, hosts, kMaxTopologyHosts));
+    root.fail(node, "topology",
+              fmt::format("defines {} hosts, expected at most {}", hosts, kMaxTopologyHosts));
   return s;
 }
 } // namespace
@@ -182,62 +157,61 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   }
   toml::table root = parse_toml_file(file, "platform file");
   if (patch) merge_toml(root, *patch);
-  reject_unknown(root, file, "(top)", {"platform", "network", "noise", "mpi", "topology"});
-  const toml::table* p = root["platform"].as_table();
-  const toml::table* n = root["network"].as_table();
-  if (!p || !n)
-    throw std::runtime_error(fmt::format("{}: needs tables [platform] and [network]", file));
-  reject_unknown(*p, file, "platform",
-                 {"name", "max_nodes", "cores_per_node", "host_speed_flops", "calibration"});
-  reject_unknown(*n, file, "network",
-                 {"bandwidth_Bps", "latency_s", "backbone", "backbone_bandwidth_Bps",
-                  "loopback_bandwidth_Bps", "loopback_latency_s", "smpi_bw_factor",
-                  "smpi_lat_factor", "bandwidth_range_Bps", "latency_range_s", "bounds_source"});
+  const TomlReader top(file, root, "");
+  top.reject_unknown({"platform", "network", "noise", "mpi", "topology"});
+  const toml::table* pt = root["platform"].as_table();
+  const toml::table* nt = root["network"].as_table();
+  if (!pt || !nt) top.fail_file("needs tables [platform] and [network]");
+  TomlReader p = top.nested(*pt, "platform");
+  TomlReader n = top.nested(*nt, "network");
+  p.reject_unknown({"name", "max_nodes", "cores_per_node", "host_speed_flops", "calibration"});
+  n.reject_unknown({"bandwidth_Bps", "latency_s", "backbone", "backbone_bandwidth_Bps",
+                    "loopback_bandwidth_Bps", "loopback_latency_s", "smpi_bw_factor",
+                    "smpi_lat_factor", "bandwidth_range_Bps", "latency_range_s", "bounds_source"});
   PlatformSpec s;
   s.file = file;
-  s.name = (*p)["name"].value_or(std::filesystem::path(file).stem().string());
-  if (const toml::node* t = root.get("topology")) s.topology = read_topology(t, file);
+  s.name = (*pt)["name"].value_or(std::filesystem::path(file).stem().string());
+  if (const toml::node* t = root.get("topology")) s.topology = read_topology(top, t);
   if (s.topology.star()) {
-    s.max_nodes = count(*p, file, "platform", "max_nodes");
+    s.max_nodes = count(p, "max_nodes");
   } else {
     // the topology's hosts are the limit; a max_nodes beside it must say the same
     s.max_nodes = s.topology.hosts();
-    const double given = count(*p, file, "platform", "max_nodes", false);
+    const double given = count(p, "max_nodes", false);
     if (given > 0 && given != s.max_nodes)
-      throw std::runtime_error(fmt::format(
-          "{}:{}: platform.max_nodes: expected {}, the hosts of the {} topology (or leave it out)",
-          file, line_of(*p, "max_nodes"), s.max_nodes, s.topology.kind));
+      p.fail_at(p.line_of("max_nodes"), "max_nodes",
+                fmt::format("expected {}, the hosts of the {} topology (or leave it out)",
+                            s.max_nodes, s.topology.kind));
     for (const char* key : {"backbone", "backbone_bandwidth_Bps"})
-      if (n->get(key))
-        throw std::runtime_error(fmt::format(
-            "{}:{}: network.{}: expected only with the star topology (the {} has no backbone)",
-            file, line_of(*n, key), key, s.topology.kind));
+      if (nt->get(key))
+        n.fail(nt->get(key), key,
+               fmt::format("expected only with the star topology (the {} has no backbone)",
+                           s.topology.kind));
   }
-  s.cores_per_node = count(*p, file, "platform", "cores_per_node");
-  s.host_speed_flops = positive(*p, file, "platform", "host_speed_flops");
-  s.calibration = (*p)["calibration"].value_or(std::string());
+  s.cores_per_node = count(p, "cores_per_node");
+  s.host_speed_flops = p.positive("host_speed_flops");
+  s.calibration = (*pt)["calibration"].value_or(std::string());
   if (!s.calibration.empty())
     s.calibration =
         (std::filesystem::path(file).parent_path() / s.calibration).lexically_normal().string();
-  s.bandwidth_Bps = positive(*n, file, "network", "bandwidth_Bps");
-  s.latency_s = positive(*n, file, "network", "latency_s");
-  s.backbone = (*n)["backbone"].value_or(std::string("FATPIPE"));
+  s.bandwidth_Bps = n.positive("bandwidth_Bps");
+  s.latency_s = n.positive("latency_s");
+  s.backbone = (*nt)["backbone"].value_or(std::string("FATPIPE"));
   if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
-    throw std::runtime_error(
-        fmt::format("{}:{}: network.backbone: '{}', expected FATPIPE or SHARED", file,
-                    line_of(*n, "backbone"), s.backbone));
-  s.backbone_bandwidth_Bps = positive(*n, file, "network", "backbone_bandwidth_Bps", false);
+    n.fail_at(n.line_of("backbone"), "backbone",
+              fmt::format("'{}', expected FATPIPE or SHARED", s.backbone));
+  s.backbone_bandwidth_Bps = n.positive("backbone_bandwidth_Bps", false);
   if (s.backbone_bandwidth_Bps == 0) s.backbone_bandwidth_Bps = s.bandwidth_Bps;
   if (!s.topology.star()) s.backbone = "none"; // results show it: the zone has no backbone
-  s.loopback_bandwidth_Bps = positive(*n, file, "network", "loopback_bandwidth_Bps");
-  s.loopback_latency_s = positive(*n, file, "network", "loopback_latency_s");
-  s.bandwidth_range_Bps = range(*n, file, "network", "bandwidth_range_Bps");
-  s.latency_range_s = range(*n, file, "network", "latency_range_s");
-  s.network_bounds_source = (*n)["bounds_source"].value_or(std::string());
-  s.smpi_bw_factor = (*n)["smpi_bw_factor"].value_or(std::string());
-  s.smpi_lat_factor = (*n)["smpi_lat_factor"].value_or(std::string());
-  if (const toml::node* t = root.get("noise")) s.noise = read_noise(t, file);
-  if (const toml::node* t = root.get("mpi")) s.mpi = read_protocol(t, file);
+  s.loopback_bandwidth_Bps = n.positive("loopback_bandwidth_Bps");
+  s.loopback_latency_s = n.positive("loopback_latency_s");
+  s.bandwidth_range_Bps = range(n, "bandwidth_range_Bps");
+  s.latency_range_s = range(n, "latency_range_s");
+  s.network_bounds_source = (*nt)["bounds_source"].value_or(std::string());
+  s.smpi_bw_factor = (*nt)["smpi_bw_factor"].value_or(std::string());
+  s.smpi_lat_factor = (*nt)["smpi_lat_factor"].value_or(std::string());
+  if (const toml::node* t = root.get("noise")) s.noise = read_noise(top, t);
+  if (const toml::node* t = root.get("mpi")) s.mpi = read_protocol(top, t);
   return s;
 }
 

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <fmt/format.h>
 #include <fstream>
 #include <stdexcept>
 
@@ -40,36 +39,41 @@ std::optional<std::pair<double, double>> read_interval(const toml::node& node, b
   return std::pair{*low, *high};
 }
 
-double positive(const toml::table& t, const std::string& file, const char* section, const char* key,
-                bool required) {
-  const toml::node* n = t.get(key);
+void raise_runtime_error(const std::string& message) {
+  throw std::runtime_error(message);
+}
+
+double TomlReader::positive(const std::string& key, bool required) {
+  const toml::node* n = node(key);
   if (!n) {
-    if (required)
-      throw std::runtime_error(fmt::format("{}:{}: {}.{}: missing (a positive number)", file,
-                                           t.source().begin.line, section, key));
+    if (required) fail(nullptr, key, "missing (a positive number)");
     return 0.0;
   }
-  // finite: an infinite rate would reach SimGrid, which aborts on it after the rendering
   if (!n->is_number() || !(*n->value<double>() > 0.0) || !std::isfinite(*n->value<double>()))
-    throw std::runtime_error(fmt::format("{}:{}: {}.{}: expected a positive number", file,
-                                         n->source().begin.line, section, key));
+    fail(n, key, "expected a positive number");
   return *n->value<double>();
 }
 
-void reject_unknown(const toml::table& t, const std::string& file, const char* section,
-                    const std::vector<std::string>& known) {
-  for (auto&& [k, v] : t)
-    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
-      // a key patched in by a sweep has no line in this file (its own file names it)
-      const auto line = v.source().begin.line;
-      throw std::runtime_error(
-          fmt::format("{}{}: {}{}: unknown key", file, line ? fmt::format(":{}", line) : "",
-                      std::string(section) == "(top)" ? "" : std::string(section) + ".", k.str()));
-    }
+double TomlReader::non_negative(const std::string& key) {
+  const toml::node* n = node(key);
+  if (!n) return 0.0;
+  if (!n->is_number() || !(*n->value<double>() >= 0.0) || !std::isfinite(*n->value<double>()))
+    fail(n, key, "expected a number >= 0");
+  return *n->value<double>();
 }
-int line_of(const toml::table& t, const char* key) {
-  const toml::node* n = t.get(key);
-  return static_cast<int>((n ? n->source() : t.source()).begin.line);
+
+void TomlReader::reject_unknown() const {
+  for (auto&& [k, v] : table_)
+    if (!seen_.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+}
+
+void TomlReader::reject_unknown(const std::vector<std::string>& known) const {
+  for (auto&& [k, v] : table_)
+    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
+      const auto line = v.source().begin.line;
+      if (line) fail_at(line, std::string(k.str()), "unknown key");
+      raise(fmt::format("{}: {}: unknown key", file_, qualified(std::string(k.str()))));
+    }
 }
 
 } // namespace sortlast::sim

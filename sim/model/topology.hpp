@@ -1,8 +1,9 @@
 #pragma once
 // How a platform's nodes are connected ([topology] in a platform file), and the registry of the
 // kinds (topologies/topology_list.def, one file per kind in topologies/).
+#include "sim/model/toml_file.hpp"
+
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 namespace sortlast::sim {
@@ -49,9 +50,9 @@ struct TopologyKind {
   std::string name;    // [topology] kind
   std::string summary; // one line for `sortlast list`
   int nearest_links;   // see TopologySpec::nearest_links
-  // Reads the kind's keys of [topology] (kind itself is read) into `s`; throws
-  // std::runtime_error "FILE:LINE: topology.KEY: ..." for an unknown, missing or bad key.
-  void (*read)(const toml::table& t, const std::string& file, TopologySpec& s);
+  // Reads the kind's keys of [topology] (kind itself is read) into `s`, through a reader of
+  // section "topology"; fails "FILE:LINE: topology.KEY: ..." for an unknown, missing or bad key.
+  void (*read)(TomlReader& r, TopologySpec& s);
   // The hosts `s` defines, as a double so that a product too large for an int is caught
   // (0 for the star).
   double (*hosts)(const TopologySpec& s);

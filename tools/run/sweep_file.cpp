@@ -52,7 +52,7 @@ std::string known_keys() {
 
 [[noreturn]] void fail(const std::string& file, std::size_t line, const std::string& key,
                        const std::string& what) {
-  throw ScenarioError(fmt::format("{}:{}: {}: {}", file, line, key, what));
+  throw ScenarioError(sim::located(file, line, key, what));
 }
 
 nlohmann::json to_json(const toml::node& n) {

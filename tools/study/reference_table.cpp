@@ -36,16 +36,13 @@ ReferenceTable load_reference(const std::string& file) {
   const toml::table root = sim::parse_toml_file(file, "reference file");
   ReferenceTable t;
   t.file = file;
-  auto fail = [&](const toml::node* node, const std::string& key, const std::string& what) {
-    const auto line = node ? node->source().begin.line : root.source().begin.line;
-    return std::runtime_error(fmt::format("{}:{}: {}: {}", file, line, key, what));
-  };
+  const sim::TomlReader r(file, root, "");
   for (auto&& [k, v] : root) // a misspelt key would otherwise be ignored
     if (k != "scenario" && k != "n" && k != "rows")
-      throw fail(&v, std::string(k.str()), "unknown key (expected scenario, n and [rows])");
+      r.fail(&v, std::string(k.str()), "unknown key (expected scenario, n and [rows])");
   const toml::node* scenario = root.get("scenario");
   if (!scenario || !scenario->is_string())
-    throw fail(scenario, "scenario", "missing (path of the scenario, a string)");
+    r.fail(scenario, "scenario", "missing (path of the scenario, a string)");
   t.scenario = (std::filesystem::path(file).parent_path() / *scenario->value<std::string>())
                    .lexically_normal()
                    .string();
@@ -53,13 +50,13 @@ ReferenceTable load_reference(const std::string& file) {
     // integers only: toml++ converts a float to int64 unchecked (n = 6.4e48 was UB, fuzz_reference)
     const auto v = n->is_integer() ? n->value<std::int64_t>() : std::nullopt;
     if (!v || *v < 1 || *v > 4096)
-      throw fail(n, "n", "expected the processor count of the rows, in [1, 4096]");
+      r.fail(n, "n", "expected the processor count of the rows, in [1, 4096]");
     t.n = static_cast<int>(*v);
     t.n_line = n->source().begin.line;
   }
   const toml::node* rows_node = root.get("rows");
   const toml::table* rows = rows_node ? rows_node->as_table() : nullptr;
-  if (!rows || rows->empty()) throw fail(rows_node, "rows", "missing table of method rows");
+  if (!rows || rows->empty()) r.fail(rows_node, "rows", "missing table of method rows");
   static const char* const parts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
   std::vector<std::pair<std::uint32_t, std::string>> in_file_order; // TOML tables sort by key
   for (auto&& [k, v] : *rows) {
@@ -68,19 +65,19 @@ ReferenceTable load_reference(const std::string& file) {
     try {
       method_by_name(name);
     } catch (const std::invalid_argument& e) {
-      throw fail(&v, "rows." + name, e.what());
+      r.fail(&v, "rows." + name, e.what());
     }
-    const toml::table* r = v.as_table();
-    if (!r) throw fail(&v, "rows." + name, "expected { cpy = ..., ... }");
-    for (auto&& [pk, pv] : *r)
+    const toml::table* cells = v.as_table();
+    if (!cells) r.fail(&v, "rows." + name, "expected { cpy = ..., ... }");
+    for (auto&& [pk, pv] : *cells)
       if (std::find(std::begin(parts), std::end(parts), pk.str()) == std::end(parts))
-        throw fail(&v, "rows." + name + "." + std::string(pk.str()),
-                   "unknown key (expected cpy, syn, com, cal, fin and all)");
+        r.fail(&v, "rows." + name + "." + std::string(pk.str()),
+               "unknown key (expected cpy, syn, com, cal, fin and all)");
     ReferenceRow row;
     for (const char* part : parts) {
-      const auto x = (*r)[part].value<double>();
+      const auto x = (*cells)[part].value<double>();
       if (!x || !std::isfinite(*x) || *x < 0)
-        throw fail(&v, "rows." + name + "." + part, "expected milliseconds >= 0");
+        r.fail(&v, "rows." + name + "." + part, "expected milliseconds >= 0");
       row.part(part) = *x;
     }
     in_file_order.emplace_back(line, name);

@@ -12,90 +12,21 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <limits>
-#include <set>
 #include <toml++/toml.h>
 
 namespace sortlast::app {
 
 namespace {
 
-// Reads one table strictly: every key must be known, every value of the expected type.
-class Reader {
+[[noreturn]] void raise_scenario_error(const std::string& message) {
+  throw ScenarioError(message);
+}
+
+// The project's TOML reader (sim/model/toml_file.hpp), failing with a ScenarioError.
+class Reader : public sim::TomlReader {
 public:
   Reader(std::string file, const toml::table& table, std::string section)
-      : file_(std::move(file)), table_(table), section_(std::move(section)) {}
-
-  [[noreturn]] void fail(const toml::node* node, const std::string& key,
-                         const std::string& what) const {
-    const auto line = node ? node->source().begin.line : table_.source().begin.line;
-    throw ScenarioError(fmt::format("{}:{}: {}: {}", file_, line, qualified(key), what));
-  }
-  std::string qualified(const std::string& key) const {
-    return section_.empty() ? key : section_ + "." + key;
-  }
-  const toml::node* node(const std::string& key) {
-    seen_.insert(key);
-    return table_.get(key);
-  }
-
-  template <class T> std::optional<T> get(const std::string& key, const char* expected) {
-    const toml::node* n = node(key);
-    if (!n) return std::nullopt;
-    if constexpr (std::is_same_v<T, std::string>) {
-      if (auto v = n->value<std::string>(); v && n->is_string()) return *v;
-    } else if constexpr (std::is_floating_point_v<T>) {
-      if (n->is_number()) return static_cast<T>(*n->value<double>());
-    } else {
-      if (n->is_integer()) return checked_integer<T>(n, key, expected);
-    }
-    fail(n, key, fmt::format("expected {}", expected));
-  }
-  template <class T>
-  std::vector<T> get_list(const std::string& key, const char* expected, std::size_t min_len) {
-    const toml::node* n = node(key);
-    if (!n) return {};
-    const toml::array* arr = n->as_array();
-    if (!arr || arr->size() < min_len) fail(n, key, fmt::format("expected {}", expected));
-    std::vector<T> out;
-    for (const toml::node& e : *arr) {
-      if constexpr (std::is_floating_point_v<T>) {
-        if (!e.is_number()) fail(&e, key, fmt::format("expected {}", expected));
-        out.push_back(static_cast<T>(*e.value<double>()));
-      } else {
-        if (!e.is_integer()) fail(&e, key, fmt::format("expected {}", expected));
-        out.push_back(checked_integer<T>(&e, key, expected));
-      }
-    }
-    return out;
-  }
-  // An integer that T holds: a value that would wrap (4294967297 read as 1) is refused.
-  template <class T>
-  T checked_integer(const toml::node* n, const std::string& key, const char* expected) const {
-    const std::int64_t v = *n->value<std::int64_t>();
-    if constexpr (sizeof(T) < sizeof(std::int64_t))
-      if (v < std::int64_t(std::numeric_limits<T>::min()) ||
-          v > std::int64_t(std::numeric_limits<T>::max()))
-        fail(n, key, fmt::format("expected {} (got {}, out of range)", expected, v));
-    return static_cast<T>(v);
-  }
-  const toml::table* subtable(const std::string& key) {
-    const toml::node* n = node(key);
-    if (n && !n->is_table()) fail(n, key, "expected a table");
-    return n ? n->as_table() : nullptr;
-  }
-  // Call last: anything not asked for is an unknown key.
-  void reject_unknown() const {
-    for (auto&& [k, v] : table_)
-      if (!seen_.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
-  }
-  const std::string& file() const { return file_; }
-
-private:
-  std::string file_;
-  const toml::table& table_;
-  std::string section_;
-  std::set<std::string> seen_;
+      : TomlReader(std::move(file), table, std::move(section), raise_scenario_error) {}
 };
 
 // Platform names are looked up in platforms/ beside the scenario's directory (the repository

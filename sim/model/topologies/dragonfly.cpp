@@ -5,27 +5,25 @@
 #include "sim/model/topology.hpp"
 
 #include <fmt/format.h>
-#include <stdexcept>
 
 namespace sortlast::sim {
 
 namespace {
-void read_dragonfly(const toml::table& t, const std::string& file, TopologySpec& s) {
-  reject_unknown(t, file, "topology",
-                 {"kind", "groups", "group_links", "chassis", "chassis_links", "routers",
-                  "router_links", "nodes"});
-  s.groups = positive_int(t, file, "groups", true);
-  s.chassis = positive_int(t, file, "chassis", true);
-  s.routers = positive_int(t, file, "routers", true);
-  s.nodes = positive_int(t, file, "nodes", true);
-  s.group_links = positive_int(t, file, "group_links", false, 1);
-  s.chassis_links = positive_int(t, file, "chassis_links", false, 1);
-  s.router_links = positive_int(t, file, "router_links", false, 1);
+void read_dragonfly(TomlReader& r, TopologySpec& s) {
+  r.reject_unknown({"kind", "groups", "group_links", "chassis", "chassis_links", "routers",
+                    "router_links", "nodes"});
+  s.groups = positive_int(r, "groups", true);
+  s.chassis = positive_int(r, "chassis", true);
+  s.routers = positive_int(r, "routers", true);
+  s.nodes = positive_int(r, "nodes", true);
+  s.group_links = positive_int(r, "group_links", false, 1);
+  s.chassis_links = positive_int(r, "chassis_links", false, 1);
+  s.router_links = positive_int(r, "router_links", false, 1);
   if (s.groups > s.routers)
-    throw std::runtime_error(fmt::format(
-        "{}:{}: topology.groups: expected at most routers ({}): SimGrid's dragonfly links group "
-        "g to router g of every group's first chassis",
-        file, line_of(t, "groups"), s.routers));
+    r.fail(r.node("groups"), "groups",
+           fmt::format("expected at most routers ({}): SimGrid's dragonfly links group g to "
+                       "router g of every group's first chassis",
+                       s.routers));
 }
 } // namespace
 

@@ -7,40 +7,36 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <stdexcept>
 
 namespace sortlast::sim {
 
 namespace {
 // The fat tree: down, up, link_count and oversubscription, checked and completed.
-void read_fat_tree(const toml::table& t, const std::string& file, TopologySpec& s) {
-  reject_unknown(t, file, "topology",
-                 {"kind", "levels", "down", "up", "link_count", "oversubscription"});
-  s.down = positive_ints(t, file, "down", true);
+void read_fat_tree(TomlReader& r, TopologySpec& s) {
+  r.reject_unknown({"kind", "levels", "down", "up", "link_count", "oversubscription"});
+  s.down = positive_ints(r, "down", true);
   const std::size_t levels = s.down.size();
-  if (t.get("levels") && positive_int(t, file, "levels", true) != levels)
-    throw std::runtime_error(fmt::format("{}:{}: topology.levels: expected {}, the length of down",
-                                         file, line_of(t, "levels"), levels));
+  if (r.node("levels") && positive_int(r, "levels", true) != levels)
+    r.fail(r.node("levels"), "levels", fmt::format("expected {}, the length of down", levels));
   auto sized = [&](const char* key, std::vector<unsigned> v) {
     if (v.size() != levels)
-      throw std::runtime_error(fmt::format("{}:{}: topology.{}: expected {} values (one per level, "
-                                           "as down), got {}",
-                                           file, line_of(t, key), key, levels, v.size()));
+      r.fail(r.node(key), key,
+             fmt::format("expected {} values (one per level, as down), got {}", levels, v.size()));
     return v;
   };
-  s.link_count = t.get("link_count")
-                     ? sized("link_count", positive_ints(t, file, "link_count", true))
-                     : std::vector<unsigned>(levels, 1);
-  const double over = positive(t, file, "topology", "oversubscription", false);
-  if (t.get("up")) {
-    s.up = sized("up", positive_ints(t, file, "up", true));
+  s.link_count = r.node("link_count") ? sized("link_count", positive_ints(r, "link_count", true))
+                                      : std::vector<unsigned>(levels, 1);
+  const double over = r.positive("oversubscription", false);
+  const toml::node* over_node = r.node("oversubscription");
+  if (r.node("up")) {
+    s.up = sized("up", positive_ints(r, "up", true));
     if (over > 0)
       for (unsigned i = 1; i < levels; ++i)
         if (std::abs(s.oversubscription(i) - over) > 1e-9 * over)
-          throw std::runtime_error(fmt::format(
-              "{}:{}: topology.oversubscription: expected {}, what down, up and link_count give "
-              "at switch level {} (or leave it out)",
-              file, line_of(t, "oversubscription"), s.oversubscription(i), i));
+          r.fail(over_node, "oversubscription",
+                 fmt::format("expected {}, what down, up and link_count give at switch level {} "
+                             "(or leave it out)",
+                             s.oversubscription(i), i));
   } else {
     // derived: one leaf switch above each host; above that, every switch level has `over`
     // times fewer links up than down
@@ -49,19 +45,15 @@ void read_fat_tree(const toml::table& t, const std::string& file, TopologySpec& 
     for (unsigned i = 1; i < levels; ++i) {
       const double u = double(s.down[i - 1]) * s.link_count[i - 1] / (o * s.link_count[i]);
       if (!(u >= 1) || std::abs(u - std::round(u)) > 1e-9)
-        throw std::runtime_error(fmt::format(
-            "{}:{}: topology.oversubscription: expected a value that leaves every switch level a "
-            "whole number of up-links (level {}: {} x {} links down / ({} x link_count {}) = {})",
-            file, line_of(t, "oversubscription"), i, s.down[i - 1], s.link_count[i - 1], o,
-            s.link_count[i], u));
+        r.fail(over_node, "oversubscription",
+               fmt::format("expected a value that leaves every switch level a whole number of "
+                           "up-links (level {}: {} x {} links down / ({} x link_count {}) = {})",
+                           i, s.down[i - 1], s.link_count[i - 1], o, s.link_count[i], u));
       s.up[i] = static_cast<unsigned>(std::lround(u));
     }
   }
   if (levels == 1 && over > 0 && over != 1.0)
-    throw std::runtime_error(
-        fmt::format("{}:{}: topology.oversubscription: expected 1 (a one-level "
-                    "tree has no up-links)",
-                    file, line_of(t, "oversubscription")));
+    r.fail(over_node, "oversubscription", "expected 1 (a one-level tree has no up-links)");
 }
 
 } // namespace

@@ -10,9 +10,7 @@ TopologyKind star_topology() {
   return {"star",
           "one switch, FATPIPE or SHARED backbone ([network] backbone)",
           2,
-          [](const toml::table& t, const std::string& file, TopologySpec&) {
-            reject_unknown(t, file, "topology", {"kind"});
-          },
+          [](TomlReader& r, TopologySpec&) { r.reject_unknown({"kind"}); },
           [](const TopologySpec&) { return 0.0; },
           [](const TopologySpec& s) { return s.kind; }};
 }

@@ -1,9 +1,10 @@
 #pragma once
-// Readers of [topology] keys, shared by the topology kinds' files: each throws
-// std::runtime_error "FILE:LINE: topology.KEY: ..." for a missing or bad value.
+// Readers of [topology] keys, shared by the topology kinds' files: each fails through the
+// reader ("FILE:LINE: topology.KEY: ...") for a missing or bad value.
+#include "sim/model/toml_file.hpp"
+
 #include <cstdint>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 namespace sortlast::sim {
@@ -12,11 +13,9 @@ namespace sortlast::sim {
 constexpr std::int64_t kMaxTopologyHosts = 1 << 20;
 
 // A positive integer key, at most kMaxTopologyHosts; `fallback` when absent and not required.
-unsigned positive_int(const toml::table& t, const std::string& file, const char* key, bool required,
-                      unsigned fallback = 0);
+unsigned positive_int(TomlReader& r, const char* key, bool required, unsigned fallback = 0);
 // An array of positive integers, each at most kMaxTopologyHosts; empty when absent and not
 // required.
-std::vector<unsigned> positive_ints(const toml::table& t, const std::string& file, const char* key,
-                                    bool required);
+std::vector<unsigned> positive_ints(TomlReader& r, const char* key, bool required);
 
 } // namespace sortlast::sim

@@ -13,9 +13,9 @@ TopologyKind torus_topology() {
   return {"torus",
           "SimGrid's torus: dimensions = [d0, d1, ...]",
           1,
-          [](const toml::table& t, const std::string& file, TopologySpec& s) {
-            reject_unknown(t, file, "topology", {"kind", "dimensions"});
-            for (unsigned d : positive_ints(t, file, "dimensions", true))
+          [](TomlReader& r, TopologySpec& s) {
+            r.reject_unknown({"kind", "dimensions"});
+            for (unsigned d : positive_ints(r, "dimensions", true))
               s.dimensions.push_back(d);
           },
           [](const TopologySpec& s) {
