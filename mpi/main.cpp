@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fmt/format.h>
 #include <mpi.h>
+#include <optional>
 #include <set>
 
 using namespace sortlast;
@@ -84,51 +85,54 @@ int run(const Options& o) {
   }
   const nlohmann::json m = machine(comm);
   if (rank == 0) results["machine"] = m;
-  app::MachineSpec spec_machine;
-  spec_machine.platform.name = m.value("platform", "mpi");
-  spec_machine.model = m.value("model", "measured");
+  app::MachineSpec spec_machine; // what the aggregates name: this machine, measured
+  spec_machine.platform.name = "mpi";
+  spec_machine.model = "measured";
   std::vector<std::string> mismatches;
   results["cases"] = nlohmann::json::array();
   for (const std::string& name : methods) {
-    std::vector<nlohmann::json> docs;
+    std::vector<app::CaseDocument> docs;
+    nlohmann::json per_view = nlohmann::json::array();
     for (int v = 0; v < views; ++v) {
       const app::CaseSpec spec{name, size, v};
-      nlohmann::json doc = mpi::run_mpi_case(comm, sc, renderer, spec, options);
-      if (rank != 0) continue;
-      if (o.check_trace && doc["wire_bytes_sent_total"] != doc["bytes_counted_total"])
+      const std::optional<mpi::MpiCase> run = mpi::run_mpi_case(comm, sc, renderer, spec, options);
+      if (!run) continue; // not rank 0
+      const app::CaseDocument& doc = run->doc;
+      if (o.check_trace && run->wire_bytes_sent_total != doc.bytes_counted_total)
         mismatches.push_back(fmt::format("{} n = {} view {}: {} bytes went to MPI, {} counted",
-                                         name, size, v, doc["wire_bytes_sent_total"].dump(),
-                                         doc["bytes_counted_total"].dump()));
+                                         name, size, v, run->wire_bytes_sent_total,
+                                         doc.bytes_counted_total));
       if (o.check_trace) { // every rank's parts tile the frame: T_all is the same on all
         double lo = 1e300, hi = -1e300;
-        for (const auto& p : doc["breakdown_ms_per_proc"]) {
-          lo = std::min(lo, p["all"].get<double>());
-          hi = std::max(hi, p["all"].get<double>());
+        for (const app::BreakdownMs& p : doc.per_proc) {
+          lo = std::min(lo, p.all());
+          hi = std::max(hi, p.all());
         }
         if (hi - lo > 1e-9 * std::max(1.0, hi))
           mismatches.push_back(fmt::format("{} n = {} view {}: T_all from {} to {} ms across ranks",
                                            name, size, v, lo, hi));
       }
-      if (o.check_trace && doc["trace_matches_simulator"] != true)
+      if (o.check_trace && run->trace_matches_simulator != true)
         mismatches.push_back(fmt::format(
             "{} n = {} view {}: {}", name, size, v,
-            doc["trace_matches_simulator"].is_null()
+            !run->trace_matches_simulator
                 ? std::string("no simulator trace in the cache (run `sortlast run` on the "
                               "scenario first)")
-                : doc.value("trace_mismatch", std::string("differs"))));
-      docs.push_back(std::move(doc));
+            : run->trace_mismatch.empty() ? std::string("differs")
+                                          : run->trace_mismatch));
+      per_view.push_back(mpi::to_json(*run));
+      docs.push_back(doc);
     }
     if (rank != 0) continue;
-    nlohmann::json c = app::aggregate_case(sc, spec_machine, docs);
-    c["per_view"] = docs;
+    const app::CaseResult aggregate = app::aggregate_case(sc, spec_machine, docs);
+    nlohmann::json c = app::to_json(aggregate);
+    c["per_view"] = per_view;
     results["cases"].push_back(std::move(c));
     if (!o.quiet) {
-      const auto& b = results["cases"].back()["breakdown_ms"];
+      const app::BreakdownMs& b = aggregate.breakdown_ms;
       fmt::print(
           "{:<22} {:>4} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}  error {:.2g}\n",
-          name, size, b["cpy"].get<double>(), b["syn"].get<double>(), b["com"].get<double>(),
-          b["cal"].get<double>(), b["fin"].get<double>(), b["all"].get<double>(),
-          results["cases"].back()["image_max_abs_error"].get<double>());
+          name, size, b[0], b[1], b[2], b[3], b[4], b[5], aggregate.image_max_abs_error);
       std::fflush(stdout);
     }
   }
@@ -144,10 +148,9 @@ int run(const Options& o) {
                out.empty() ? "" : ", results in " + out);
   return mismatches.empty() ? 0 : 1;
 }
-} // namespace
 
-int main(int argc, char** argv) {
-  MPI_Init(&argc, &argv);
+// The command line and the run, on every rank; main catches what escapes (CLI11's setup).
+int parse_and_run(int argc, char** argv) {
   // errors come back as codes (mpi_transport.cpp turns them into exceptions naming the call,
   // the rank and the round), instead of aborting with the library's own exit code
   MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
@@ -177,7 +180,6 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "sortlast-mpi: error: {} (see sortlast-mpi --help)\n", e.what());
       code = 2;
     }
-    MPI_Finalize();
     return code;
   }
   try {
@@ -186,6 +188,19 @@ int main(int argc, char** argv) {
     // a failure on one rank leaves the others waiting in a collective: stop them all
     fmt::print(stderr, "sortlast-mpi: error: rank {}: {}\n", rank, e.what());
     std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  return code;
+}
+} // namespace
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int code = 1;
+  try {
+    code = parse_and_run(argc, argv);
+  } catch (...) {
+    std::fputs("sortlast-mpi: error: unexpected exception\n", stderr);
     MPI_Abort(MPI_COMM_WORLD, 1);
   }
   MPI_Finalize();

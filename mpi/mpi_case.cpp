@@ -93,8 +93,8 @@ std::string trace_difference(const CaseTrace& mpi, const CaseTrace& sim) {
 }
 } // namespace
 
-nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& renderer,
-                            const CaseSpec& spec, const MpiCaseOptions& o) {
+std::optional<MpiCase> run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& renderer,
+                                    const CaseSpec& spec, const MpiCaseOptions& o) {
   int rank = 0, size = 1;
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
@@ -146,7 +146,7 @@ nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& re
   const auto pixels = gather_bytes(comm, owned_pixels(compositor));
   unsigned long long wire = transport.bytes_sent(), wire_total = 0;
   MPI_Reduce(&wire, &wire_total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, comm);
-  if (rank != 0) return nullptr;
+  if (rank != 0) return std::nullopt;
 
   const int rounds = schedule->rounds();
   std::vector<sim::ActorTimeline> timelines(static_cast<std::size_t>(size));
@@ -156,7 +156,7 @@ nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& re
     sim::ActorTimeline& a = timelines[static_cast<std::size_t>(r)];
     a.end = t[0];
     for (int k = 0; k < rounds; ++k) {
-      const double* s = t + 1 + 5 * k;
+      const double* s = t + 1 + 5 * static_cast<std::ptrdiff_t>(k);
       sim::StageTiming st;
       st.cpy = s[0], st.syn = s[1], st.com = s[2], st.cal = s[3];
       st.bytes_sent = static_cast<std::uint64_t>(s[4]);
@@ -188,19 +188,28 @@ nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& re
 
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  nlohmann::json doc = case_document(spec, {sim::breakdowns(timelines)}, bytes, ct, false, wall);
-  doc["platform"] = o.host_flops > 0 ? "smpi" : "mpi";
-  doc["wire_bytes_sent_total"] = wire_total;
+  MpiCase c;
+  c.doc = case_document(spec, {sim::breakdowns(timelines)}, bytes, ct, false, wall);
+  c.platform = o.host_flops > 0 ? "smpi" : "mpi";
+  c.wire_bytes_sent_total = wire_total;
   const std::string cached = app::trace_file_for(o.cache, key);
-  doc["trace_matches_simulator"] = nullptr;
   if (o.cache.enabled && std::filesystem::exists(cached)) {
     const CaseTrace simulated = app::read_trace(cached);
-    const std::string diff = simulated.key == key ? trace_difference(ct, simulated)
-                                                  : "the cached trace is for another case";
-    doc["trace_matches_simulator"] = diff.empty();
-    if (!diff.empty()) doc["trace_mismatch"] = diff;
+    c.trace_mismatch = simulated.key == key ? trace_difference(ct, simulated)
+                                            : "the cached trace is for another case";
+    c.trace_matches_simulator = c.trace_mismatch.empty();
   }
-  return doc;
+  return c;
+}
+
+nlohmann::json to_json(const MpiCase& c) {
+  nlohmann::json j = app::to_json(c.doc);
+  j["platform"] = c.platform;
+  j["wire_bytes_sent_total"] = c.wire_bytes_sent_total;
+  j["trace_matches_simulator"] = nullptr;
+  if (c.trace_matches_simulator) j["trace_matches_simulator"] = *c.trace_matches_simulator;
+  if (!c.trace_mismatch.empty()) j["trace_mismatch"] = c.trace_mismatch;
+  return j;
 }
 
 } // namespace sortlast::mpi

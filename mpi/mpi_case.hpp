@@ -4,8 +4,11 @@
 // the MPI transport, and rank 0 gathers the breakdown, the work trace and the final image.
 #include "tools/study/case_setup.hpp"
 
+#include <cstdint>
 #include <mpi.h>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 namespace sortlast::mpi {
 
@@ -23,13 +26,23 @@ struct MpiCaseOptions {
   double host_flops = 0;
 };
 
-// Collective over `comm`. Returns, on rank 0, the case document (kCaseSchema) with
-//   "platform": "mpi", "wire_bytes_sent_total" (what the ranks handed to MPI_Isend), and
-//   "trace_matches_simulator": true | false | null (no trace cached for the case), with
-//   "trace_mismatch" saying where when false: the gathered work trace (every counter and
-//   message size) and image error against the simulator's cached trace for the same case.
-// Other ranks return null.
-nlohmann::json run_mpi_case(MPI_Comm comm, const Scenario& scenario, SceneRenderer& renderer,
-                            const CaseSpec& spec, const MpiCaseOptions& options);
+// One case as rank 0 gathered it: the case document (case_result.hpp) and what the MPI run adds.
+struct MpiCase {
+  app::CaseDocument doc;
+  std::string platform;                    // "mpi", or "smpi" under SimGrid's SMPI
+  std::uint64_t wire_bytes_sent_total = 0; // what the ranks handed to MPI_Isend
+  // the gathered work trace (every counter and message size) and image error against the
+  // simulator's cached trace for the same case; nullopt: no trace cached for the case
+  std::optional<bool> trace_matches_simulator;
+  std::string trace_mismatch; // where, when it does not match
+};
+// The case document's keys, and "platform", "wire_bytes_sent_total",
+// "trace_matches_simulator": true | false | null, "trace_mismatch" (when false).
+nlohmann::json to_json(const MpiCase& c);
+
+// Collective over `comm`. Returns the case on rank 0, nullopt on the other ranks.
+std::optional<MpiCase> run_mpi_case(MPI_Comm comm, const Scenario& scenario,
+                                    SceneRenderer& renderer, const CaseSpec& spec,
+                                    const MpiCaseOptions& options);
 
 } // namespace sortlast::mpi

@@ -30,7 +30,7 @@ target_link_libraries(sortlast_store PUBLIC sortlast_compositing fmt::fmt PRIVAT
                       ZLIB::ZLIB)
 
 add_library(sortlast_study STATIC
-  study/case_setup.cpp
+  study/case_setup.cpp study/case_result.cpp
   study/reference_table.cpp
   study/scenario.cpp
   study/scene.cpp

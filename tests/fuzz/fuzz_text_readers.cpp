@@ -37,7 +37,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 #elif FUZZ_READER == 5
     app::read_trace(fuzz::write_input("trace.json", data, size));
 #elif FUZZ_READER == 6
-    app::read_case_result(fuzz::write_input("case.json", data, size));
+    app::read_case_document(fuzz::write_input("case.json", data, size));
 #elif FUZZ_READER == 7
     app::reference_from_results(fuzz::write_input("results.json", data, size));
 #elif FUZZ_READER == 8

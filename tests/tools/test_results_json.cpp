@@ -38,9 +38,14 @@ nlohmann::json two_processor_case() {
     "nonblank_final": 7, "nonblank_p0_mean": 3, "trace_replayed": false, "wall_s": 0.5})");
 }
 
+// The typed case document of a JSON one, as `sortlast run` reads a case file.
+app::CaseDocument typed(const nlohmann::json& j) {
+  return app::case_document_from_json(j, "test");
+}
+
 std::string error_of(const std::string& path) {
   try {
-    app::read_case_result(path);
+    app::read_case_document(path);
   } catch (const std::runtime_error& e) {
     return e.what();
   }
@@ -105,7 +110,7 @@ TEST_CASE("case file: another schema is rejected with a message naming the file"
 
   const std::string good = dir.write("good.json", two_processor_case().dump());
   REQUIRE(error_of(good).empty());
-  REQUIRE(app::read_case_result(good) == two_processor_case());
+  REQUIRE(app::to_json(app::read_case_document(good)) == two_processor_case());
 }
 
 TEST_CASE("case file: the results are aggregated from the named fields", "[results]") {
@@ -121,7 +126,8 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   second_view["bytes_per_round_per_proc"] = {{300, 100}, {150, 50}};
   second_view["breakdown_ms_per_seed"][0]["cpy"] = 6; // per seed over views: 5.5 and 6.5
   second_view["breakdown_ms_per_seed"][1]["cpy"] = 7;
-  const nlohmann::json c = app::aggregate_case(sc, machine, {two_processor_case(), second_view});
+  const nlohmann::json c = app::to_json(
+      app::aggregate_case(sc, machine, {typed(two_processor_case()), typed(second_view)}));
   INFO(c.dump(1));
   const auto& b = c["breakdown_ms"];
   REQUIRE(b["cpy"].get<double>() == Approx((5.5 + 6.5) / 2));
@@ -145,9 +151,9 @@ TEST_CASE("case file: the results are aggregated from the named fields", "[resul
   // ... and one view that disagrees makes the case say so
   nlohmann::json off_by_one = second_view;
   off_by_one["bytes_counted_total"] = 499;
-  REQUIRE_FALSE(
-      app::aggregate_case(sc, machine, {two_processor_case(), off_by_one})["bytes_match_counters"]
-          .get<bool>());
+  REQUIRE_FALSE(app::to_json(app::aggregate_case(
+      sc, machine, {typed(two_processor_case()), typed(off_by_one)}))["bytes_match_counters"]
+                    .get<bool>());
   REQUIRE(c["image_max_abs_error"].get<double>() == Approx(0.001));
   REQUIRE(c["wall_s"].get<double>() == Approx(1.0));
   // the spread over seeds: sample standard deviation of the per-seed means (same keys)
@@ -181,7 +187,7 @@ nlohmann::json run_case(const TempDir& dir, const std::string& toml, int n,
       fmt::format("{} case {} --method {} --n {} --view 0 --out {} --cache-dir {} > {}.log 2>&1",
                   SORTLAST_PROGRAM, toml, method, n, out, dir.file("cache"), out);
   REQUIRE(std::system(cmd.c_str()) == 0);
-  return app::read_case_result(out);
+  return app::to_json(app::read_case_document(out));
 }
 // The naive packer's sizes of the case's subimages, as rendered into the case's cache.
 sortlast::naive::PackerResult naive_sizes(const TempDir& dir, const std::string& toml, int n,
@@ -234,7 +240,8 @@ TEST_CASE("case file: what sortlast case writes reads back with named fields", "
 
   // and `sortlast run`'s aggregation of it
   const app::Scenario sc = app::load_scenario(toml);
-  const nlohmann::json c = app::aggregate_case(sc, app::resolve_machine(sc, {}), {j});
+  const nlohmann::json c =
+      app::to_json(app::aggregate_case(sc, app::resolve_machine(sc, {}), {typed(j)}));
   REQUIRE(c["stages"].size() == 2);
   for (std::size_t k = 0; k < 2; ++k) {
     double mean = 0, max = 0;
@@ -311,7 +318,8 @@ TEST_CASE("accuracy: the registry is the ladder and rejects unknown names", "[re
       app::ladder_model(bad);
       FAIL("accepted");
     } catch (const std::invalid_argument& e) {
-      REQUIRE(std::string(e.what()) == "--models: unknown model '" + bad + "': " + listed);
+      REQUIRE(std::string(e.what()) ==
+              fmt::format("--models: unknown model '{}': {}", bad, listed));
     }
   }
   // run_accuracy checks every name before it loads or runs anything

@@ -21,9 +21,8 @@ double since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
 
-nlohmann::json breakdown_ms(const sim::Breakdown& b) {
-  return {{"cpy", b.cpy * 1e3}, {"syn", b.syn * 1e3}, {"com", b.com * 1e3},
-          {"cal", b.cal * 1e3}, {"fin", b.fin * 1e3}, {"all", b.all() * 1e3}};
+BreakdownMs breakdown_ms(const sim::Breakdown& b) {
+  return {{b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3}};
 }
 
 std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int view,
@@ -35,22 +34,14 @@ std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int v
 // the critical path of view 0 (which processors and stages set T_all).
 sim::Breakdown dag_case(const Scenario& sc, SceneRenderer& r, const CacheOptions& cache,
                         const MachineSpec& m, const std::string& method, int n,
-                        nlohmann::json& critical) {
+                        std::optional<std::vector<sim::CriticalStep>>& critical) {
   sim::Breakdown mean;
   const int views = sc.scene.sweep.views;
   for (int v = 0; v < views; ++v) {
     const CaseTrace t = read_trace(trace_path(r, cache, n, v, method));
     const sim::DagResult d =
         sim::dag_model(t.processors, m.platform, sc.run.processors_per_node, m.calibration.costs);
-    if (v == 0) {
-      critical = nlohmann::json::array();
-      for (const sim::CriticalStep& c : d.critical_path)
-        critical.push_back({{"rank", c.rank},
-                            {"stage", c.stage},
-                            {"phase", c.phase},
-                            {"start_ms", c.start * 1e3},
-                            {"end_ms", c.end * 1e3}});
-    }
+    if (v == 0) critical = d.critical_path;
     for (const sim::Breakdown& b : d.per_processor) {
       const double w = 1.0 / (double(views) * double(d.per_processor.size()));
       mean.cpy += w * b.cpy, mean.syn += w * b.syn, mean.com += w * b.com, mean.cal += w * b.cal,
@@ -74,10 +65,10 @@ std::pair<double, double> sparsity_case(const Scenario& sc, SceneRenderer& r,
   return {p, p0};
 }
 
-nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
+std::vector<Fig11Point> fig11(const Scenario& sc, const AccuracyOptions& o) {
   SceneRenderer renderer(sc.scene, o.run.cache);
   const Method& m = method_by_name(o.fig11_method);
-  nlohmann::json out = nlohmann::json::array();
+  std::vector<Fig11Point> out;
   const int views = sc.scene.sweep.views;
   for (int n : o.fig11_n) {
     double sent = 0, bytes = 0, p = 0, p0 = 0;
@@ -99,16 +90,9 @@ nlohmann::json fig11(const Scenario& sc, const AccuracyOptions& o) {
           bytes += double(st.bytes_sent()) / (double(n) * views);
         }
     }
-    out.push_back({{"n", n},
-                   {"method", o.fig11_method},
-                   {"nonblank_final", p},
-                   {"nonblank_p0_mean", p0},
-                   {"nall_measured", sent},
-                   {"bytes_measured", bytes},
-                   {"nall_takeuchi_p0_model",
-                    n > 1 ? sim::takeuchi_nall(p, sim::p0_block_model(p, n), n) : 0.0},
-                   {"nall_takeuchi_p0_measured", n > 1 ? sim::takeuchi_nall(p, p0, n) : 0.0},
-                   {"nall_ma", n > 1 ? sim::ma_nall(p0, n) : 0.0}});
+    out.push_back({n, o.fig11_method, p, p0, sent, bytes,
+                   n > 1 ? sim::takeuchi_nall(p, sim::p0_block_model(p, n), n) : 0.0,
+                   n > 1 ? sim::takeuchi_nall(p, p0, n) : 0.0, n > 1 ? sim::ma_nall(p0, n) : 0.0});
   }
   return out;
 }
@@ -133,12 +117,9 @@ LadderPrediction simgrid_rung(const LadderContext& c, const std::string& network
   run.overrides.model = network_model;
   run.quiet = true;
   LadderPrediction p;
-  const nlohmann::json r = run_scenario(c.sc, run);
-  for (const auto& rc : r["cases"])
-    p.cases.push_back({{"method", rc["method"]},
-                       {"n", rc["n"]},
-                       {"breakdown_ms", rc["breakdown_ms"]},
-                       {"wall_s", rc["wall_s"]}});
+  const ScenarioResults r = run_scenario(c.sc, run);
+  for (const CaseResult& rc : r.cases)
+    p.cases.push_back({rc.method, rc.n, rc.breakdown_ms, rc.wall_s});
   return p;
 }
 
@@ -150,11 +131,9 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
     for (const std::string& method : c.methods) {
       StopOnSignal::throw_if_received();
       const auto tc = clock::now();
-      nlohmann::json critical;
+      std::optional<std::vector<sim::CriticalStep>> critical;
       const sim::Breakdown b = model(method, n, critical);
-      p.cases.push_back(
-          {{"method", method}, {"n", n}, {"breakdown_ms", breakdown_ms(b)}, {"wall_s", since(tc)}});
-      if (!critical.is_null()) p.cases.back()["critical_path_view0"] = critical;
+      p.cases.push_back({method, n, breakdown_ms(b), since(tc), std::move(critical)});
     }
   return p;
 }
@@ -162,13 +141,14 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
 // Takeuchi's closed form for N_all through the analytic cost model; `measured_p0`: P0 from the
 // traces, else from the block model p n^-2/3.
 LadderPrediction analytic_rung(const LadderContext& c, bool measured_p0) {
-  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json&) {
-    const auto [p, p0] = sparsity_case(c.sc, c.renderer, c.o.run.cache, method, n);
-    const double P0 = measured_p0 ? p0 : sim::p0_block_model(p, n);
-    return n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
-                                           c.machine.calibration.costs, c.machine.platform)
-                 : sim::Breakdown{};
-  });
+  return per_case_rung(
+      c, [&](const std::string& method, int n, std::optional<std::vector<sim::CriticalStep>>&) {
+        const auto [p, p0] = sparsity_case(c.sc, c.renderer, c.o.run.cache, method, n);
+        const double P0 = measured_p0 ? p0 : sim::p0_block_model(p, n);
+        return n > 1 ? sim::analytic_breakdown(sim::takeuchi_nall(p, P0, n),
+                                               c.machine.calibration.costs, c.machine.platform)
+                     : sim::Breakdown{};
+      });
 }
 
 LadderPrediction dag_rung(const LadderContext& c) {
@@ -178,7 +158,8 @@ LadderPrediction dag_rung(const LadderContext& c) {
                            c.machine.platform.name, c.machine.platform.topology.kind);
     return p;
   }
-  return per_case_rung(c, [&](const std::string& method, int n, nlohmann::json& critical) {
+  return per_case_rung(c, [&](const std::string& method, int n,
+                              std::optional<std::vector<sim::CriticalStep>>& critical) {
     return dag_case(c.sc, c.renderer, c.o.run.cache, c.machine, method, n, critical);
   });
 }
@@ -238,7 +219,123 @@ const LadderModel& ladder_model(const std::string& name) {
                                           fmt::join(ladder_models(), ", ")));
 }
 
-nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
+namespace {
+// ns-3 is known to be fragile here (TCP connection set-up, slow start, a bus model of the
+// cluster): say plainly when it disagrees with the flow models by more than a factor of 3,
+// and keep it out of the role of reference.
+void check_ns3_against_cm02(std::vector<LadderRow>& rows) {
+  const LadderRow* cm02 = nullptr;
+  for (const LadderRow& r : rows)
+    if (r.model == "simgrid-CM02") cm02 = &r;
+  for (LadderRow& r : rows) {
+    const auto& cases = r.prediction.cases;
+    if (r.model != "ns3" || cases.empty() || !cm02) continue;
+    double worst = 1;
+    for (std::size_t i = 0; i < cases.size() && i < cm02->prediction.cases.size(); ++i) {
+      const double a = cases[i].breakdown_ms.all(),
+                   b = cm02->prediction.cases[i].breakdown_ms.all();
+      if (a > 0 && b > 0) worst = std::max(worst, std::max(a / b, b / a));
+    }
+    r.ratio_to_cm02_worst = worst;
+    r.credible = worst <= 3.0;
+    if (worst > 3.0)
+      r.prediction.status =
+          fmt::format("NOT CREDIBLE: up to {:.0f} x the CM02 time for the same trace "
+                      "(packet-level TCP on SimGrid's ns-3 cluster mapping)",
+                      worst);
+  }
+}
+
+// Errors: against the paper where it has the case, else against the highest rung of the
+// ladder that produced credible numbers.
+void add_errors(std::vector<LadderRow>& rows, const std::optional<ReferenceTable>& paper) {
+  const LadderRow* best = nullptr;
+  auto rung = [](const LadderRow& r) {
+    const auto& l = ladder_models();
+    return std::find(l.begin(), l.end(), r.model) - l.begin();
+  };
+  for (const LadderRow& r : rows)
+    if (!r.prediction.cases.empty() && r.credible.value_or(true) &&
+        (!best || rung(r) > rung(*best)))
+      best = &r;
+  for (LadderRow& r : rows) {
+    double sum = 0;
+    int count = 0;
+    for (LadderCase& c : r.prediction.cases) {
+      double ref = std::nan("");
+      std::string against;
+      if (paper && paper->n == c.n && paper->rows.count(c.method)) {
+        ref = paper->rows.at(c.method).all;
+        against = "paper";
+      } else if (best) {
+        for (const LadderCase& bc : best->prediction.cases)
+          if (bc.method == c.method && bc.n == c.n) ref = bc.breakdown_ms.all();
+        against = best->model;
+      }
+      // n = 1 composites nothing: a model that also gives 0 is exact, not undefined
+      const double got = c.breakdown_ms.all();
+      c.error_vs_reference = ref > 0 ? got / ref - 1.0 : ref == 0 && got == 0 ? 0.0 : std::nan("");
+      c.reference = against;
+      if (std::isfinite(c.error_vs_reference)) sum += std::fabs(c.error_vs_reference), ++count;
+    }
+    r.mean_abs_error = count ? sum / count : std::nan("");
+  }
+}
+
+nlohmann::json to_json(const LadderCase& c) {
+  nlohmann::json j{{"method", c.method},
+                   {"n", c.n},
+                   {"breakdown_ms", to_json(c.breakdown_ms)},
+                   {"wall_s", c.wall_s},
+                   {"error_vs_reference", c.error_vs_reference},
+                   {"reference", c.reference}};
+  if (c.critical_path_view0) {
+    j["critical_path_view0"] = nlohmann::json::array();
+    for (const sim::CriticalStep& s : *c.critical_path_view0)
+      j["critical_path_view0"].push_back({{"rank", s.rank},
+                                          {"stage", s.stage},
+                                          {"phase", s.phase},
+                                          {"start_ms", s.start * 1e3},
+                                          {"end_ms", s.end * 1e3}});
+  }
+  return j;
+}
+} // namespace
+
+nlohmann::json to_json(const AccuracyReport& a) {
+  nlohmann::json out;
+  out["scenario"] = a.scenario;
+  out["code_version"] = code_version();
+  out["platform"] = a.platform;
+  out["calibration_file"] = a.calibration_file;
+  if (!a.reference.empty()) out["reference"] = a.reference;
+  out["models"] = nlohmann::json::array();
+  for (const LadderRow& r : a.models) {
+    nlohmann::json row{{"model", r.model}, {"wall_s", r.wall_s}};
+    row["cases"] = nlohmann::json::array();
+    for (const LadderCase& c : r.prediction.cases)
+      row["cases"].push_back(to_json(c));
+    if (!r.prediction.status.empty()) row["status"] = r.prediction.status;
+    if (r.ratio_to_cm02_worst) row["ratio_to_cm02_worst"] = *r.ratio_to_cm02_worst;
+    if (r.credible) row["credible"] = *r.credible;
+    row["mean_abs_error"] = r.mean_abs_error;
+    out["models"].push_back(row);
+  }
+  out["fig11"] = nlohmann::json::array();
+  for (const Fig11Point& f : a.fig11)
+    out["fig11"].push_back({{"n", f.n},
+                            {"method", f.method},
+                            {"nonblank_final", f.nonblank_final},
+                            {"nonblank_p0_mean", f.nonblank_p0_mean},
+                            {"nall_measured", f.nall_measured},
+                            {"bytes_measured", f.bytes_measured},
+                            {"nall_takeuchi_p0_model", f.nall_takeuchi_p0_model},
+                            {"nall_takeuchi_p0_measured", f.nall_takeuchi_p0_measured},
+                            {"nall_ma", f.nall_ma}});
+  return out;
+}
+
+AccuracyReport run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
   const StopOnSignal stop; // a signal stops the ladder between two steps (process_pool.hpp)
   const std::vector<std::string> names = o.models.empty() ? ladder_models() : o.models;
   std::vector<const LadderModel*> models;
@@ -256,128 +353,65 @@ nlohmann::json run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
 
   SceneRenderer renderer(sc.scene, o.run.cache);
   const LadderContext context{sc, o, machine, methods, renderer};
-  nlohmann::json out;
-  out["scenario"] = sc.path;
-  out["code_version"] = code_version();
-  out["platform"] = machine.platform.name;
-  out["calibration_file"] = machine.calibration.file;
-  if (o.reference) out["reference"] = o.reference->file;
-  nlohmann::json rows = nlohmann::json::array();
+  AccuracyReport report{sc.path,
+                        machine.platform.name,
+                        machine.calibration.file,
+                        o.reference ? o.reference->file : std::string(),
+                        {},
+                        {}};
   for (const LadderModel* model : models) {
     StopOnSignal::throw_if_received();
-    nlohmann::json row;
-    row["model"] = model->name;
+    LadderRow row;
+    row.model = model->name;
     const auto t0 = clock::now();
-    LadderPrediction p;
     try {
-      p = model->predict(context);
+      row.prediction = model->predict(context);
     } catch (const Interrupted&) {
       throw;
     } catch (const std::runtime_error& e) { // say which rung: "case ... timed out" alone does not
       throw std::runtime_error(fmt::format("rung {}: {}", model->name, e.what()));
     }
-    row["cases"] = p.cases;
-    if (!p.status.empty()) row["status"] = p.status;
-    row["wall_s"] = since(t0);
-    rows.push_back(row);
+    row.wall_s = since(t0);
+    report.models.push_back(std::move(row));
   }
-  // ns-3 is known to be fragile here (TCP connection set-up, slow start, a bus model of the
-  // cluster): say plainly when it disagrees with the flow models by more than a factor of 3,
-  // and keep it out of the role of reference.
-  const nlohmann::json* cm02 = nullptr;
-  for (const auto& r : rows)
-    if (r["model"] == "simgrid-CM02") cm02 = &r;
-  for (auto& r : rows) {
-    if (r["model"] != "ns3" || r["cases"].empty() || !cm02) continue;
-    double worst = 1;
-    for (std::size_t i = 0; i < r["cases"].size() && i < (*cm02)["cases"].size(); ++i) {
-      const double a = r["cases"][i]["breakdown_ms"]["all"],
-                   b = (*cm02)["cases"][i]["breakdown_ms"]["all"];
-      if (a > 0 && b > 0) worst = std::max(worst, std::max(a / b, b / a));
-    }
-    r["ratio_to_cm02_worst"] = worst;
-    r["credible"] = worst <= 3.0;
-    if (worst > 3.0)
-      r["status"] = fmt::format("NOT CREDIBLE: up to {:.0f} x the CM02 time for the same trace "
-                                "(packet-level TCP on SimGrid's ns-3 cluster mapping)",
-                                worst);
-  }
-  // errors: against the paper where it has the case, else against the highest model that ran
-  const nlohmann::json* best = nullptr; // highest rung of the ladder that produced numbers
-  auto rung = [](const nlohmann::json& r) {
-    const auto& l = ladder_models();
-    return std::find(l.begin(), l.end(), r["model"].get<std::string>()) - l.begin();
-  };
-  for (const auto& r : rows)
-    if (!r["cases"].empty() && r.value("credible", true) && (!best || rung(r) > rung(*best)))
-      best = &r;
-  for (auto& r : rows) {
-    double sum = 0;
-    int count = 0;
-    for (auto& c : r["cases"]) {
-      const std::string method = c["method"];
-      const int n = c["n"];
-      double ref = std::nan("");
-      std::string against;
-      if (o.reference && o.reference->n == n && o.reference->rows.count(method)) {
-        ref = o.reference->rows.at(method).all;
-        against = "paper";
-      } else if (best) {
-        for (const auto& bc : (*best)["cases"])
-          if (bc["method"] == method && bc["n"] == n) ref = bc["breakdown_ms"]["all"];
-        against = (*best)["model"];
-      }
-      // n = 1 composites nothing: a model that also gives 0 is exact, not undefined
-      const double got = c["breakdown_ms"]["all"].get<double>();
-      const double err = ref > 0 ? got / ref - 1.0 : ref == 0 && got == 0 ? 0.0 : std::nan("");
-      c["error_vs_reference"] = err;
-      c["reference"] = against;
-      if (std::isfinite(err)) sum += std::fabs(err), ++count;
-    }
-    r["mean_abs_error"] = count ? sum / count : std::nan("");
-  }
-  out["models"] = rows;
-  out["fig11"] = fig11(sc, o);
+  check_ns3_against_cm02(report.models);
+  add_errors(report.models, o.reference);
+  report.fig11 = fig11(sc, o);
   StopOnSignal::throw_if_received(); // a signal in the last step still stops the command
-  return out;
+  return report;
 }
 
-std::string format_accuracy(const nlohmann::json& a) {
-  std::vector<const nlohmann::json*> rows;
-  for (const auto& r : a["models"])
+std::string format_accuracy(const AccuracyReport& a) {
+  std::vector<const LadderRow*> rows;
+  for (const LadderRow& r : a.models)
     rows.push_back(&r);
-  std::stable_sort(rows.begin(), rows.end(), [](const nlohmann::json* x, const nlohmann::json* y) {
-    return (*x)["wall_s"].get<double>() < (*y)["wall_s"].get<double>();
-  });
-  std::string s = fmt::format("accuracy of {} on {} (errors of T_all against {}), fastest first\n",
-                              a["scenario"].get<std::string>(), a["platform"].get<std::string>(),
-                              a.contains("reference") ? "the paper" : "the highest model that ran");
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const LadderRow* x, const LadderRow* y) { return x->wall_s < y->wall_s; });
+  std::string s =
+      fmt::format("accuracy of {} on {} (errors of T_all against {}), fastest first\n", a.scenario,
+                  a.platform, !a.reference.empty() ? "the paper" : "the highest model that ran");
   s += fmt::format("{:<18} {:>10} {:>12}   T_all per case, ms (error)\n", "model", "wall s",
                    "mean |err|");
-  for (const auto* r : rows) {
-    s += fmt::format("{:<18} {:>10.3f} ", (*r)["model"].get<std::string>(),
-                     (*r)["wall_s"].get<double>());
-    if ((*r)["cases"].empty()) {
-      s += fmt::format("{:>12}   {}\n", "-", (*r).value("status", std::string()));
+  for (const LadderRow* r : rows) {
+    s += fmt::format("{:<18} {:>10.3f} ", r->model, r->wall_s);
+    if (r->prediction.cases.empty()) {
+      s += fmt::format("{:>12}   {}\n", "-", r->prediction.status);
       continue;
     }
-    if (r->contains("status"))
-      s += fmt::format("{:>12}   {}\n{:<29} ", "", (*r)["status"].get<std::string>(), "");
-    s += fmt::format("{:>11.0f}%  ", 100 * (*r)["mean_abs_error"].get<double>());
-    for (const auto& c : (*r)["cases"])
-      s += fmt::format(" {} {:.1f} ({:+.0f}%)", c["method"].get<std::string>(),
-                       c["breakdown_ms"]["all"].get<double>(),
-                       100 * c["error_vs_reference"].get<double>());
+    if (!r->prediction.status.empty())
+      s += fmt::format("{:>12}   {}\n{:<29} ", "", r->prediction.status, "");
+    s += fmt::format("{:>11.0f}%  ", 100 * r->mean_abs_error);
+    for (const LadderCase& c : r->prediction.cases)
+      s += fmt::format(" {} {:.1f} ({:+.0f}%)", c.method, c.breakdown_ms.all(),
+                       100 * c.error_vs_reference);
     s += "\n";
   }
-  s += "\nFig. 11: pixels sent per processor, measured vs models (" +
-       a["fig11"][0]["method"].get<std::string>() + ")\n";
+  s += "\nFig. 11: pixels sent per processor, measured vs models (" + a.fig11[0].method + ")\n";
   s += fmt::format("{:>5} {:>12} {:>14} {:>16} {:>10}\n", "n", "measured", "Takeuchi p0=pn^-2/3",
                    "Takeuchi p0 meas.", "Ma");
-  for (const auto& f : a["fig11"])
-    s += fmt::format("{:>5} {:>12.0f} {:>14.0f} {:>16.0f} {:>10.0f}\n", f["n"].get<int>(),
-                     f["nall_measured"].get<double>(), f["nall_takeuchi_p0_model"].get<double>(),
-                     f["nall_takeuchi_p0_measured"].get<double>(), f["nall_ma"].get<double>());
+  for (const Fig11Point& f : a.fig11)
+    s += fmt::format("{:>5} {:>12.0f} {:>14.0f} {:>16.0f} {:>10.0f}\n", f.n, f.nall_measured,
+                     f.nall_takeuchi_p0_model, f.nall_takeuchi_p0_measured, f.nall_ma);
   return s;
 }
 

@@ -3,33 +3,25 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <map>
 
 namespace sortlast::app {
 
 namespace {
-const std::vector<std::string> kParts{"cpy", "syn", "com", "cal", "fin", "all"};
-
-std::map<std::string, nlohmann::json> cases_by_method(const nlohmann::json& results, int n) {
-  std::map<std::string, nlohmann::json> m;
-  for (const auto& c : results["cases"])
-    if (c["n"].get<int>() == n) m[c["method"].get<std::string>()] = c;
-  return m;
-}
-
-nlohmann::json error_summary(const nlohmann::json& rows, bool calibration) {
-  nlohmann::json s;
-  for (const std::string& part : kParts) {
+ErrorSummary error_summary(const std::vector<ComparisonRow>& rows, bool calibration) {
+  ErrorSummary s;
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i) {
     double sum = 0, worst = 0;
     int count = 0;
-    for (const auto& r : rows) {
-      if (r["calibration"].get<bool>() != calibration) continue;
-      const double e = std::fabs(r["relative_error"][part].get<double>());
+    for (const ComparisonRow& r : rows) {
+      if (r.calibration != calibration) continue;
+      const double e = std::fabs(r.relative_error[i]);
       sum += e;
       worst = std::max(worst, e);
       ++count;
     }
-    s[part] = {{"mean_abs", count ? sum / count : 0.0}, {"max_abs", worst}, {"rows", count}};
+    s.parts[i] = {count ? sum / count : 0.0, worst, count};
   }
   return s;
 }
@@ -39,148 +31,174 @@ double gap(const std::map<std::string, double>& t, const char* from, const char*
   if (a == t.end() || b == t.end() || a->second <= 0) return std::nan("");
   return b->second / a->second - 1.0;
 }
-} // namespace
 
-nlohmann::json compare_with_reference(const nlohmann::json& results, const ReferenceTable& ref) {
-  const auto ours = cases_by_method(results, ref.n);
-  std::vector<std::string> cal_rows =
-      results["machine"]["calibration_rows"].get<std::vector<std::string>>();
-  nlohmann::json rows = nlohmann::json::array();
-  std::map<std::string, double> our_all, paper_all;
-  for (const std::string& name : ref.order) {
-    const auto it = ours.find(name);
-    if (it == ours.end()) continue;
-    nlohmann::json row;
-    row["method"] = name;
-    row["calibration"] = std::find(cal_rows.begin(), cal_rows.end(), name) != cal_rows.end();
-    for (const std::string& part : kParts) {
-      const double o = it->second["breakdown_ms"][part].get<double>(),
-                   p = ref.rows.at(name).part(part);
-      row["ours_ms"][part] = o;
-      row["paper_ms"][part] = p;
-      row["relative_error"][part] = p > 0 ? o / p - 1.0 : 0.0;
-    }
-    our_all[name] = row["ours_ms"]["all"];
-    paper_all[name] = row["paper_ms"]["all"];
-    rows.push_back(row);
-  }
-  nlohmann::json c;
-  c["rows"] = rows;
-  c["held_out"] = error_summary(rows, false);
-  c["calibration"] = error_summary(rows, true);
-  // the calibration's own cross-validation: each row's T_all from a fit on all the others
-  double loo_sum = 0, loo_worst = 0;
-  int loo_rows = 0;
-  for (const auto& l :
-       results["machine"].value("calibration_leave_one_out", nlohmann::json::array())) {
-    const double e = std::fabs(l["predicted_ms"].get<double>() / l["paper_ms"].get<double>() - 1.0);
-    loo_sum += e;
-    loo_worst = std::max(loo_worst, e);
-    ++loo_rows;
-  }
-  c["leave_one_out"] = {{"mean_abs", loo_rows ? loo_sum / loo_rows : 0.0},
-                        {"max_abs", loo_worst},
-                        {"rows", loo_rows}};
+Ranking ranking(const std::map<std::string, double>& our_all,
+                std::map<std::string, double>& paper_all) {
   auto order = [](const std::map<std::string, double>& t) {
     std::vector<std::string> names;
+    names.reserve(t.size());
     for (const auto& [k, v] : t)
       names.push_back(k);
     std::stable_sort(names.begin(), names.end(),
                      [&](const auto& a, const auto& b) { return t.at(a) > t.at(b); });
     return names;
   };
-  c["ranking"] = {{"ours", order(our_all)}, {"paper", order(paper_all)}};
-  // pairs in the same order in both rankings (Kendall's concordance)
-  int concordant = 0, pairs = 0;
+  Ranking r{order(our_all), order(paper_all)};
   for (const auto& [a, oa] : our_all)
     for (const auto& [b, ob] : our_all)
       if (a < b) {
-        ++pairs;
-        concordant += ((oa - ob) * (paper_all[a] - paper_all[b]) > 0) ? 1 : 0;
+        ++r.pairs;
+        r.concordant_pairs += ((oa - ob) * (paper_all[a] - paper_all[b]) > 0) ? 1 : 0;
       }
-  c["ranking"]["concordant_pairs"] = concordant;
-  c["ranking"]["pairs"] = pairs;
-  const std::pair<const char*, const char*> gaps[] = {{"BS", "BSLBR"},
-                                                      {"BSLBR", "BSLMBR"},
-                                                      {"BSLMBR", "BSLMBRC"},
-                                                      {"BS", "BSBRC"},
-                                                      {"BSLBR", "BSLBRC"}};
-  for (const auto& [from, to] : gaps)
-    c["gaps"].push_back({{"from", from},
-                         {"to", to},
-                         {"ours", gap(our_all, from, to)},
-                         {"paper", gap(paper_all, from, to)}});
+  return r;
+}
+
+nlohmann::json to_json(const ErrorSummary::Part& p) {
+  return {{"mean_abs", p.mean_abs}, {"max_abs", p.max_abs}, {"rows", p.rows}};
+}
+nlohmann::json to_json(const ErrorSummary& s) {
+  nlohmann::json j;
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
+    j[kBreakdownParts[i]] = to_json(s.parts[i]);
+  return j;
+}
+} // namespace
+
+nlohmann::json to_json(const TableComparison& c) {
+  nlohmann::json j;
+  j["rows"] = nlohmann::json::array();
+  for (const ComparisonRow& r : c.rows)
+    j["rows"].push_back({{"method", r.method},
+                         {"calibration", r.calibration},
+                         {"ours_ms", to_json(r.ours)},
+                         {"paper_ms", to_json(r.paper)},
+                         {"relative_error", to_json(r.relative_error)}});
+  j["held_out"] = to_json(c.held_out);
+  j["calibration"] = to_json(c.calibration);
+  j["leave_one_out"] = to_json(c.leave_one_out);
+  j["ranking"] = {{"ours", c.ranking.ours},
+                  {"paper", c.ranking.paper},
+                  {"concordant_pairs", c.ranking.concordant_pairs},
+                  {"pairs", c.ranking.pairs}};
+  for (const MethodGap& g : c.gaps)
+    j["gaps"].push_back({{"from", g.from}, {"to", g.to}, {"ours", g.ours}, {"paper", g.paper}});
+  return j;
+}
+
+TableComparison compare_with_reference(const ScenarioResults& results, const ReferenceTable& ref) {
+  std::map<std::string, const CaseResult*> ours;
+  for (const CaseResult& c : results.cases)
+    if (c.n == ref.n) ours[c.method] = &c;
+  const std::vector<std::string>& cal_rows = results.machine.calibration.rows;
+  TableComparison c;
+  std::map<std::string, double> our_all, paper_all;
+  for (const std::string& name : ref.order) {
+    const auto it = ours.find(name);
+    if (it == ours.end()) continue;
+    ComparisonRow row;
+    row.method = name;
+    row.calibration = std::find(cal_rows.begin(), cal_rows.end(), name) != cal_rows.end();
+    for (std::size_t i = 0; i < kBreakdownPartCount; ++i) {
+      const double o = it->second->breakdown_ms[i], p = ref.rows.at(name).part(kBreakdownParts[i]);
+      row.ours[i] = o;
+      row.paper[i] = p;
+      row.relative_error[i] = p > 0 ? o / p - 1.0 : 0.0;
+    }
+    our_all[name] = row.ours.all();
+    paper_all[name] = row.paper.all();
+    c.rows.push_back(row);
+  }
+  c.held_out = error_summary(c.rows, false);
+  c.calibration = error_summary(c.rows, true);
+  double loo_sum = 0;
+  for (const auto& l : results.machine.calibration.leave_one_out) {
+    const double e = std::fabs(l.predicted_ms / l.paper_ms - 1.0);
+    loo_sum += e;
+    c.leave_one_out.max_abs = std::max(c.leave_one_out.max_abs, e);
+    ++c.leave_one_out.rows;
+  }
+  c.leave_one_out.mean_abs = c.leave_one_out.rows ? loo_sum / c.leave_one_out.rows : 0.0;
+  c.ranking = ranking(our_all, paper_all);
+  for (const auto& [from, to] : {std::pair{"BS", "BSLBR"},
+                                 {"BSLBR", "BSLMBR"},
+                                 {"BSLMBR", "BSLMBRC"},
+                                 {"BS", "BSBRC"},
+                                 {"BSLBR", "BSLBRC"}})
+    c.gaps.push_back({from, to, gap(our_all, from, to), gap(paper_all, from, to)});
   return c;
 }
 
-std::string format_comparison(const nlohmann::json& results, const nlohmann::json& c,
+namespace {
+// One method's three lines: ours, the paper's, and the relative error.
+std::string format_row(const ComparisonRow& r) {
+  std::string s = fmt::format("{:<9} {:<6}", r.method + (r.calibration ? " *" : ""), "ours");
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
+    s += fmt::format(" {:>8.2f}", r.ours[i]);
+  s += fmt::format("\n{:<9} {:<6}", "", "paper");
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
+    s += fmt::format(" {:>8.2f}", r.paper[i]);
+  s += fmt::format("\n{:<9} {:<6}", "", "error");
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i) // rounded first: no "-0%" is printed
+    s += fmt::format(" {:>7.0f}%", std::round(100 * r.relative_error[i]) + 0.0);
+  return s + "\n";
+}
+
+// The error summaries, the leave-one-out line and whether a fitted constant is on a bound.
+std::string format_errors(const ScenarioResults& results, const TableComparison& c) {
+  std::string s;
+  auto summary = [&](const ErrorSummary& h, const char* title) {
+    if (h.all().rows == 0) return;
+    s += fmt::format(
+        "\n{} ({} rows): mean |error| of T_all {:.0f} %, worst {:.0f} %; per part mean |error|:",
+        title, h.all().rows, 100 * h.all().mean_abs, 100 * h.all().max_abs);
+    for (std::size_t i = 0; i + 1 < kBreakdownPartCount; ++i)
+      s += fmt::format(" T_{} {:.0f} %", kBreakdownParts[i], 100 * h.parts[i].mean_abs);
+  };
+  summary(c.held_out, "HELD-OUT");
+  summary(c.calibration, "calibration");
+  if (c.leave_one_out.rows > 0)
+    s += fmt::format("\nleave-one-row-out ({} rows, each predicted by a fit on all the others; "
+                     "from the calibration file): mean |error| of T_all {:.0f} %, worst {:.0f} %",
+                     c.leave_one_out.rows, 100 * c.leave_one_out.mean_abs,
+                     100 * c.leave_one_out.max_abs);
+  // a fitted constant on its bound means the scene or the model is wrong: say so, one line
+  const sim::Calibration& cal = results.machine.calibration;
+  if (!cal.rows.empty())
+    s += cal.at_bound.empty() ? std::string("\ncalibration: no fitted constant on a bound")
+                              : fmt::format("\ncalibration ON A BOUND (scene or model wrong): {}",
+                                            fmt::join(cal.at_bound, "; "));
+  return s;
+}
+} // namespace
+
+std::string format_comparison(const ScenarioResults& results, const TableComparison& c,
                               const ReferenceTable& ref) {
   std::string s;
-  const auto& m = results["machine"];
+  const MachineSpec& m = results.machine;
   s += fmt::format("Table 2 reproduction: {} n = {}, platform {}, model {}, costs {}\n",
-                   results["cases"].empty() ? "" : results["cases"][0]["volume"].get<std::string>(),
-                   ref.n, m["platform"].get<std::string>(), m["model"].get<std::string>(),
-                   m["calibration_file"].get<std::string>());
+                   results.cases.empty() ? "" : results.cases[0].volume, ref.n, m.platform.name,
+                   m.model, m.calibration.file);
   s += fmt::format("reference: {}   (* = row used for calibration; all other rows are held out)\n",
                    ref.file);
   s += "simulated milliseconds, means over processors and views; rows in the paper's order\n\n";
   s += fmt::format("{:<9} {:<6}", "method", "");
-  for (const std::string& p : kParts)
-    s += fmt::format(" {:>8}", "T_" + p);
+  for (const char* p : kBreakdownParts)
+    s += fmt::format(" {:>8}", std::string("T_") + p);
   s += "\n";
-  for (const auto& r : c["rows"]) {
-    const std::string name =
-        r["method"].get<std::string>() + (r["calibration"].get<bool>() ? " *" : "");
-    s += fmt::format("{:<9} {:<6}", name, "ours");
-    for (const std::string& p : kParts)
-      s += fmt::format(" {:>8.2f}", r["ours_ms"][p].get<double>());
-    s += fmt::format("\n{:<9} {:<6}", "", "paper");
-    for (const std::string& p : kParts)
-      s += fmt::format(" {:>8.2f}", r["paper_ms"][p].get<double>());
-    s += fmt::format("\n{:<9} {:<6}", "", "error");
-    for (const std::string& p : kParts) // rounded first, so that no "-0%" is printed
-      s += fmt::format(" {:>7.0f}%", std::round(100 * r["relative_error"][p].get<double>()) + 0.0);
-    s += "\n";
-  }
-  auto summary = [&](const char* key, const char* title) {
-    const auto& h = c[key];
-    if (h["all"]["rows"].get<int>() == 0) return;
-    s += fmt::format(
-        "\n{} ({} rows): mean |error| of T_all {:.0f} %, worst {:.0f} %; per part mean |error|:",
-        title, h["all"]["rows"].get<int>(), 100 * h["all"]["mean_abs"].get<double>(),
-        100 * h["all"]["max_abs"].get<double>());
-    for (const std::string& p : kParts)
-      if (p != "all") s += fmt::format(" T_{} {:.0f} %", p, 100 * h[p]["mean_abs"].get<double>());
-  };
-  summary("held_out", "HELD-OUT");
-  summary("calibration", "calibration");
-  if (c["leave_one_out"]["rows"].get<int>() > 0)
-    s += fmt::format("\nleave-one-row-out ({} rows, each predicted by a fit on all the others; "
-                     "from the calibration file): mean |error| of T_all {:.0f} %, worst {:.0f} %",
-                     c["leave_one_out"]["rows"].get<int>(),
-                     100 * c["leave_one_out"]["mean_abs"].get<double>(),
-                     100 * c["leave_one_out"]["max_abs"].get<double>());
-  // a fitted constant on its bound means the scene or the model is wrong: say so, one line
-  if (!m["calibration_rows"].empty()) {
-    const auto on_bound =
-        m.value("calibration_at_bound", nlohmann::json::array()).get<std::vector<std::string>>();
-    s += on_bound.empty() ? std::string("\ncalibration: no fitted constant on a bound")
-                          : fmt::format("\ncalibration ON A BOUND (scene or model wrong): {}",
-                                        fmt::join(on_bound, "; "));
-  }
+  for (const ComparisonRow& r : c.rows)
+    s += format_row(r);
+  s += format_errors(results, c);
   s += fmt::format("\n\nranking by T_all, slowest first: ours  {}\n",
-                   fmt::join(c["ranking"]["ours"].get<std::vector<std::string>>(), " > "));
-  s += fmt::format("                                 paper {}\n",
-                   fmt::join(c["ranking"]["paper"].get<std::vector<std::string>>(), " > "));
-  s += fmt::format("pairs in the same order: {} of {}\n",
-                   c["ranking"]["concordant_pairs"].get<int>(), c["ranking"]["pairs"].get<int>());
+                   fmt::join(c.ranking.ours, " > "));
+  s +=
+      fmt::format("                                 paper {}\n", fmt::join(c.ranking.paper, " > "));
+  s += fmt::format("pairs in the same order: {} of {}\n", c.ranking.concordant_pairs,
+                   c.ranking.pairs);
   s += "relative change of T_all:";
-  for (const auto& g : c["gaps"])
-    s += fmt::format("  {} -> {}: ours {:+.0f} %, paper {:+.0f} %;", g["from"].get<std::string>(),
-                     g["to"].get<std::string>(), 100 * g["ours"].get<double>(),
-                     100 * g["paper"].get<double>());
-  s += "\n";
-  return s;
+  for (const MethodGap& g : c.gaps)
+    s += fmt::format("  {} -> {}: ours {:+.0f} %, paper {:+.0f} %;", g.from, g.to, 100 * g.ours,
+                     100 * g.paper);
+  return s + "\n";
 }
 
 } // namespace sortlast::app

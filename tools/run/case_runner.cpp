@@ -91,15 +91,15 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   return simulate_prepared(sc, machine, prepared, renderer, cache);
 }
 
-nlohmann::json run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
-                        const CacheOptions& cache) {
+CaseDocument run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
+                      const CacheOptions& cache) {
   const auto t0 = std::chrono::steady_clock::now();
   const SimulatedCase run = simulate_case(sc, spec, overrides, cache);
   return case_document(
       spec, run, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
 
-nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s) {
+CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s) {
   // per seed, every processor's breakdown; per round, the bytes each processor sent
   std::vector<std::vector<sim::Breakdown>> seeds{sim::breakdowns(run.timelines)};
   for (const auto& other : run.other_seeds)

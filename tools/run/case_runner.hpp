@@ -53,10 +53,10 @@ PreparedCase prepare_case(const Scenario& scenario, SceneRenderer& renderer, con
 SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& machine,
                                 const PreparedCase& prepared, SceneRenderer& renderer,
                                 const CacheOptions& cache);
-// The case document of a simulated case (see kCaseSchema); wall_s is the only wall-clock field.
-nlohmann::json case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
+// The case document of a simulated case (case_result.hpp); wall_s is its only wall-clock field.
+CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
 
-nlohmann::json run_case(const Scenario& scenario, const CaseSpec& spec,
-                        const RunOverrides& overrides, const CacheOptions& cache);
+CaseDocument run_case(const Scenario& scenario, const CaseSpec& spec, const RunOverrides& overrides,
+                      const CacheOptions& cache);
 
 } // namespace sortlast::app

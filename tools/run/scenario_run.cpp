@@ -22,7 +22,7 @@ namespace sortlast::app {
 namespace {
 // The path every case took before fork_pool: this program run again per case (`sortlast case`),
 // kept to measure the forked path against and to check that both give the same results.
-std::map<std::pair<int, std::string>, std::vector<nlohmann::json>>
+std::map<std::pair<int, std::string>, std::vector<CaseDocument>>
 run_cases_per_process(const Scenario& sc, const RunOptions& o,
                       const std::vector<std::string>& methods,
                       const std::function<void()>& progress, std::size_t& total) {
@@ -63,10 +63,10 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
     std::filesystem::remove_all(tmp_dir);
     throw;
   }
-  std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+  std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
   try {
     for (const Job& j : jobs)
-      grouped[{j.n, j.method}].push_back(read_case_result(j.out));
+      grouped[{j.n, j.method}].push_back(read_case_document(j.out));
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -100,12 +100,12 @@ void render_scenario(const Scenario& sc, const RunOptions& o,
 
 // One forked child per case (process_pool.hpp): the scenario, schedules and work traces are
 // prepared here once and inherited; each child builds its own engine.
-std::map<std::pair<int, std::string>, std::vector<nlohmann::json>>
+std::map<std::pair<int, std::string>, std::vector<CaseDocument>>
 run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& machine,
                  const std::vector<std::string>& methods, const std::function<void()>& progress,
                  std::size_t& total) {
   const int views = sc.scene.sweep.views;
-  std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+  std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
   SceneRenderer renderer(sc.scene, o.cache);
   std::vector<PreparedCase> cases;
   for (int n : sc.run.n)
@@ -115,15 +115,16 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
         StopOnSignal::throw_if_received();
       }
   total = cases.size();
-  std::vector<nlohmann::json> docs(cases.size());
+  std::vector<CaseDocument> docs(cases.size());
   ForkJobs jobs;
   jobs.count = cases.size();
   jobs.work = [&](std::size_t i) {
     const auto c0 = std::chrono::steady_clock::now();
     const SimulatedCase run = simulate_prepared(sc, machine, cases[i], renderer, o.cache);
-    return case_document(
-               cases[i].spec, run,
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count())
+    return to_json(
+               case_document(
+                   cases[i].spec, run,
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count()))
         .dump();
   };
   jobs.label = [&](std::size_t i) {
@@ -138,8 +139,7 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
       throw std::runtime_error(
           fmt::format("case {}: unreadable result ({})", jobs.label(i), e.what()));
     }
-    check_case_result(j, jobs.label(i));
-    docs[i] = std::move(j);
+    docs[i] = case_document_from_json(j, jobs.label(i));
     progress();
   };
   jobs.timeout_s = o.case_timeout_s;
@@ -150,7 +150,8 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
 }
 
 // The results' "machine": everything that fixes the simulated machine.
-nlohmann::json machine_document(const Scenario& sc, const MachineSpec& machine) {
+nlohmann::json machine_document(const ScenarioResults& results) {
+  const MachineSpec& machine = results.machine;
   nlohmann::json r;
   r["machine"] = {{"platform", machine.platform.name},
                   {"platform_file", machine.platform.file},
@@ -158,10 +159,10 @@ nlohmann::json machine_document(const Scenario& sc, const MachineSpec& machine) 
                   {"latency_s", machine.platform.latency_s},
                   {"backbone", machine.platform.backbone},
                   {"model", machine.model},
-                  {"crosstraffic", sc.run.crosstraffic},
-                  {"surf_precision_s", sc.run.precision.clock_s},
-                  {"maxmin_precision", sc.run.precision.sharing},
-                  {"processors_per_node", sc.run.processors_per_node},
+                  {"crosstraffic", results.crosstraffic},
+                  {"surf_precision_s", results.precision.clock_s},
+                  {"maxmin_precision", results.precision.sharing},
+                  {"processors_per_node", results.processors_per_node},
                   {"calibration_file", machine.calibration.file},
                   {"calibration_rows", machine.calibration.rows},
                   {"calibration_command", machine.calibration.command},
@@ -198,7 +199,19 @@ nlohmann::json machine_document(const Scenario& sc, const MachineSpec& machine) 
 
 } // namespace
 
-nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
+nlohmann::json to_json(const ScenarioResults& results) {
+  nlohmann::json r;
+  r["scenario"] = results.scenario;
+  r["code_version"] = code_version();
+  r["machine"] = machine_document(results);
+  r["cases"] = nlohmann::json::array();
+  for (const CaseResult& c : results.cases)
+    r["cases"].push_back(to_json(c));
+  r["wall_s"] = results.wall_s;
+  return r;
+}
+
+ScenarioResults run_scenario(const Scenario& sc, const RunOptions& o) {
   // Ctrl-C or SIGTERM at any phase (rendering, preparing, simulating) stops the run between two
   // steps with Interrupted: no result is written, every finished cache entry stays usable
   const StopOnSignal stop;
@@ -219,15 +232,16 @@ nlohmann::json run_scenario(const Scenario& sc, const RunOptions& o) {
   auto grouped = o.per_process ? run_cases_per_process(sc, o, methods, progress, total)
                                : run_cases_forked(sc, o, machine, methods, progress, total);
 
-  nlohmann::json r;
-  r["scenario"] = sc.path;
-  r["code_version"] = code_version();
-  r["machine"] = machine_document(sc, machine);
-  r["cases"] = nlohmann::json::array();
+  ScenarioResults r;
+  r.scenario = sc.path;
+  r.machine = machine;
+  r.crosstraffic = sc.run.crosstraffic;
+  r.precision = sc.run.precision;
+  r.processors_per_node = sc.run.processors_per_node;
   for (int n : sc.run.n)
     for (const std::string& m : methods)
-      r["cases"].push_back(aggregate_case(sc, machine, grouped[{n, m}]));
-  r["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.cases.push_back(aggregate_case(sc, machine, grouped[{n, m}]));
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   StopOnSignal::throw_if_received(); // a signal in the last step still stops the command
   return r;
 }

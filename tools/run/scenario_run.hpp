@@ -19,7 +19,20 @@ struct RunOptions {
   double case_timeout_s = 1800;
 };
 
-// The results document: {"scenario", "code_version", "machine", "cases": [...], "wall_s"}.
-nlohmann::json run_scenario(const Scenario& scenario, const RunOptions& options);
+// A scenario's results: the machine it ran on and one aggregate per (method, n).
+struct ScenarioResults {
+  std::string scenario; // its file
+  MachineSpec machine;
+  // the run's engine settings that the machine document names beside the machine
+  bool crosstraffic = true;
+  sim::EnginePrecision precision;
+  int processors_per_node = 1;
+  std::vector<CaseResult> cases; // per n, per method: the scenario's order
+  double wall_s = 0;
+};
+// The results file: {"scenario", "code_version", "machine", "cases": [...], "wall_s"}.
+nlohmann::json to_json(const ScenarioResults& results);
+
+ScenarioResults run_scenario(const Scenario& scenario, const RunOptions& options);
 
 } // namespace sortlast::app

@@ -159,7 +159,7 @@ std::string scene_signature(const Scenario& sc) {
 
 // A dag-model case as the document a simulated case gives (case_runner.hpp's schema): the
 // ladder's task graph over the recorded trace, in this process.
-nlohmann::json dag_case_document(const SweepPoint& p, const PreparedCase& c) {
+CaseDocument dag_case_document(const SweepPoint& p, const PreparedCase& c) {
   const auto t0 = Clock::now();
   if (!c.trace)
     throw std::runtime_error(fmt::format(
@@ -337,7 +337,7 @@ private:
       const auto c0 = Clock::now();
       const SimulatedCase run = simulate_prepared(c.point->scenario, c.point->machine, *c.prepared,
                                                   renderer_for(*c.point), o_.cache);
-      return case_document(c.prepared->spec, run, since(c0)).dump();
+      return to_json(case_document(c.prepared->spec, run, since(c0))).dump();
     };
     fj.label = [this](std::size_t j) {
       const CaseRef& c = point_cases_[jobs_[j].point][jobs_[j].slot];
@@ -351,23 +351,22 @@ private:
       } catch (const nlohmann::json::parse_error& e) {
         throw std::runtime_error(fmt::format("{}: unreadable result ({})", label(j), e.what()));
       }
-      check_case_result(doc, label(j));
-      case_done(jobs_[j].point, jobs_[j].slot, std::move(doc));
+      case_done(jobs_[j].point, jobs_[j].slot, case_document_from_json(doc, label(j)));
     };
     return fj;
   }
 
   // A point's case is in: once they all are, the point's record is written.
-  void case_done(std::size_t i, std::size_t slot, nlohmann::json&& doc) {
+  void case_done(std::size_t i, std::size_t slot, CaseDocument&& doc) {
     docs_[i][slot] = std::move(doc);
     ++summary_.cases_run;
     if (--missing_cases_[i] > 0) return;
     const SweepPoint& p = *todo_[i];
-    std::map<std::pair<int, std::string>, std::vector<nlohmann::json>> grouped;
+    std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
     double wall = 0;
     for (std::size_t k = 0; k < point_cases_[i].size(); ++k) {
       const CaseSpec& spec = point_cases_[i][k].prepared->spec;
-      wall += docs_[i][k]["wall_s"].get<double>();
+      wall += docs_[i][k].wall_s;
       grouped[{spec.n, spec.method}].push_back(std::move(docs_[i][k]));
     }
     docs_[i].clear();
@@ -376,7 +375,7 @@ private:
     record["cases"] = nlohmann::json::array();
     for (int n : p.scenario.run.n)
       for (const std::string& m : p.scenario.run.methods)
-        record["cases"].push_back(aggregate_case(p.scenario, p.machine, grouped[{n, m}]));
+        record["cases"].push_back(to_json(aggregate_case(p.scenario, p.machine, grouped[{n, m}])));
     record["wall_s"] = wall;
     std::string line = record.dump();
     stream_->append(line);
@@ -396,7 +395,7 @@ private:
   std::map<std::string, const SweepPoint*> first_user_;
   std::vector<std::vector<CaseRef>> point_cases_;
   std::vector<Job> jobs_; // the forked replays: every case of the points that are not dag
-  std::vector<std::vector<nlohmann::json>> docs_;
+  std::vector<std::vector<CaseDocument>> docs_;
   std::vector<std::size_t> missing_cases_;
   std::unique_ptr<RecordStream> stream_;
   std::unique_ptr<Progress> progress_;

@@ -49,10 +49,11 @@ void register_accuracy(CLI::App& app) {
       a.reference = app::load_reference(reference);
       app::check_reference_scenario(*a.reference, sc.run.n, sc.path);
     }
-    const nlohmann::json j = app::run_accuracy(sc, a);
+    const app::AccuracyReport report = app::run_accuracy(sc, a);
     if (!o->out.empty())
-      app::write_atomically(o->out, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
-    fmt::print("{}", app::format_accuracy(j));
+      app::write_atomically(o->out,
+                            [&](std::ostream& os) { os << to_json(report).dump(2) << '\n'; });
+    fmt::print("{}", app::format_accuracy(report));
   });
 }
 

@@ -29,7 +29,7 @@ void register_case(CLI::App& app) {
   add_machine_options(cmd, o->overrides);
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
-    const nlohmann::json j = app::run_case(sc, o->spec, o->overrides, o->cache);
+    const nlohmann::json j = app::to_json(app::run_case(sc, o->spec, o->overrides, o->cache));
     app::write_atomically(o->out, [&](std::ostream& os) { os << j.dump() << '\n'; });
   });
 }

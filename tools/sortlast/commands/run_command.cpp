@@ -14,15 +14,13 @@ struct RunCommandOptions {
   app::RunOptions run;
 };
 
-void print_summary(const nlohmann::json& results) {
+void print_summary(const app::ScenarioResults& results) {
   fmt::print("{:<8} {:>5} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}   {}\n", "method", "n", "T_cpy",
              "T_syn", "T_com", "T_cal", "T_fin", "T_all", "(ms, mean over processors and views)");
-  for (const auto& c : results["cases"]) {
-    const auto& b = c["breakdown_ms"];
-    fmt::print("{:<8} {:>5} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}\n",
-               c["method"].get<std::string>(), c["n"].get<int>(), b["cpy"].get<double>(),
-               b["syn"].get<double>(), b["com"].get<double>(), b["cal"].get<double>(),
-               b["fin"].get<double>(), b["all"].get<double>());
+  for (const app::CaseResult& c : results.cases) {
+    const app::BreakdownMs& b = c.breakdown_ms;
+    fmt::print("{:<8} {:>5} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}\n", c.method, c.n,
+               b[0], b[1], b[2], b[3], b[4], b[5]);
   }
 }
 } // namespace
@@ -37,13 +35,12 @@ void register_run(CLI::App& app) {
   add_run_options(cmd, o->run);
   cmd->callback([o] {
     const app::Scenario sc = app::load_scenario(o->scenario);
-    const nlohmann::json results = app::run_scenario(sc, o->run);
+    const app::ScenarioResults results = app::run_scenario(sc, o->run);
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
     if (!out.empty())
-      app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
+      app::write_atomically(out, [&](std::ostream& os) { os << to_json(results).dump(2) << '\n'; });
     print_summary(results);
-    fmt::print("wall {:.1f} s{}\n", results["wall_s"].get<double>(),
-               out.empty() ? "" : ", results in " + out);
+    fmt::print("wall {:.1f} s{}\n", results.wall_s, out.empty() ? "" : ", results in " + out);
   });
 }
 

@@ -39,16 +39,16 @@ void register_table2(CLI::App& app) {
     app::check_reference_scenario(ref, sc.run.n, sc.path);
     app::RunOptions run = o->run;
     run.methods = ref.order;
-    nlohmann::json results = app::run_scenario(sc, run);
-    const nlohmann::json comparison = app::compare_with_reference(results, ref);
-    results["comparison"] = comparison;
-    results["comparison"]["reference"] = ref.file;
+    const app::ScenarioResults results = app::run_scenario(sc, run);
+    const app::TableComparison comparison = app::compare_with_reference(results, ref);
+    nlohmann::json file = to_json(results);
+    file["comparison"] = to_json(comparison);
+    file["comparison"]["reference"] = ref.file;
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
     if (!out.empty())
-      app::write_atomically(out, [&](std::ostream& os) { os << results.dump(2) << '\n'; });
+      app::write_atomically(out, [&](std::ostream& os) { os << file.dump(2) << '\n'; });
     fmt::print("{}", app::format_comparison(results, comparison, ref));
-    fmt::print("wall {:.1f} s{}\n", results["wall_s"].get<double>(),
-               out.empty() ? "" : ", results in " + out);
+    fmt::print("wall {:.1f} s{}\n", results.wall_s, out.empty() ? "" : ", results in " + out);
   });
 }
 
