@@ -1,10 +1,15 @@
 // Platform and calibration files: the shipped ones load, broken ones are named precisely.
 #include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
+#include "sim/model/toml_file.hpp"
 #include "tests/support/temp_dir.hpp"
 
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
 
 using namespace sortlast::sim;
 using Catch::Matchers::Contains;
@@ -115,4 +120,43 @@ TEST_CASE("broken platform and calibration files are named precisely", "[platfor
                       Contains("costs.warp: unknown"));
   REQUIRE_THROWS_WITH(load_calibration(dir.file("none.toml")),
                       Contains("no such calibration file"));
+}
+
+namespace {
+// The message a reader's failure raises.
+template <class F> std::string failure_of(F&& f) {
+  try {
+    f();
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+} // namespace
+
+TEST_CASE("the TOML reader names the file and line and key of every problem", "[platform]") {
+  const toml::table t = toml::parse(std::string_view("n = 4294967297\nx = \"a\"\n[sub]\nk = 1\n"),
+                                    std::string_view("f.toml"));
+  TomlReader r("f.toml", t, "run");
+  // an integer that int cannot hold is refused, not wrapped to 1
+  REQUIRE(failure_of([&] { r.get<int>("n", "an integer"); }) ==
+          "f.toml:1: run.n: expected an integer (got 4294967297, out of range)");
+  REQUIRE(r.get<std::int64_t>("n", "an integer") == 4294967297LL);
+  REQUIRE(failure_of([&] { r.get<double>("x", "a number"); }) ==
+          "f.toml:2: run.x: expected a number");
+  // absent: nullopt, or the table's line for a required positive number
+  REQUIRE_FALSE(r.get<double>("absent", "a number"));
+  REQUIRE(failure_of([&] { r.positive("rate"); }) ==
+          "f.toml:1: run.rate: missing (a positive number)");
+  // what was not asked for is unknown: "sub" here
+  REQUIRE(failure_of([&] { r.reject_unknown(); }) == "f.toml:3: run.sub: unknown key");
+  const TomlReader sub = r.nested(*r.subtable("sub"), "run.sub");
+  REQUIRE(failure_of([&] { sub.reject_unknown(std::vector<std::string>{"j"}); }) ==
+          "f.toml:4: run.sub.k: unknown key");
+  // a key patched in by a sweep has no line in this file: the message says none
+  toml::table patched;
+  patched.insert("zz", 1);
+  const TomlReader p("f.toml", patched, "network");
+  REQUIRE(failure_of([&] { p.reject_unknown(std::vector<std::string>{}); }) ==
+          "f.toml: network.zz: unknown key");
 }

@@ -104,6 +104,26 @@ TEST_CASE("case file: another schema is rejected with a message naming the file"
   INFO(e);
   REQUIRE(e.find("bytes_per_round_per_proc[1]") != std::string::npos);
 
+  // the scalars are typed too: a string error, a fractional byte count, a negative total
+  j = two_processor_case();
+  j["image_max_abs_error"] = "small";
+  const std::string text_error = dir.write("text_error.json", j.dump());
+  REQUIRE(error_of(text_error) == text_error + ": case file has no number \"image_max_abs_error\"");
+  j = two_processor_case();
+  j["bytes_per_round_per_proc"][0][1] = 300.5;
+  const std::string half_byte = dir.write("half_byte.json", j.dump());
+  REQUIRE(error_of(half_byte) ==
+          half_byte + ": case file bytes_per_round_per_proc[0] holds 300.5, not a byte count");
+  j = two_processor_case();
+  j["bytes_sent_total"] = -1;
+  const std::string negative = dir.write("negative.json", j.dump());
+  REQUIRE(error_of(negative) ==
+          negative + ": case file has no count (an integer >= 0) \"bytes_sent_total\"");
+  j = two_processor_case();
+  j["seeds"] = 3; // but two draws listed
+  const std::string seeds = dir.write("seeds.json", j.dump());
+  REQUIRE(error_of(seeds).find("seeds = 3 but 2 entries") != std::string::npos);
+
   const std::string broken = dir.write("broken.json", "{\"schema\": 3,");
   REQUIRE(error_of(broken).rfind(broken + ": case file is not valid JSON", 0) == 0);
   REQUIRE(error_of(dir.file("absent.json")).rfind(dir.file("absent.json") + ": ", 0) == 0);
