@@ -57,6 +57,32 @@ nlohmann::json machine(MPI_Comm comm) {
       {"clock", fmt::format("MPI_Wtime (tick {:g} s), offsets to rank 0 estimated", MPI_Wtick())}};
 }
 
+// --check-trace: what MPI sent against what the kernels counted, T_all the same on every rank
+// (their parts tile the frame), and the work trace against the simulator's; `mismatches` gets
+// one line per failure, named by `where`.
+void check_trace(const mpi::MpiCase& run, const std::string& where,
+                 std::vector<std::string>& mismatches) {
+  const app::CaseDocument& doc = run.doc;
+  if (run.wire_bytes_sent_total != doc.bytes_counted_total)
+    mismatches.push_back(fmt::format("{}: {} bytes went to MPI, {} counted", where,
+                                     run.wire_bytes_sent_total, doc.bytes_counted_total));
+  double lo = 1e300, hi = -1e300;
+  for (const app::BreakdownMs& p : doc.per_proc) {
+    lo = std::min(lo, p.all());
+    hi = std::max(hi, p.all());
+  }
+  if (hi - lo > 1e-9 * std::max(1.0, hi))
+    mismatches.push_back(fmt::format("{}: T_all from {} to {} ms across ranks", where, lo, hi));
+  if (run.trace_matches_simulator != true)
+    mismatches.push_back(fmt::format(
+        "{}: {}", where,
+        !run.trace_matches_simulator
+            ? std::string("no simulator trace in the cache (run `sortlast run` on the scenario "
+                          "first)")
+        : run.trace_mismatch.empty() ? std::string("differs")
+                                     : run.trace_mismatch));
+}
+
 int run(const Options& o) {
   MPI_Comm comm = MPI_COMM_WORLD;
   int rank = 0, size = 1;
@@ -97,31 +123,10 @@ int run(const Options& o) {
       const app::CaseSpec spec{name, size, v};
       const std::optional<mpi::MpiCase> run = mpi::run_mpi_case(comm, sc, renderer, spec, options);
       if (!run) continue; // not rank 0
-      const app::CaseDocument& doc = run->doc;
-      if (o.check_trace && run->wire_bytes_sent_total != doc.bytes_counted_total)
-        mismatches.push_back(fmt::format("{} n = {} view {}: {} bytes went to MPI, {} counted",
-                                         name, size, v, run->wire_bytes_sent_total,
-                                         doc.bytes_counted_total));
-      if (o.check_trace) { // every rank's parts tile the frame: T_all is the same on all
-        double lo = 1e300, hi = -1e300;
-        for (const app::BreakdownMs& p : doc.per_proc) {
-          lo = std::min(lo, p.all());
-          hi = std::max(hi, p.all());
-        }
-        if (hi - lo > 1e-9 * std::max(1.0, hi))
-          mismatches.push_back(fmt::format("{} n = {} view {}: T_all from {} to {} ms across ranks",
-                                           name, size, v, lo, hi));
-      }
-      if (o.check_trace && run->trace_matches_simulator != true)
-        mismatches.push_back(fmt::format(
-            "{} n = {} view {}: {}", name, size, v,
-            !run->trace_matches_simulator
-                ? std::string("no simulator trace in the cache (run `sortlast run` on the "
-                              "scenario first)")
-            : run->trace_mismatch.empty() ? std::string("differs")
-                                          : run->trace_mismatch));
+      if (o.check_trace)
+        check_trace(*run, fmt::format("{} n = {} view {}", name, size, v), mismatches);
       per_view.push_back(mpi::to_json(*run));
-      docs.push_back(doc);
+      docs.push_back(run->doc);
     }
     if (rank != 0) continue;
     const app::CaseResult aggregate = app::aggregate_case(sc, spec_machine, docs);

@@ -91,6 +91,52 @@ std::string trace_difference(const CaseTrace& mpi, const CaseTrace& sim) {
                        sim.nonblank_final);
   return {};
 }
+// Rank 0: every rank's gathered timeline ([end, then per round cpy, syn, com, cal, bytes]);
+// `bytes` gets per round the bytes each rank sent.
+std::vector<sim::ActorTimeline> unpack_timelines(const std::vector<double>& times,
+                                                 std::size_t per_rank, int size, int rounds,
+                                                 std::vector<std::vector<std::uint64_t>>& bytes) {
+  std::vector<sim::ActorTimeline> timelines(static_cast<std::size_t>(size));
+  bytes.assign(static_cast<std::size_t>(rounds), {});
+  for (int r = 0; r < size; ++r) {
+    const double* t = times.data() + static_cast<std::size_t>(r) * per_rank;
+    sim::ActorTimeline& a = timelines[static_cast<std::size_t>(r)];
+    a.end = t[0];
+    for (int k = 0; k < rounds; ++k) {
+      const double* s = t + 1 + 5 * static_cast<std::ptrdiff_t>(k);
+      sim::StageTiming st;
+      st.cpy = s[0], st.syn = s[1], st.com = s[2], st.cal = s[3];
+      st.bytes_sent = static_cast<std::uint64_t>(s[4]);
+      bytes[static_cast<std::size_t>(k)].push_back(st.bytes_sent);
+      a.stages.push_back(st);
+    }
+  }
+  return timelines;
+}
+
+// Rank 0: every rank's gathered work trace into `ct`, and the final image from the pixels of
+// every rank's final region.
+Image unpack_traces(const std::vector<std::vector<std::uint8_t>>& traces,
+                    const std::vector<std::vector<std::uint8_t>>& pixels, const Schedule& schedule,
+                    const Scenario& sc, CaseTrace& ct) {
+  Image final_image(sc.scene.width, sc.scene.height);
+  for (std::size_t r = 0; r < traces.size(); ++r) {
+    const auto& text = traces[r];
+    ct.processors.push_back(nlohmann::json::parse(text.begin(), text.end()).get<ProcessorTrace>());
+    const Region& region = schedule.final_region(static_cast<int>(r));
+    const auto& px = pixels[r];
+    if (px.size() != static_cast<std::size_t>(region.area()) * sizeof(Pixel))
+      throw std::logic_error(fmt::format("rank {} sent {} bytes of its final region of {} pixels",
+                                         r, px.size(), region.area()));
+    const std::uint8_t* p = px.data();
+    for (int j = 0; j < region.rows; ++j) {
+      const std::size_t row = static_cast<std::size_t>(region.width()) * sizeof(Pixel);
+      std::memcpy(final_image.row(region.row_y(j)) + region.x0, p, row);
+      p += row;
+    }
+  }
+  return final_image;
+}
 } // namespace
 
 std::optional<MpiCase> run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRenderer& renderer,
@@ -148,40 +194,12 @@ std::optional<MpiCase> run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRend
   MPI_Reduce(&wire, &wire_total, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, 0, comm);
   if (rank != 0) return std::nullopt;
 
-  const int rounds = schedule->rounds();
-  std::vector<sim::ActorTimeline> timelines(static_cast<std::size_t>(size));
-  std::vector<std::vector<std::uint64_t>> bytes(static_cast<std::size_t>(rounds));
-  for (int r = 0; r < size; ++r) {
-    const double* t = times.data() + static_cast<std::size_t>(r) * mine.size();
-    sim::ActorTimeline& a = timelines[static_cast<std::size_t>(r)];
-    a.end = t[0];
-    for (int k = 0; k < rounds; ++k) {
-      const double* s = t + 1 + 5 * static_cast<std::ptrdiff_t>(k);
-      sim::StageTiming st;
-      st.cpy = s[0], st.syn = s[1], st.com = s[2], st.cal = s[3];
-      st.bytes_sent = static_cast<std::uint64_t>(s[4]);
-      bytes[static_cast<std::size_t>(k)].push_back(st.bytes_sent);
-      a.stages.push_back(st);
-    }
-  }
+  std::vector<std::vector<std::uint64_t>> bytes;
+  const std::vector<sim::ActorTimeline> timelines =
+      unpack_timelines(times, mine.size(), size, schedule->rounds(), bytes);
   CaseTrace ct;
   ct.key = key;
-  Image final_image(sc.scene.width, sc.scene.height);
-  for (int r = 0; r < size; ++r) {
-    const auto& text = traces[static_cast<std::size_t>(r)];
-    ct.processors.push_back(nlohmann::json::parse(text.begin(), text.end()).get<ProcessorTrace>());
-    const Region& region = schedule->final_region(r);
-    const auto& px = pixels[static_cast<std::size_t>(r)];
-    if (px.size() != static_cast<std::size_t>(region.area()) * sizeof(Pixel))
-      throw std::logic_error(fmt::format("rank {} sent {} bytes of its final region of {} pixels",
-                                         r, px.size(), region.area()));
-    const std::uint8_t* p = px.data();
-    for (int j = 0; j < region.rows; ++j) {
-      const std::size_t row = static_cast<std::size_t>(region.width()) * sizeof(Pixel);
-      std::memcpy(final_image.row(region.row_y(j)) + region.x0, p, row);
-      p += row;
-    }
-  }
+  const Image final_image = unpack_traces(traces, pixels, *schedule, sc, ct);
   ct.image_max_abs_error = max_abs_difference(final_image, reference);
   ct.nonblank_final = final_image.count_nonblank();
   ct.nonblank_p0_mean = p0;

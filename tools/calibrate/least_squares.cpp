@@ -34,10 +34,54 @@ Eigen::VectorXd solve_free(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
   return z;
 }
 
-Eigen::VectorXd bounded_least_squares(const char* name, const Eigen::MatrixXd& A,
-                                      const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
-                                      const Eigen::VectorXd& hi, int max_iterations) {
-  const std::string who(name);
+// Inner loop: while the free subproblem's solution z leaves the box, move from x towards z up
+// to the first free unknown that reaches a bound, and bind every free unknown at a bound.
+// Returns the free subproblem's solution inside the box.
+template <class CountIteration>
+Eigen::VectorXd settle_in_box(const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                              const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
+                              Eigen::VectorXd& x, std::vector<Status>& status, Eigen::VectorXd z,
+                              const CountIteration& count_iteration) {
+  const Eigen::Index n = x.size();
+  for (;;) {
+    Eigen::Index first = -1;
+    double alpha = 1.0;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (status[static_cast<std::size_t>(j)] != Status::free) continue;
+      double a = 0;
+      if (z(j) <= lo(j))
+        a = x(j) > z(j) ? (x(j) - lo(j)) / (x(j) - z(j)) : 0.0;
+      else if (z(j) >= hi(j))
+        a = z(j) > x(j) ? (hi(j) - x(j)) / (z(j) - x(j)) : 0.0;
+      else
+        continue;
+      if (first < 0 || a < alpha) {
+        alpha = a;
+        first = j;
+      }
+    }
+    if (first < 0) return z; // z is inside the box
+    count_iteration();
+    x += alpha * (z - x);
+    x(first) = z(first) <= lo(first) ? lo(first) : hi(first);
+    for (Eigen::Index j = 0; j < n; ++j) {
+      const auto ju = static_cast<std::size_t>(j);
+      if (status[ju] != Status::free) continue;
+      if (x(j) <= lo(j)) {
+        x(j) = lo(j);
+        status[ju] = Status::lower;
+      } else if (x(j) >= hi(j)) {
+        x(j) = hi(j);
+        status[ju] = Status::upper;
+      }
+    }
+    z = solve_free(A, b, status, x);
+  }
+}
+
+// The problem's shapes agree, its data are finite and every bound pair is an interval.
+void check_problem(const std::string& who, const Eigen::MatrixXd& A, const Eigen::VectorXd& b,
+                   const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, int max_iterations) {
   if (b.size() != A.rows())
     throw std::invalid_argument(who + ": A has " + std::to_string(A.rows()) + " rows but b has " +
                                 std::to_string(b.size()) + " entries");
@@ -47,20 +91,20 @@ Eigen::VectorXd bounded_least_squares(const char* name, const Eigen::MatrixXd& A
                                 " and " + std::to_string(hi.size()) + " entries");
   if (max_iterations < 0) throw std::invalid_argument(who + ": negative iteration limit");
   if (!A.allFinite() || !b.allFinite()) throw std::invalid_argument(who + ": non-finite input");
-  const Eigen::Index m = A.rows(), n = A.cols();
-  for (Eigen::Index j = 0; j < n; ++j)
+  for (Eigen::Index j = 0; j < A.cols(); ++j)
     if (std::isnan(lo(j)) || std::isnan(hi(j)) || !(lo(j) <= hi(j)) ||
         lo(j) == std::numeric_limits<double>::infinity() ||
         hi(j) == -std::numeric_limits<double>::infinity())
       throw std::invalid_argument(who + ": bounds of unknown " + std::to_string(j) +
                                   " are not an interval lo <= hi");
-  const auto nu = static_cast<std::size_t>(n);
-  // The start: every unknown at a finite bound (the lower first), as Lawson and Hanson start at
-  // 0; one with no finite bound starts free at 0.
-  Eigen::VectorXd x(n);
-  std::vector<Status> status(nu);
+}
+
+// The start: every unknown at a finite bound (the lower first), as Lawson and Hanson start at
+// 0; one with no finite bound starts free at 0. Returns whether any starts free.
+bool start_at_bounds(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi, Eigen::VectorXd& x,
+                     std::vector<Status>& status) {
   bool any_free = false;
-  for (Eigen::Index j = 0; j < n; ++j) {
+  for (Eigen::Index j = 0; j < x.size(); ++j) {
     const auto ju = static_cast<std::size_t>(j);
     if (std::isfinite(lo(j))) {
       x(j) = lo(j);
@@ -74,6 +118,19 @@ Eigen::VectorXd bounded_least_squares(const char* name, const Eigen::MatrixXd& A
       any_free = true;
     }
   }
+  return any_free;
+}
+
+Eigen::VectorXd bounded_least_squares(const char* name, const Eigen::MatrixXd& A,
+                                      const Eigen::VectorXd& b, const Eigen::VectorXd& lo,
+                                      const Eigen::VectorXd& hi, int max_iterations) {
+  const std::string who(name);
+  check_problem(who, A, b, lo, hi, max_iterations);
+  const Eigen::Index m = A.rows(), n = A.cols();
+  const auto nu = static_cast<std::size_t>(n);
+  Eigen::VectorXd x(n);
+  std::vector<Status> status(nu);
+  const bool any_free = start_at_bounds(lo, hi, x, status);
   if (n == 0 || m == 0) return x;
   const long limit = max_iterations > 0 ? max_iterations : 3 * static_cast<long>(n);
 
@@ -91,43 +148,8 @@ Eigen::VectorXd bounded_least_squares(const char* name, const Eigen::MatrixXd& A
       throw std::runtime_error(who + ": no convergence after " + std::to_string(limit) +
                                " iterations");
   };
-  // Inner loop: while the free subproblem's solution z leaves the box, move from x towards z up
-  // to the first free unknown that reaches a bound, and bind every free unknown at a bound.
   const auto settle = [&](Eigen::VectorXd z) {
-    for (;;) {
-      Eigen::Index first = -1;
-      double alpha = 1.0;
-      for (Eigen::Index j = 0; j < n; ++j) {
-        if (status[static_cast<std::size_t>(j)] != Status::free) continue;
-        double a = 0;
-        if (z(j) <= lo(j))
-          a = x(j) > z(j) ? (x(j) - lo(j)) / (x(j) - z(j)) : 0.0;
-        else if (z(j) >= hi(j))
-          a = z(j) > x(j) ? (hi(j) - x(j)) / (z(j) - x(j)) : 0.0;
-        else
-          continue;
-        if (first < 0 || a < alpha) {
-          alpha = a;
-          first = j;
-        }
-      }
-      if (first < 0) return z; // z is inside the box
-      count_iteration();
-      x += alpha * (z - x);
-      x(first) = z(first) <= lo(first) ? lo(first) : hi(first);
-      for (Eigen::Index j = 0; j < n; ++j) {
-        const auto ju = static_cast<std::size_t>(j);
-        if (status[ju] != Status::free) continue;
-        if (x(j) <= lo(j)) {
-          x(j) = lo(j);
-          status[ju] = Status::lower;
-        } else if (x(j) >= hi(j)) {
-          x(j) = hi(j);
-          status[ju] = Status::upper;
-        }
-      }
-      z = solve_free(A, b, status, x);
-    }
+    return settle_in_box(A, b, lo, hi, x, status, std::move(z), count_iteration);
   };
   if (any_free) x = settle(solve_free(A, b, status, x));
   Eigen::VectorXd w = A.transpose() * (b - A * x);

@@ -54,12 +54,20 @@ long long parse_int(const std::string& file, const std::string& key, const std::
 }
 } // namespace
 
-Volume load_metaimage(const std::string& file, float value_max) {
-  const std::uint64_t file_size = detail::regular_file_size(file);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", file));
-  std::map<std::string, std::string> f; // lower-case key -> value
-  std::string line, data_file;
+namespace {
+// The header's fields up to ElementDataFile (lower-case keys), and that field's value.
+struct MetaHeader {
+  std::map<std::string, std::string> fields;
+  std::string data_file;
+  std::string get(const std::string& key) const {
+    const auto it = fields.find(key);
+    return it == fields.end() ? std::string() : it->second;
+  }
+};
+
+MetaHeader read_meta_header(std::istream& in, const std::string& file) {
+  MetaHeader h;
+  std::string line;
   int lines = 0;
   while (std::getline(in, line)) {
     if (++lines > 1000)
@@ -72,63 +80,91 @@ Volume load_metaimage(const std::string& file, float value_max) {
     const std::string key = lower(trim(line.substr(0, eq)));
     const std::string value = trim(line.substr(eq + 1));
     if (key == "elementdatafile") {
-      data_file = value;
+      h.data_file = value;
       break; // the last header field: LOCAL data starts on the next byte
     }
-    f[key] = value;
+    h.fields[key] = value;
   }
-  if (data_file.empty())
+  if (h.data_file.empty())
     throw std::runtime_error(fmt::format("{}: no ElementDataFile (not a MetaImage header?)", file));
-  auto get = [&](const std::string& key) {
-    const auto it = f.find(key);
-    return it == f.end() ? std::string() : it->second;
-  };
-  if (!get("objecttype").empty() && lower(get("objecttype")) != "image")
+  return h;
+}
+
+// What the header says of the image: one channel of a 3-D grid, binary, of a known type.
+VoxelType check_image_fields(const MetaHeader& h, const std::string& file) {
+  if (!h.get("objecttype").empty() && lower(h.get("objecttype")) != "image")
     throw std::runtime_error(
-        fmt::format("{}: ObjectType '{}': expected Image", file, get("objecttype")));
-  if (get("ndims") != "3")
-    throw std::runtime_error(fmt::format("{}: NDims is '{}', expected 3", file, get("ndims")));
-  if (!get("elementnumberofchannels").empty() && get("elementnumberofchannels") != "1")
+        fmt::format("{}: ObjectType '{}': expected Image", file, h.get("objecttype")));
+  if (h.get("ndims") != "3")
+    throw std::runtime_error(fmt::format("{}: NDims is '{}', expected 3", file, h.get("ndims")));
+  if (!h.get("elementnumberofchannels").empty() && h.get("elementnumberofchannels") != "1")
     throw std::runtime_error(fmt::format("{}: ElementNumberOfChannels {}: expected 1", file,
-                                         get("elementnumberofchannels")));
-  if (!get("binarydata").empty() && !parse_bool(file, "BinaryData", get("binarydata")))
+                                         h.get("elementnumberofchannels")));
+  if (!h.get("binarydata").empty() && !parse_bool(file, "BinaryData", h.get("binarydata")))
     throw std::runtime_error(fmt::format("{}: BinaryData = False (ASCII) not supported", file));
-  if (get("elementtype").empty()) throw std::runtime_error(fmt::format("{}: no ElementType", file));
-  const VoxelType vt = met_type(file, get("elementtype"));
+  if (h.get("elementtype").empty())
+    throw std::runtime_error(fmt::format("{}: no ElementType", file));
+  return met_type(file, h.get("elementtype"));
+}
 
+std::array<long long, 3> meta_sizes(const MetaHeader& h, const std::string& file) {
   std::array<long long, 3> sizes{};
-  {
-    std::istringstream ss(get("dimsize"));
-    std::string extra;
-    for (long long& v : sizes)
-      if (!(ss >> v))
-        throw std::runtime_error(
-            fmt::format("{}: DimSize '{}': expected 3 positive integers", file, get("dimsize")));
-    if (ss >> extra)
+  std::istringstream ss(h.get("dimsize"));
+  std::string extra;
+  for (long long& v : sizes)
+    if (!(ss >> v))
       throw std::runtime_error(
-          fmt::format("{}: DimSize '{}': expected 3 positive integers", file, get("dimsize")));
-  }
-  const auto dims = detail::checked_dims(file, "DimSize", sizes, vt);
+          fmt::format("{}: DimSize '{}': expected 3 positive integers", file, h.get("dimsize")));
+  if (ss >> extra)
+    throw std::runtime_error(
+        fmt::format("{}: DimSize '{}': expected 3 positive integers", file, h.get("dimsize")));
+  return sizes;
+}
 
+Spacing meta_spacing(const MetaHeader& h, const std::string& file) {
   Spacing spacing{1.0f, 1.0f, 1.0f};
-  const std::string sp_key = !get("elementspacing").empty() ? "elementspacing" : "elementsize";
-  if (!get(sp_key).empty()) {
+  const std::string sp_key = !h.get("elementspacing").empty() ? "elementspacing" : "elementsize";
+  if (!h.get(sp_key).empty()) {
     const std::string name = sp_key == "elementspacing" ? "ElementSpacing" : "ElementSize";
-    std::istringstream ss(get(sp_key));
+    std::istringstream ss(h.get(sp_key));
     std::string tok;
     for (float& s : spacing) {
       if (!(ss >> tok))
         throw std::runtime_error(
-            fmt::format("{}: {} '{}': expected 3 positive numbers", file, name, get(sp_key)));
+            fmt::format("{}: {} '{}': expected 3 positive numbers", file, name, h.get(sp_key)));
       s = detail::parse_positive(file, name, tok);
     }
   }
+  return spacing;
+}
+
+// Where the voxels start in their file (HeaderSize; -1: at its end) and how many bytes follow
+// (CompressedDataSize bounds them).
+std::uint64_t data_start(const MetaHeader& h, const std::string& file, bool local, bool compressed,
+                         std::uint64_t size, std::uint64_t need, std::uint64_t start) {
+  if (h.get("headersize").empty() || local) return start;
+  const long long hs = parse_int(file, "HeaderSize", h.get("headersize"));
+  if (hs == -1 && !compressed) return size >= need ? size - need : 0; // data at the end
+  if (hs >= 0 && std::uint64_t(hs) <= size) return std::uint64_t(hs);
+  throw std::runtime_error(fmt::format("{}: HeaderSize {}: expected 0..{} or -1", file, hs, size));
+}
+} // namespace
+
+Volume load_metaimage(const std::string& file, float value_max) {
+  const std::uint64_t file_size = detail::regular_file_size(file);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(fmt::format("{}: cannot open volume file", file));
+  const MetaHeader h = read_meta_header(in, file);
+  const VoxelType vt = check_image_fields(h, file);
+  const auto dims = detail::checked_dims(file, "DimSize", meta_sizes(h, file), vt);
+  const Spacing spacing = meta_spacing(h, file);
   Endian endian = Endian::Little;
   for (const char* key : {"binarydatabyteordermsb", "elementbyteordermsb"})
-    if (!get(key).empty() && parse_bool(file, key, get(key))) endian = Endian::Big;
-  const bool compressed =
-      !get("compresseddata").empty() && parse_bool(file, "CompressedData", get("compresseddata"));
+    if (!h.get(key).empty() && parse_bool(file, key, h.get(key))) endian = Endian::Big;
+  const bool compressed = !h.get("compresseddata").empty() &&
+                          parse_bool(file, "CompressedData", h.get("compresseddata"));
 
+  const std::string& data_file = h.data_file;
   if (lower(data_file) == "list" || data_file.find('%') != std::string::npos)
     throw std::runtime_error(fmt::format(
         "{}: ElementDataFile '{}': only LOCAL or a single file is supported", file, data_file));
@@ -138,7 +174,6 @@ Volume load_metaimage(const std::string& file, float value_max) {
   const std::uint64_t size = local ? file_size : detail::regular_file_size(path, "data file");
   std::ifstream ext;
   std::istream* data = &in;
-  std::uint64_t start = local ? static_cast<std::uint64_t>(in.tellg()) : 0;
   if (!local) {
     ext.open(path, std::ios::binary);
     if (!ext) throw std::runtime_error(fmt::format("{}: cannot open MetaImage data file", path));
@@ -146,20 +181,12 @@ Volume load_metaimage(const std::string& file, float value_max) {
   }
   const std::uint64_t need =
       detail::bytes_per_voxel(vt) * std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * dims[2];
-  if (!get("headersize").empty() && !local) {
-    const long long hs = parse_int(file, "HeaderSize", get("headersize"));
-    if (hs == -1 && !compressed) // data at the end of the file
-      start = size >= need ? size - need : 0;
-    else if (hs >= 0 && std::uint64_t(hs) <= size)
-      start = std::uint64_t(hs);
-    else
-      throw std::runtime_error(
-          fmt::format("{}: HeaderSize {}: expected 0..{} or -1", file, hs, size));
-    data->seekg(static_cast<std::streamoff>(start));
-  }
+  const std::uint64_t start = data_start(h, file, local, compressed, size, need,
+                                         local ? static_cast<std::uint64_t>(in.tellg()) : 0);
+  if (!h.get("headersize").empty() && !local) data->seekg(static_cast<std::streamoff>(start));
   std::uint64_t available = size - start;
-  if (compressed && !get("compresseddatasize").empty()) {
-    const long long cs = parse_int(file, "CompressedDataSize", get("compresseddatasize"));
+  if (compressed && !h.get("compresseddatasize").empty()) {
+    const long long cs = parse_int(file, "CompressedDataSize", h.get("compresseddatasize"));
     if (cs < 0 || std::uint64_t(cs) > available)
       throw std::runtime_error(
           fmt::format("{}: CompressedDataSize {} but only {} bytes follow the header (truncated)",

@@ -17,6 +17,59 @@ struct CalibrateOptions {
   app::FitOptions fit;
 };
 
+// The fitted parameters, one line each (the bandwidth as a rate).
+void print_parameters(const app::FitResult& r) {
+  for (const auto& p : r.parameters) {
+    const bool time = p.name.find("inv_bandwidth") == std::string::npos;
+    const bool latency = p.name == "latency_s";
+    const double scale = latency ? 1e6 : 1e9;
+    if (!time)
+      fmt::print("  {:<22} {:>9.1f} MB/s  {}\n", "bandwidth", 1e-6 / p.value,
+                 p.fitted
+                     ? fmt::format("fitted (+- {:.0f} %, prior {:.1f} MB/s, bounds {:.0f}-{:.0f})",
+                                   100 * p.spread / p.value, 1e-6 / p.prior, 1e-6 / p.high,
+                                   1e-6 / p.low)
+                     : "fixed at the prior");
+    else
+      fmt::print("  {:<22} {:>9.2f} {}    {}\n", p.name, scale * p.value, latency ? "us" : "ns",
+                 p.fitted
+                     ? fmt::format("fitted (+- {:.2f}, prior {:.2f}, bounds {:.2f}-{:.2f})",
+                                   scale * p.spread, scale * p.prior, scale * p.low, scale * p.high)
+                     : fmt::format("fixed at the prior"));
+  }
+}
+
+// The fit's cells through the engine, the held-out and left-out rows, and their errors.
+void print_cells(const app::FitResult& r, const char* target) {
+  const std::vector<std::string> on_bound = app::at_bound_lines(r);
+  if (on_bound.empty()) fmt::print("bounds: no fitted parameter ended on a bound\n");
+  for (const std::string& line : on_bound) // the scene or the model is wrong, not the bound
+    fmt::print("ON A BOUND: {}\n", line);
+  fmt::print(
+      "through the engine: {} iterations, surrogate = engine to {:.2f} % on the fitted cells\n",
+      r.iterations, 100 * r.engine_discrepancy);
+  for (const auto& c : r.cells)
+    fmt::print("  {:<8} T_{}: {} {:6.2f} ms, engine {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
+               target, c.target_ms, c.fitted_ms, 100.0 * (c.fitted_ms / c.target_ms - 1.0));
+  double held = 0, loo = 0;
+  for (const auto& h : r.held_out) {
+    held += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.held_out.size());
+    fmt::print("  held out {:<8} T_all: {} {:6.2f} ms, predicted {:6.2f} ms ({:+.0f} %), "
+               "bootstrap 5-95 %: {:.2f} - {:.2f} ms\n",
+               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1),
+               h.low_ms, h.high_ms);
+  }
+  for (const auto& h : r.leave_one_out) {
+    loo += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.leave_one_out.size());
+    fmt::print("  left out {:<8} T_all: {} {:6.2f} ms, predicted from the other rows {:6.2f} ms "
+               "({:+.0f} %)\n",
+               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1));
+  }
+  if (!r.held_out.empty()) fmt::print("held-out mean |T_all error| {:.0f} %\n", 100 * held);
+  if (!r.leave_one_out.empty())
+    fmt::print("leave-one-row-out mean |T_all error| {:.0f} %\n", 100 * loo);
+}
+
 void run_calibrate(const CalibrateOptions& o, const std::string& command) {
   const app::ReferenceTable ref =
       o.from.empty() ? app::load_reference(o.reference) : app::reference_from_results(o.from);
@@ -59,51 +112,8 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
       r.parameters.size(), r.at_prior.rank, r.at_prior.condition,
       r.fitted_set.singular_values.size(), r.fitted_at_prior.condition, fit.max_condition,
       r.fitted_set.condition);
-  for (const auto& p : r.parameters) {
-    const bool time = p.name.find("inv_bandwidth") == std::string::npos;
-    const bool latency = p.name == "latency_s";
-    const double scale = latency ? 1e6 : 1e9;
-    if (!time)
-      fmt::print("  {:<22} {:>9.1f} MB/s  {}\n", "bandwidth", 1e-6 / p.value,
-                 p.fitted
-                     ? fmt::format("fitted (+- {:.0f} %, prior {:.1f} MB/s, bounds {:.0f}-{:.0f})",
-                                   100 * p.spread / p.value, 1e-6 / p.prior, 1e-6 / p.high,
-                                   1e-6 / p.low)
-                     : "fixed at the prior");
-    else
-      fmt::print("  {:<22} {:>9.2f} {}    {}\n", p.name, scale * p.value, latency ? "us" : "ns",
-                 p.fitted
-                     ? fmt::format("fitted (+- {:.2f}, prior {:.2f}, bounds {:.2f}-{:.2f})",
-                                   scale * p.spread, scale * p.prior, scale * p.low, scale * p.high)
-                     : fmt::format("fixed at the prior"));
-  }
-  const std::vector<std::string> on_bound = app::at_bound_lines(r);
-  if (on_bound.empty()) fmt::print("bounds: no fitted parameter ended on a bound\n");
-  for (const std::string& line : on_bound) // the scene or the model is wrong, not the bound
-    fmt::print("ON A BOUND: {}\n", line);
-  fmt::print(
-      "through the engine: {} iterations, surrogate = engine to {:.2f} % on the fitted cells\n",
-      r.iterations, 100 * r.engine_discrepancy);
-  for (const auto& c : r.cells)
-    fmt::print("  {:<8} T_{}: {} {:6.2f} ms, engine {:6.2f} ms ({:+.1f} %)\n", c.row, c.part,
-               target, c.target_ms, c.fitted_ms, 100.0 * (c.fitted_ms / c.target_ms - 1.0));
-  double held = 0, loo = 0;
-  for (const auto& h : r.held_out) {
-    held += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.held_out.size());
-    fmt::print("  held out {:<8} T_all: {} {:6.2f} ms, predicted {:6.2f} ms ({:+.0f} %), "
-               "bootstrap 5-95 %: {:.2f} - {:.2f} ms\n",
-               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1),
-               h.low_ms, h.high_ms);
-  }
-  for (const auto& h : r.leave_one_out) {
-    loo += std::fabs(h.predicted_ms / h.paper_ms - 1) / double(r.leave_one_out.size());
-    fmt::print("  left out {:<8} T_all: {} {:6.2f} ms, predicted from the other rows {:6.2f} ms "
-               "({:+.0f} %)\n",
-               h.row, target, h.paper_ms, h.predicted_ms, 100 * (h.predicted_ms / h.paper_ms - 1));
-  }
-  if (!r.held_out.empty()) fmt::print("held-out mean |T_all error| {:.0f} %\n", 100 * held);
-  if (!r.leave_one_out.empty())
-    fmt::print("leave-one-row-out mean |T_all error| {:.0f} %\n", 100 * loo);
+  print_parameters(r);
+  print_cells(r, target);
   fmt::print("wrote {}\n", out);
 }
 } // namespace

@@ -64,6 +64,74 @@ double ratio(const Signature& s, const char* a, const char* b) {
   return x->second / y->second;
 }
 
+// The wall time of the ray casting and the samples it took, over every rendering.
+struct RenderCost {
+  double seconds = 0, samples = 0;
+  void add(const app::RenderedView& rv) {
+    seconds += rv.render_wall_s;
+    samples += double(rv.stats.samples);
+  }
+};
+
+// The signature at one n, over the views; `p0` gets each view's mean P0.
+Signature measure_n(app::SceneRenderer& renderer, int n, int views,
+                    const std::vector<std::string>& methods, std::vector<double>& p0,
+                    RenderCost& cost) {
+  Signature sig;
+  p0.assign(static_cast<std::size_t>(views), 0.0);
+  for (int v = 0; v < views; ++v) {
+    const app::RenderedView rv = renderer.render(n, v);
+    cost.add(rv);
+    double sum = 0;
+    for (const SparseSubimage& s : rv.subimages) {
+      sum += double(s.nonblank());
+      sig.br += double(s.br_area()) / (n * views);
+      sig.mbr += double(s.mbr_area()) / (n * views);
+    }
+    p0[static_cast<std::size_t>(v)] = sum / n;
+    sig.p0 += sum / n / views;
+    add_method_bytes(sig, rv, methods, n, views);
+  }
+  return sig;
+}
+
+// Prints one n's line (and its bytes ratios) and returns its "by_n" row; a method that sent
+// nothing (n = 1) is listed with 0 bytes.
+nlohmann::json report_n(int n, Signature& sig, const std::vector<double>& p0, double p_mean,
+                        const std::vector<std::string>& methods) {
+  const double model = p_mean * std::pow(double(n), -2.0 / 3.0);
+  const double blank_br = sig.br > 0 ? 1.0 - sig.p0 / sig.br : 0.0;
+  const double blank_mbr = sig.mbr > 0 ? 1.0 - sig.p0 / sig.mbr : 0.0;
+  std::string kb;
+  for (const std::string& m : methods)
+    kb += fmt::format(" {} {:.1f}", m, sig.bytes[m] / 1024.0); // 0 (and listed) if none
+  fmt::print("{:>5} {:>10.0f} {:>9.0f} {:>6.2f} {:>10.0f} {:>10.0f} {:>8.1f}% {:>8.1f}%  {}\n", n,
+             sig.p0, model, sig.p0 / model, sig.br, sig.mbr, 100 * blank_br, 100 * blank_mbr, kb);
+  nlohmann::json row{{"n", n},
+                     {"nonblank_p0_mean_per_view", p0},
+                     {"nonblank_p0_mean", sig.p0},
+                     {"p0_model", model},
+                     {"br_area_mean", sig.br},
+                     {"mbr_area_mean", sig.mbr},
+                     {"blank_fraction_in_br", blank_br},
+                     {"blank_fraction_in_mbr", blank_mbr},
+                     {"bytes_per_proc", sig.bytes},
+                     {"bytes_per_proc_per_stage", sig.stage_bytes}};
+  const std::pair<const char*, std::pair<const char*, const char*>> ratios[] = {
+      {"BSLMBR/BSLBR", {"BSLMBR", "BSLBR"}},
+      {"BSLBRC/BSLBR", {"BSLBRC", "BSLBR"}},
+      {"BSLMBRC/BSLMBR", {"BSLMBRC", "BSLMBR"}}};
+  std::string shown;
+  for (const auto& [label, ab] : ratios) {
+    const double r = ratio(sig, ab.first, ab.second);
+    if (std::isnan(r)) continue;
+    row["bytes_ratios"][label] = r;
+    shown += fmt::format("  {} {:.3f}", label, r);
+  }
+  if (!shown.empty()) fmt::print("{:>5} bytes ratios:{}\n", "", shown);
+  return row;
+}
+
 void run_sparsity(const SparsityOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   app::Scenario sc = app::load_scenario(o.scenario);
@@ -84,12 +152,11 @@ void run_sparsity(const SparsityOptions& o) {
   j["views"] = views;
   j["methods"] = methods;
   std::vector<double> p(static_cast<std::size_t>(views));
-  double render_s = 0, samples = 0;
+  RenderCost cost;
   for (int v = 0; v < views; ++v) {
     const app::RenderedView whole = renderer.render(1, v);
     p[static_cast<std::size_t>(v)] = double(whole.subimages[0].nonblank());
-    render_s += whole.render_wall_s;
-    samples += double(whole.stats.samples);
+    cost.add(whole);
   }
   j["nonblank_final_per_view"] = p;
   double p_mean = 0;
@@ -100,53 +167,9 @@ void run_sparsity(const SparsityOptions& o) {
   fmt::print("{:>5} {:>10} {:>9} {:>6} {:>10} {:>10} {:>9} {:>9}   KB sent per processor\n", "n",
              "mean P0", "p n^-2/3", "ratio", "mean BR", "mean MBR", "blank BR", "blank MBR");
   for (int n : o.n) {
-    Signature sig;
-    std::vector<double> p0(static_cast<std::size_t>(views));
-    for (int v = 0; v < views; ++v) {
-      const app::RenderedView rv = renderer.render(n, v);
-      render_s += rv.render_wall_s;
-      samples += double(rv.stats.samples);
-      double sum = 0;
-      for (const SparseSubimage& s : rv.subimages) {
-        sum += double(s.nonblank());
-        sig.br += double(s.br_area()) / (n * views);
-        sig.mbr += double(s.mbr_area()) / (n * views);
-      }
-      p0[static_cast<std::size_t>(v)] = sum / n;
-      sig.p0 += sum / n / views;
-      add_method_bytes(sig, rv, methods, n, views);
-    }
-    const double model = p_mean * std::pow(double(n), -2.0 / 3.0);
-    const double blank_br = sig.br > 0 ? 1.0 - sig.p0 / sig.br : 0.0;
-    const double blank_mbr = sig.mbr > 0 ? 1.0 - sig.p0 / sig.mbr : 0.0;
-    std::string kb;
-    for (const std::string& m : methods)
-      kb += fmt::format(" {} {:.1f}", m, sig.bytes[m] / 1024.0);
-    fmt::print("{:>5} {:>10.0f} {:>9.0f} {:>6.2f} {:>10.0f} {:>10.0f} {:>8.1f}% {:>8.1f}%  {}\n", n,
-               sig.p0, model, sig.p0 / model, sig.br, sig.mbr, 100 * blank_br, 100 * blank_mbr, kb);
-    nlohmann::json row{{"n", n},
-                       {"nonblank_p0_mean_per_view", p0},
-                       {"nonblank_p0_mean", sig.p0},
-                       {"p0_model", model},
-                       {"br_area_mean", sig.br},
-                       {"mbr_area_mean", sig.mbr},
-                       {"blank_fraction_in_br", blank_br},
-                       {"blank_fraction_in_mbr", blank_mbr},
-                       {"bytes_per_proc", sig.bytes},
-                       {"bytes_per_proc_per_stage", sig.stage_bytes}};
-    const std::pair<const char*, std::pair<const char*, const char*>> ratios[] = {
-        {"BSLMBR/BSLBR", {"BSLMBR", "BSLBR"}},
-        {"BSLBRC/BSLBR", {"BSLBRC", "BSLBR"}},
-        {"BSLMBRC/BSLMBR", {"BSLMBRC", "BSLMBR"}}};
-    std::string shown;
-    for (const auto& [label, ab] : ratios) {
-      const double r = ratio(sig, ab.first, ab.second);
-      if (std::isnan(r)) continue;
-      row["bytes_ratios"][label] = r;
-      shown += fmt::format("  {} {:.3f}", label, r);
-    }
-    if (!shown.empty()) fmt::print("{:>5} bytes ratios:{}\n", "", shown);
-    j["by_n"].push_back(row);
+    std::vector<double> p0;
+    Signature sig = measure_n(renderer, n, views, methods, p0, cost);
+    j["by_n"].push_back(report_n(n, sig, p0, p_mean, methods));
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   j["wall_s"] = wall;
@@ -154,7 +177,7 @@ void run_sparsity(const SparsityOptions& o) {
     app::write_atomically(o.json, [&](std::ostream& os) { os << j.dump(2) << '\n'; });
   fmt::print("wall {:.1f} s (ray casting {:.1f} s, {:.0f} M samples; the rest kernels, cache reads "
              "and volume build)\n",
-             wall, render_s, samples / 1e6);
+             wall, cost.seconds, cost.samples / 1e6);
 }
 } // namespace
 
