@@ -68,7 +68,7 @@ void per_byte(benchmark::State& state, std::size_t bytes) {
                                                    benchmark::Counter::kInvert);
 }
 
-void pack_copy(benchmark::State& state, std::string which) {
+void pack_copy(benchmark::State& state, const std::string& which) {
   const Packed& p = packed(which);
   std::vector<Pixel> out(p.pixels.size());
   for (auto _ : state) {
@@ -83,7 +83,7 @@ void pack_copy(benchmark::State& state, std::string which) {
   per_byte(state, p.bytes());
 }
 
-void compress(benchmark::State& state, Codec codec, int level, std::string which) {
+void compress(benchmark::State& state, Codec codec, int level, const std::string& which) {
   const Packed& p = packed(which);
   std::vector<std::uint8_t> out;
   for (auto _ : state) {
@@ -95,7 +95,7 @@ void compress(benchmark::State& state, Codec codec, int level, std::string which
   state.counters["input_B"] = double(p.bytes());
 }
 
-void decompress(benchmark::State& state, Codec codec, int level, std::string which) {
+void decompress(benchmark::State& state, Codec codec, int level, const std::string& which) {
   const Packed& p = packed(which);
   std::vector<std::uint8_t> stream;
   compress_bytes(codec, p.pixels.data(), p.bytes(), stream, level);
@@ -111,7 +111,7 @@ void decompress(benchmark::State& state, Codec codec, int level, std::string whi
 }
 
 // Registered at static initialisation, as BENCHMARK() does: codec/<buffer>/<what>.
-[[maybe_unused]] const bool registered = [] {
+[[maybe_unused]] const bool codec_benchmarks_registered = [] {
   for (const std::string which : {"belly-v3", "blobs"}) {
     const std::string tag = "codec/" + which + "/";
     benchmark::RegisterBenchmark((tag + "pack_copy").c_str(), pack_copy, which)

@@ -171,7 +171,7 @@ void render_scene(benchmark::State& state, const std::string& name, const std::s
 }
 
 // Registered at static initialisation like BENCHMARK(), but with one name per scene and variant.
-const bool registered = [] {
+const bool render_benchmarks_registered = [] {
   for (const auto& [name, file] : kScenes)
     for (const char* variant : kVariants)
       benchmark::RegisterBenchmark(fmt::format("render/{}/{}", name, variant).c_str(), render_scene,

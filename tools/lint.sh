@@ -7,7 +7,9 @@
 #      sim/simgrid or tools/; tools/store and tools/study no SimGrid, sim/simgrid or the tools
 #      layers above them (the MPI backend links them without SimGrid).
 #   3. clang-tidy (.clang-tidy's checks, warnings as errors) on the C++ files changed since
-#      LINT_BASE (default: the previous commit), when a build's compile_commands.json is there.
+#      LINT_BASE (default: the previous commit), with the per-file compile database of the
+#      `lint` preset (build-lint/, configured here if it is not: the release and asan-fuzz
+#      builds are unity builds, whose databases list the merged sources, not the files).
 # Exits non-zero on the first check that fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,10 +46,11 @@ if [ -n "$bad" ]; then
 fi
 
 base=${LINT_BASE:-HEAD~1}
-db=${LINT_BUILD:-build}/compile_commands.json
-if ! command -v clang-tidy >/dev/null || [ ! -f "$db" ]; then
-  echo "lint: clang-tidy skipped (no clang-tidy or no $db)"
-  exit 0
+command -v clang-tidy >/dev/null || { echo "lint: clang-tidy not found (tools/setup.sh installs it)" >&2; exit 1; }
+db=${LINT_BUILD:-build-lint}/compile_commands.json
+if [ ! -f "$db" ]; then
+  [ -n "${LINT_BUILD:-}" ] && { echo "lint: no $db (LINT_BUILD)" >&2; exit 1; }
+  cmake --preset lint >/dev/null # configure only (a few seconds): the database, no build
 fi
 mapfile -t changed < <(git diff --name-only --diff-filter=AM "$base" -- '*.cpp' 2>/dev/null || true)
 if [ "${#changed[@]}" -eq 0 ]; then

@@ -2,6 +2,7 @@
 // A fresh directory per test, removed afterwards.
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <unistd.h>
 
@@ -28,5 +29,11 @@ public:
 private:
   std::filesystem::path path_;
 };
+
+// A file's bytes ("" if it cannot be read).
+inline std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 } // namespace sortlast::testing

@@ -18,16 +18,13 @@
 #include <thread>
 #include <unistd.h>
 
+using sortlast::testing::read_text;
 using sortlast::testing::TempDir;
 namespace fs = std::filesystem;
 
 namespace {
 const std::string kScene = std::string(SORTLAST_SOURCE_DIR) + "/tests/data/small_belly.toml";
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
 void spit(const std::string& path, const std::string& bytes) {
   std::ofstream(path, std::ios::binary | std::ios::trunc) << bytes;
 }
@@ -38,7 +35,7 @@ nlohmann::json comparable(nlohmann::json j) {
                                          {"wall_s", "code_version", "views_replayed"});
 }
 nlohmann::json doc_of(const std::string& path) {
-  return nlohmann::json::parse(slurp(path));
+  return nlohmann::json::parse(read_text(path));
 }
 int exit_code_of(int status) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -102,12 +99,12 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
 
   // one byte changed in the middle of each entry: in a pixel, a span or a counter
   for (const auto& f : subimages) {
-    std::string b = slurp(f);
+    std::string b = read_text(f);
     b[b.size() / 2] = char(b[b.size() / 2] ^ 0x10);
     spit(f, b);
   }
   for (const auto& f : traces) {
-    std::string b = slurp(f);
+    std::string b = read_text(f);
     // a digit of a number (not of a name such as "lz4_compressed"), past the middle
     std::size_t digit = std::string::npos;
     bool in_string = false;
@@ -120,7 +117,7 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
     spit(f, b);
   }
   const nlohmann::json flipped = run_to("flipped");
-  const std::string flipped_log = slurp(dir.file("flipped.log"));
+  const std::string flipped_log = read_text(dir.file("flipped.log"));
   INFO(flipped_log);
   CHECK(count_of(flipped_log, "damaged cache entry (checksum mismatch), rendering again") == 4);
   CHECK(count_of(flipped_log, "damaged work trace (checksum mismatch) (recording it again)") == 8);
@@ -129,11 +126,11 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
 
   // every entry cut short, at a third of its length
   for (const auto& f : entries(cache, "")) {
-    const std::string b = slurp(f);
+    const std::string b = read_text(f);
     spit(f, b.substr(0, b.size() / 3));
   }
   const nlohmann::json cut = run_to("cut");
-  const std::string cut_log = slurp(dir.file("cut.log"));
+  const std::string cut_log = read_text(dir.file("cut.log"));
   INFO(cut_log);
   CHECK(count_of(cut_log, "damaged cache entry") == 4);
   CHECK(count_of(cut_log, "(recording it again)") == 8);
@@ -141,7 +138,7 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
 
   // the recomputed entries are whole again: the next run reads every one, says nothing
   const nlohmann::json warm = run_to("warm");
-  const std::string warm_log = slurp(dir.file("warm.log"));
+  const std::string warm_log = read_text(dir.file("warm.log"));
   CHECK(warm_log.find("warning") == std::string::npos);
   CHECK(replayed(warm) == 8);
   CHECK(comparable(warm) == comparable(cold));
@@ -164,18 +161,18 @@ TEST_CASE("two runs sharing one cache folder at once both succeed and leave it c
                   "wait $pa; ra=$?; wait $pb; rb=$?; test $ra -eq 0 && test $rb -eq 0",
                   SORTLAST_PROGRAM, kScene, dir.file(""), cache);
   REQUIRE(std::system(cmd.c_str()) == 0);
-  INFO(slurp(dir.file("a.log")) << slurp(dir.file("b.log")));
+  INFO(read_text(dir.file("a.log")) << read_text(dir.file("b.log")));
   CHECK(comparable(doc_of(dir.file("a.json"))) == comparable(alone));
   CHECK(comparable(doc_of(dir.file("b.json"))) == comparable(alone));
-  CHECK(slurp(dir.file("a.log")).find("warning") == std::string::npos);
-  CHECK(slurp(dir.file("b.log")).find("warning") == std::string::npos);
+  CHECK(read_text(dir.file("a.log")).find("warning") == std::string::npos);
+  CHECK(read_text(dir.file("b.log")).find("warning") == std::string::npos);
   CHECK(leftovers(cache) == 0);
   CHECK(entries(cache, ".subimages").size() == 4);
   CHECK(entries(cache, ".trace.json").size() == 28);
   // and what they left is whole: a third run replays every case, warning-free
   REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", kScene, dir.file("c.json"), cache),
               dir.file("c.log")) == 0);
-  CHECK(slurp(dir.file("c.log")).find("warning") == std::string::npos);
+  CHECK(read_text(dir.file("c.log")).find("warning") == std::string::npos);
   CHECK(replayed(doc_of(dir.file("c.json"))) == 28);
 }
 
@@ -226,7 +223,7 @@ TEST_CASE("SIGINT and SIGTERM stop run and accuracy with 130 and 143 leaving no 
     // the next run renders nothing again and replays every case that had finished
     REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", kScene, out, cache),
                 dir.file("again.log")) == 0);
-    CHECK(slurp(dir.file("again.log")).find("rendered view") == std::string::npos);
+    CHECK(read_text(dir.file("again.log")).find("rendered view") == std::string::npos);
     CHECK(replayed(doc_of(out)) == int(finished));
 
     // accuracy: stopped while its warm-up is recording the traces on a cache of its own

@@ -11,18 +11,12 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+using sortlast::testing::read_text;
 using sortlast::testing::TempDir;
 
 namespace {
 const char* kMethods[] = {"BS", "BSBRC", "BSLC", "BSLBR", "BSLBRC", "BSLMBR", "BSLMBRC"};
 const std::string kPriors = SORTLAST_SOURCE_DIR "/platforms/piii-1ghz-priors.toml";
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A tiny scene, every study method at n = 8; the "paper" is the model at known parameters:
 // by default the priors with copy x 1.6, over x 1.8 and 150 MB/s, all inside the bounds of the
@@ -60,7 +54,7 @@ struct Synthetic {
         fmt::format("{} run {} --costs {} --out {} --cache-dir {} > {} 2>&1", SORTLAST_PROGRAM,
                     scenario, truth, out, dir.file("cache"), dir.file("run.log"));
     REQUIRE(std::system(cmd.c_str()) == 0);
-    const nlohmann::json r = nlohmann::json::parse(slurp(out));
+    const nlohmann::json r = nlohmann::json::parse(read_text(out));
     std::string rows;
     for (const auto& c : r["cases"]) {
       const auto& b = c["breakdown_ms"];
@@ -79,7 +73,7 @@ struct Synthetic {
         "{} calibrate {} --priors {} --out {} --cache-dir {} {} > {} 2>&1", SORTLAST_PROGRAM,
         reference, priors, out, dir.file(cache), args, dir.file("calibrate.log"));
     const int status = std::system(cmd.c_str());
-    log = slurp(dir.file("calibrate.log"));
+    log = read_text(dir.file("calibrate.log"));
     return WEXITSTATUS(status);
   }
 };
@@ -160,7 +154,7 @@ TEST_CASE("calibrate holds a constant whose truth lies beyond its bound on that 
 TEST_CASE("calibrate without bounds reports no bound, however far the fit goes", "[calibration]") {
   // the priors without their [bounds] table: any value >= 0 is allowed, and copy x 3 is fitted
   const Synthetic s(3.0, 1.0);
-  std::string text = slurp(kPriors);
+  std::string text = read_text(kPriors);
   const auto begin = text.find("\n[bounds]\n"), end = text.find("\n[costs]\n");
   REQUIRE(begin != std::string::npos);
   REQUIRE(end > begin);

@@ -18,6 +18,7 @@
 
 using sortlast::app::load_sweep;
 using sortlast::app::ScenarioError;
+using sortlast::testing::read_text;
 using sortlast::testing::TempDir;
 using sortlast::testing::without_keys;
 
@@ -55,12 +56,6 @@ int run(const std::string& args, const std::string& log) {
       std::system(fmt::format("{} {} > {} 2>&1", SORTLAST_PROGRAM, args, log).c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 // Starts `sortlast sweep SWEEP --out OUT --jobs 1` and sends it `sig` (the sweep's process only)
 // once OUT holds its header and two records; returns the wait status.
 int interrupt_sweep(const std::string& sweep, const std::string& out, const std::string& cache,
@@ -80,7 +75,7 @@ int interrupt_sweep(const std::string& sweep, const std::string& out, const std:
   ::waitpid(pid, &status, 0);
   return status;
 }
-std::string error_of(const std::string& file) {
+std::string sweep_error(const std::string& file) {
   try {
     load_sweep(file);
   } catch (const ScenarioError& e) {
@@ -134,7 +129,7 @@ TEST_CASE("sweep grid: cross product in the order written, ranges, tied keys, po
 TEST_CASE("bad sweep files fail before anything runs, naming file, line and key", "[sweep]") {
   const TempDir dir("sweep-bad");
   auto bad = [&](const std::string& body) {
-    return error_of(dir.write("bad.toml", sweep_text(body)));
+    return sweep_error(dir.write("bad.toml", sweep_text(body)));
   };
   const std::string f = dir.file("bad.toml");
   CHECK_THAT(bad("[grid]\n\"network.bandwidth_Bps\" = [1e9]\nbogus = [1]\n"),
@@ -198,7 +193,7 @@ TEST_CASE("an interrupted sweep resumes to the file an uninterrupted run writes,
   REQUIRE(kept < 21); // killed before the end (otherwise the test proves nothing)
   REQUIRE(run(fmt::format("sweep {} --out {} --resume --jobs 2 {}", sweep, cut, cache),
               cut + ".log") == 0);
-  CHECK_THAT(slurp(cut + ".log"), Catch::Contains("kept from before"));
+  CHECK_THAT(read_text(cut + ".log"), Catch::Contains("kept from before"));
   CHECK(lines_of(cut) == expected);
 
   // two shards, merged: the same file
@@ -210,16 +205,16 @@ TEST_CASE("an interrupted sweep resumes to the file an uninterrupted run writes,
   CHECK(lines_of(m) == expected);
   // refused: a shard missing, a shard twice, a shard of another sweep
   CHECK(run(fmt::format("merge --out {} {}", dir.file("x.jsonl"), a), m + ".log") == 1);
-  CHECK_THAT(slurp(m + ".log"), Catch::Contains("10 of 20 points"));
+  CHECK_THAT(read_text(m + ".log"), Catch::Contains("10 of 20 points"));
   CHECK(run(fmt::format("merge --out {} {} {}", dir.file("x.jsonl"), a, a), m + ".log") == 1);
-  CHECK_THAT(slurp(m + ".log"), Catch::Contains("given twice"));
+  CHECK_THAT(read_text(m + ".log"), Catch::Contains("given twice"));
   const std::string other = dir.write(
       "o.toml", sweep_text("[grid]\n\"network.latency_s\" = { from = 1e-6, to = 1e-3, points = "
                            "10, scale = \"log\" }\nmethod = [\"BS\", \"BSLBR\"]\n"));
   const std::string ob = dir.file("ob.jsonl");
   REQUIRE(run(fmt::format("sweep {} --out {} --shard 2/2 {}", other, ob, cache), ob + ".log") == 0);
   CHECK(run(fmt::format("merge --out {} {} {}", dir.file("x.jsonl"), a, ob), m + ".log") == 1);
-  CHECK_THAT(slurp(m + ".log"), Catch::Contains("fingerprint"));
+  CHECK_THAT(read_text(m + ".log"), Catch::Contains("fingerprint"));
   CHECK_FALSE(std::filesystem::exists(dir.file("x.jsonl")));
   // resuming another sweep's file is refused too
   CHECK(run(fmt::format("sweep {} --out {} --resume {}", other, a, cache), m + ".log") == 1);
@@ -277,7 +272,7 @@ TEST_CASE("a sweep on the dag rung computes every point in process, below SimGri
   // the dag rung knows the star only
   const std::string ft = dir.write(
       "ft.toml", sweep_text("[grid]\nplatform = [\"fat-tree-64-4to1\"]\nmodel = [\"dag\"]\n"));
-  CHECK_THAT(error_of(ft), Catch::Contains("star topology only"));
+  CHECK_THAT(sweep_error(ft), Catch::Contains("star topology only"));
 }
 
 TEST_CASE("SIGINT and SIGTERM stop a sweep with exit status 130 and 143, its finished points kept",
