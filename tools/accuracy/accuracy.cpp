@@ -285,7 +285,7 @@ void add_errors(std::vector<LadderRow>& rows, const std::optional<ReferenceTable
 nlohmann::json to_json(const LadderCase& c) {
   nlohmann::json j{{"method", c.method},
                    {"n", c.n},
-                   {"breakdown_ms", to_json(c.breakdown_ms)},
+                   {"breakdown_ms", c.breakdown_ms},
                    {"wall_s", c.wall_s},
                    {"error_vs_reference", c.error_vs_reference},
                    {"reference", c.reference}};
@@ -321,17 +321,7 @@ nlohmann::json to_json(const AccuracyReport& a) {
     row["mean_abs_error"] = r.mean_abs_error;
     out["models"].push_back(row);
   }
-  out["fig11"] = nlohmann::json::array();
-  for (const Fig11Point& f : a.fig11)
-    out["fig11"].push_back({{"n", f.n},
-                            {"method", f.method},
-                            {"nonblank_final", f.nonblank_final},
-                            {"nonblank_p0_mean", f.nonblank_p0_mean},
-                            {"nall_measured", f.nall_measured},
-                            {"bytes_measured", f.bytes_measured},
-                            {"nall_takeuchi_p0_model", f.nall_takeuchi_p0_model},
-                            {"nall_takeuchi_p0_measured", f.nall_takeuchi_p0_measured},
-                            {"nall_ma", f.nall_ma}});
+  out["fig11"] = a.fig11;
   return out;
 }
 

@@ -76,6 +76,9 @@ struct Fig11Point {
   double nonblank_final = 0, nonblank_p0_mean = 0, nall_measured = 0, bytes_measured = 0;
   double nall_takeuchi_p0_model = 0, nall_takeuchi_p0_measured = 0, nall_ma = 0;
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Fig11Point, n, method, nonblank_final, nonblank_p0_mean,
+                                   nall_measured, bytes_measured, nall_takeuchi_p0_model,
+                                   nall_takeuchi_p0_measured, nall_ma)
 
 struct AccuracyReport {
   std::string scenario, platform, calibration_file;

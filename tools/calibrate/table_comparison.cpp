@@ -53,36 +53,22 @@ Ranking ranking(const std::map<std::string, double>& our_all,
   return r;
 }
 
-nlohmann::json to_json(const ErrorSummary::Part& p) {
-  return {{"mean_abs", p.mean_abs}, {"max_abs", p.max_abs}, {"rows", p.rows}};
-}
+// {PART: {"mean_abs", "max_abs", "rows"}}.
 nlohmann::json to_json(const ErrorSummary& s) {
   nlohmann::json j;
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
-    j[kBreakdownParts[i]] = to_json(s.parts[i]);
+    j[kBreakdownParts[i]] = s.parts[i];
   return j;
 }
 } // namespace
 
 nlohmann::json to_json(const TableComparison& c) {
-  nlohmann::json j;
-  j["rows"] = nlohmann::json::array();
-  for (const ComparisonRow& r : c.rows)
-    j["rows"].push_back({{"method", r.method},
-                         {"calibration", r.calibration},
-                         {"ours_ms", to_json(r.ours)},
-                         {"paper_ms", to_json(r.paper)},
-                         {"relative_error", to_json(r.relative_error)}});
-  j["held_out"] = to_json(c.held_out);
-  j["calibration"] = to_json(c.calibration);
-  j["leave_one_out"] = to_json(c.leave_one_out);
-  j["ranking"] = {{"ours", c.ranking.ours},
-                  {"paper", c.ranking.paper},
-                  {"concordant_pairs", c.ranking.concordant_pairs},
-                  {"pairs", c.ranking.pairs}};
-  for (const MethodGap& g : c.gaps)
-    j["gaps"].push_back({{"from", g.from}, {"to", g.to}, {"ours", g.ours}, {"paper", g.paper}});
-  return j;
+  return {{"rows", c.rows},
+          {"held_out", to_json(c.held_out)},
+          {"calibration", to_json(c.calibration)},
+          {"leave_one_out", c.leave_one_out},
+          {"ranking", c.ranking},
+          {"gaps", c.gaps}};
 }
 
 TableComparison compare_with_reference(const ScenarioResults& results, const ReferenceTable& ref) {
@@ -100,12 +86,12 @@ TableComparison compare_with_reference(const ScenarioResults& results, const Ref
     row.calibration = std::find(cal_rows.begin(), cal_rows.end(), name) != cal_rows.end();
     for (std::size_t i = 0; i < kBreakdownPartCount; ++i) {
       const double o = it->second->breakdown_ms[i], p = ref.rows.at(name).part(kBreakdownParts[i]);
-      row.ours[i] = o;
-      row.paper[i] = p;
+      row.ours_ms[i] = o;
+      row.paper_ms[i] = p;
       row.relative_error[i] = p > 0 ? o / p - 1.0 : 0.0;
     }
-    our_all[name] = row.ours.all();
-    paper_all[name] = row.paper.all();
+    our_all[name] = row.ours_ms.all();
+    paper_all[name] = row.paper_ms.all();
     c.rows.push_back(row);
   }
   c.held_out = error_summary(c.rows, false);
@@ -133,10 +119,10 @@ namespace {
 std::string format_row(const ComparisonRow& r) {
   std::string s = fmt::format("{:<9} {:<6}", r.method + (r.calibration ? " *" : ""), "ours");
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
-    s += fmt::format(" {:>8.2f}", r.ours[i]);
+    s += fmt::format(" {:>8.2f}", r.ours_ms[i]);
   s += fmt::format("\n{:<9} {:<6}", "", "paper");
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
-    s += fmt::format(" {:>8.2f}", r.paper[i]);
+    s += fmt::format(" {:>8.2f}", r.paper_ms[i]);
   s += fmt::format("\n{:<9} {:<6}", "", "error");
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i) // rounded first: no "-0%" is printed
     s += fmt::format(" {:>7.0f}%", std::round(100 * r.relative_error[i]) + 0.0);

@@ -16,8 +16,10 @@ namespace sortlast::app {
 struct ComparisonRow {
   std::string method;
   bool calibration = false; // a row the calibration was fitted to (the others are held out)
-  BreakdownMs ours, paper, relative_error;
+  BreakdownMs ours_ms, paper_ms, relative_error;
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ComparisonRow, method, calibration, ours_ms, paper_ms,
+                                   relative_error)
 // |relative error| over a set of rows, per breakdown part.
 struct ErrorSummary {
   struct Part {
@@ -27,15 +29,18 @@ struct ErrorSummary {
   std::array<Part, kBreakdownPartCount> parts;
   const Part& all() const { return parts[5]; }
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorSummary::Part, mean_abs, max_abs, rows)
 struct Ranking {
   std::vector<std::string> ours, paper; // by T_all, slowest first
   int concordant_pairs = 0, pairs = 0;  // pairs in the same order in both (Kendall)
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Ranking, ours, paper, concordant_pairs, pairs)
 // The relative change of T_all from one method to another, ours and the paper's (NaN: absent).
 struct MethodGap {
   std::string from, to;
   double ours = 0, paper = 0;
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MethodGap, from, to, ours, paper)
 struct TableComparison {
   std::vector<ComparisonRow> rows; // in the reference's order
   ErrorSummary held_out, calibration;

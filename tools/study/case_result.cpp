@@ -7,21 +7,16 @@
 
 namespace sortlast::app {
 
-nlohmann::json to_json(const BreakdownMs& b) {
-  nlohmann::json o;
+void to_json(nlohmann::json& j, const BreakdownMs& b) {
+  j = nlohmann::json::object();
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
-    o[kBreakdownParts[i]] = b[i];
-  return o;
+    j[kBreakdownParts[i]] = b[i];
 }
 
-namespace {
-nlohmann::json to_json(const std::vector<BreakdownMs>& list) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const BreakdownMs& b : list)
-    a.push_back(to_json(b));
-  return a;
+void from_json(const nlohmann::json& j, BreakdownMs& b) {
+  for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
+    b[i] = j.at(kBreakdownParts[i]).get<double>();
 }
-} // namespace
 
 nlohmann::json to_json(const CaseDocument& d) {
   nlohmann::json j;
@@ -30,8 +25,8 @@ nlohmann::json to_json(const CaseDocument& d) {
   j["n"] = d.n;
   j["view"] = d.view;
   j["seeds"] = d.per_seed.size();
-  j["breakdown_ms_per_seed"] = to_json(d.per_seed);
-  j["breakdown_ms_per_proc"] = to_json(d.per_proc);
+  j["breakdown_ms_per_seed"] = d.per_seed;
+  j["breakdown_ms_per_proc"] = d.per_proc;
   j["bytes_per_round_per_proc"] = d.bytes_per_round_per_proc;
   j["bytes_sent_total"] = d.bytes_sent_total;
   j["bytes_counted_total"] = d.bytes_counted_total;
@@ -44,30 +39,7 @@ nlohmann::json to_json(const CaseDocument& d) {
 }
 
 nlohmann::json to_json(const CaseResult& c) {
-  nlohmann::json j;
-  j["method"] = c.method;
-  j["n"] = c.n;
-  j["volume"] = c.volume;
-  j["platform"] = c.platform;
-  j["model"] = c.model;
-  j["views"] = c.views;
-  j["breakdown_ms"] = to_json(c.breakdown_ms);
-  j["breakdown_ms_std"] = to_json(c.breakdown_ms_std);
-  j["seeds"] = c.seeds;
-  j["noise"] = c.noise;
-  j["breakdown_ms_per_view"] = to_json(c.breakdown_ms_per_view);
-  j["t_all_spread_ms"] = c.t_all_spread_ms;
-  nlohmann::json st = nlohmann::json::array();
-  for (const RoundBytes& r : c.stages)
-    st.push_back({{"bytes_max", r.max}, {"bytes_mean", r.mean}, {"bytes_std", r.std}});
-  j["stages"] = st;
-  j["bytes_match_counters"] = c.bytes_match_counters;
-  j["nonblank_final"] = c.nonblank_final;
-  j["nonblank_p0_mean"] = c.nonblank_p0_mean;
-  j["image_max_abs_error"] = c.image_max_abs_error;
-  j["wall_s"] = c.wall_s;
-  j["views_replayed"] = c.views_replayed;
-  return j;
+  return c;
 }
 
 namespace {

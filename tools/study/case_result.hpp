@@ -2,11 +2,12 @@
 // A case's results as the program holds them: one view's case document (what `sortlast case`
 // writes and the simulator, the dag rung and the MPI backend all produce) and a (method, n)'s
 // aggregate over its views (one entry of a results file's "cases"). JSON is only their file
-// form: to_json and case_document_from_json are the one mapping. No SimGrid here.
+// form: to_json and case_document_from_json are the one mapping (nlohmann's
+// NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE where the keys are the field names). No SimGrid here.
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -52,10 +53,16 @@ struct CaseDocument {
   double wall_s = 0;
 };
 
-// Per round of the schedule, the bytes the processors sent (named "stages" in results files).
+// {"cpy", "syn", "com", "cal", "fin", "all"}.
+void to_json(nlohmann::json& j, const BreakdownMs& b);
+void from_json(const nlohmann::json& j, BreakdownMs& b);
+
+// Per round of the schedule, the bytes the processors sent (named "stages" in results files):
+// the maximum, mean and standard deviation across processors, means over the views.
 struct RoundBytes {
-  double max = 0, mean = 0, std = 0;
+  double bytes_max = 0, bytes_mean = 0, bytes_std = 0;
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RoundBytes, bytes_max, bytes_mean, bytes_std)
 
 // A (method, n) over its views: one entry of a results file's "cases" (keys as the fields).
 struct CaseResult {
@@ -75,8 +82,12 @@ struct CaseResult {
   double wall_s = 0;      // summed over the view processes
   int views_replayed = 0; // views whose work trace was replayed (the others ran the kernels)
 };
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CaseResult, method, n, volume, platform, model, views,
+                                   breakdown_ms, breakdown_ms_std, seeds, noise,
+                                   breakdown_ms_per_view, t_all_spread_ms, stages,
+                                   bytes_match_counters, nonblank_final, nonblank_p0_mean,
+                                   image_max_abs_error, wall_s, views_replayed)
 
-nlohmann::json to_json(const BreakdownMs& b);
 nlohmann::json to_json(const CaseDocument& d);
 nlohmann::json to_json(const CaseResult& c);
 

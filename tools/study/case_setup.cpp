@@ -178,9 +178,9 @@ void add_round_bytes(const CaseDocument& v, std::size_t views, std::vector<Round
       var += (x - m) * (x - m) / double(b.size());
       mx = std::max(mx, x);
     }
-    rounds[k].max += mx / double(views);
-    rounds[k].mean += m / double(views);
-    rounds[k].std += std::sqrt(var) / double(views);
+    rounds[k].bytes_max += mx / double(views);
+    rounds[k].bytes_mean += m / double(views);
+    rounds[k].bytes_std += std::sqrt(var) / double(views);
   }
 }
 
