@@ -121,12 +121,12 @@ int run(const Options& o) {
     nlohmann::json per_view = nlohmann::json::array();
     for (int v = 0; v < views; ++v) {
       const app::CaseSpec spec{name, size, v};
-      const std::optional<mpi::MpiCase> run = mpi::run_mpi_case(comm, sc, renderer, spec, options);
+      std::optional<mpi::MpiCase> run = mpi::run_mpi_case(comm, sc, renderer, spec, options);
       if (!run) continue; // not rank 0
       if (o.check_trace)
         check_trace(*run, fmt::format("{} n = {} view {}", name, size, v), mismatches);
       per_view.push_back(mpi::to_json(*run));
-      docs.push_back(run->doc);
+      docs.push_back(std::move(run->doc)); // after its JSON form: not read again
     }
     if (rank != 0) continue;
     const app::CaseResult aggregate = app::aggregate_case(sc, spec_machine, docs);

@@ -8,8 +8,9 @@
 #      layers above them (the MPI backend links them without SimGrid).
 #   3. clang-tidy (.clang-tidy's checks, warnings as errors) on the C++ files changed since
 #      LINT_BASE (default: the previous commit), with the per-file compile database of the
-#      `lint` preset (build-lint/, configured here if it is not: the release and asan-fuzz
-#      builds are unity builds, whose databases list the merged sources, not the files).
+#      `lint` preset (build-lint/, configured here each time, no build: the release and
+#      asan-fuzz builds are unity builds, whose databases list the merged sources, not the
+#      files). A changed file that no target compiles fails the step.
 # Exits non-zero on the first check that fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -48,10 +49,9 @@ fi
 base=${LINT_BASE:-HEAD~1}
 command -v clang-tidy >/dev/null || { echo "lint: clang-tidy not found (tools/setup.sh installs it)" >&2; exit 1; }
 db=${LINT_BUILD:-build-lint}/compile_commands.json
-if [ ! -f "$db" ]; then
-  [ -n "${LINT_BUILD:-}" ] && { echo "lint: no $db (LINT_BUILD)" >&2; exit 1; }
-  cmake --preset lint >/dev/null # configure only (a few seconds): the database, no build
-fi
+# configured every time (a few seconds, no build): a source file added since stays in the list
+[ -n "${LINT_BUILD:-}" ] || cmake --preset lint >/dev/null
+[ -f "$db" ] || { echo "lint: no $db" >&2; exit 1; }
 mapfile -t changed < <(git diff --name-only --diff-filter=AM "$base" -- '*.cpp' 2>/dev/null || true)
 if [ "${#changed[@]}" -eq 0 ]; then
   echo "lint: clang-tidy: no C++ file changed since $base"
@@ -77,7 +77,12 @@ PY
 echo "lint: clang-tidy on ${#changed[@]} file(s) changed since $base"
 in_db=()
 for f in "${changed[@]}"; do
-  grep -q "\"file\": \"$PWD/$f\"" "$tidy_dir/compile_commands.json" && in_db+=("$f")
+  if grep -q "\"file\": \"$PWD/$f\"" "$tidy_dir/compile_commands.json"; then
+    in_db+=("$f")
+  elif [[ $f != tests/fuzz/* ]]; then # the fuzz targets are configured by the asan-fuzz preset only
+    echo "lint: $f is not in $db (a source no target compiles?)" >&2
+    exit 1
+  fi
 done
 [ "${#in_db[@]}" -eq 0 ] && exit 0
 # (without clang-tidy's "N warnings generated." lines: those are the headers' suppressed ones)

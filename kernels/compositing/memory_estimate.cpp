@@ -15,8 +15,7 @@ namespace sortlast {
 
 namespace {
 constexpr const char* kLimitVariable = "SORTLAST_MEMORY_LIMIT";
-constexpr std::uint64_t kPixelBytes64 = sizeof(Pixel); // premultiplied float32 RGBA
-constexpr std::uint64_t kVoxelBytes = 2;               // a Volume stores uint16 (volume.hpp)
+constexpr std::uint64_t kVoxelBytes = 2; // a Volume stores uint16 (volume.hpp)
 
 // A container's limit (cgroup v2 memory.max, or v1's limit_in_bytes) where it is below the
 // machine's memory: past it the process is killed, not refused.
@@ -103,7 +102,7 @@ std::optional<std::uint64_t> volume_bytes(std::uint64_t nx, std::uint64_t ny, st
 
 std::optional<std::uint64_t> frame_bytes(std::uint64_t width, std::uint64_t height,
                                          std::uint64_t n) {
-  const auto screen = checked_product({width, height, kPixelBytes64});
+  const auto screen = checked_product({width, height, std::uint64_t(kPixelBytes)});
   if (!screen) return std::nullopt;
   // subimages and compositor buffers: 2 x n^1/3 screens (rounded up), final and reference: 2
   const auto screens = std::uint64_t(std::ceil(2.0 * std::cbrt(double(n)))) + 2;

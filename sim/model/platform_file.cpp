@@ -35,15 +35,14 @@ int count(TomlReader& r, const char* key, bool required = true) {
   return static_cast<int>(v);
 }
 
-// A table of the file's top level (`root`): "FILE:LINE: KEY: expected a table" when it is not.
-TomlReader table_reader(const TomlReader& root, const toml::node* node, const char* key) {
-  const toml::table* t = node->as_table();
-  if (!t) root.fail(node, key, "expected a table");
-  return root.nested(*t, key);
+// A table of the file's top level that is there: "FILE:LINE: KEY: expected a table" when it is
+// not a table.
+TomlReader table_reader(TomlReader& root, const char* key) {
+  return root.nested(*root.subtable(key), key);
 }
 
-NoiseSpec read_noise(const TomlReader& root, const toml::node* node) {
-  TomlReader r = table_reader(root, node, "noise");
+NoiseSpec read_noise(TomlReader& root) {
+  TomlReader r = table_reader(root, "noise");
   r.reject_unknown({"detour_period_s", "detour_duration_s", "compute_jitter", "message_jitter_s"});
   NoiseSpec s;
   s.detour_period_s = r.non_negative("detour_period_s");
@@ -56,8 +55,8 @@ NoiseSpec read_noise(const TomlReader& root, const toml::node* node) {
   return s;
 }
 
-ProtocolSpec read_protocol(const TomlReader& root, const toml::node* node) {
-  TomlReader r = table_reader(root, node, "mpi");
+ProtocolSpec read_protocol(TomlReader& root) {
+  TomlReader r = table_reader(root, "mpi");
   r.reject_unknown({"overhead_s", "eager_threshold_bytes", "control_bytes"});
   ProtocolSpec s;
   s.ideal = false;
@@ -74,8 +73,8 @@ ProtocolSpec read_protocol(const TomlReader& root, const toml::node* node) {
   return s;
 }
 
-TopologySpec read_topology(const TomlReader& root, const toml::node* node) {
-  TomlReader r = table_reader(root, node, "topology");
+TopologySpec read_topology(TomlReader& root) {
+  TomlReader r = table_reader(root, "topology");
   TopologySpec s;
   const toml::node* k = r.node("kind");
   if (k) {
@@ -89,7 +88,7 @@ TopologySpec read_topology(const TomlReader& root, const toml::node* node) {
   kind->read(r, s);
   const double hosts = kind->hosts(s); // the product of the sizes, without overflow
   if (hosts > kMaxTopologyHosts)
-    root.fail(node, "topology",
+    root.fail(root.node("topology"), "topology",
               fmt::format("defines {} hosts, expected at most {}", hosts, kMaxTopologyHosts));
   return s;
 }
@@ -157,7 +156,7 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   }
   toml::table root = parse_toml_file(file, "platform file");
   if (patch) merge_toml(root, *patch);
-  const TomlReader top(file, root, "");
+  TomlReader top(file, root, "");
   top.reject_unknown({"platform", "network", "noise", "mpi", "topology"});
   const toml::table* pt = root["platform"].as_table();
   const toml::table* nt = root["network"].as_table();
@@ -171,7 +170,7 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   PlatformSpec s;
   s.file = file;
   s.name = (*pt)["name"].value_or(std::filesystem::path(file).stem().string());
-  if (const toml::node* t = root.get("topology")) s.topology = read_topology(top, t);
+  if (root.get("topology")) s.topology = read_topology(top);
   if (s.topology.star()) {
     s.max_nodes = count(p, "max_nodes");
   } else {
@@ -179,9 +178,9 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
     s.max_nodes = s.topology.hosts();
     const double given = count(p, "max_nodes", false);
     if (given > 0 && given != s.max_nodes)
-      p.fail_at(p.line_of("max_nodes"), "max_nodes",
-                fmt::format("expected {}, the hosts of the {} topology (or leave it out)",
-                            s.max_nodes, s.topology.kind));
+      p.fail(p.node("max_nodes"), "max_nodes",
+             fmt::format("expected {}, the hosts of the {} topology (or leave it out)", s.max_nodes,
+                         s.topology.kind));
     for (const char* key : {"backbone", "backbone_bandwidth_Bps"})
       if (nt->get(key))
         n.fail(nt->get(key), key,
@@ -198,8 +197,8 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.latency_s = n.positive("latency_s");
   s.backbone = (*nt)["backbone"].value_or(std::string("FATPIPE"));
   if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
-    n.fail_at(n.line_of("backbone"), "backbone",
-              fmt::format("'{}', expected FATPIPE or SHARED", s.backbone));
+    n.fail(n.node("backbone"), "backbone",
+           fmt::format("'{}', expected FATPIPE or SHARED", s.backbone));
   s.backbone_bandwidth_Bps = n.positive("backbone_bandwidth_Bps", false);
   if (s.backbone_bandwidth_Bps == 0) s.backbone_bandwidth_Bps = s.bandwidth_Bps;
   if (!s.topology.star()) s.backbone = "none"; // results show it: the zone has no backbone
@@ -210,8 +209,8 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.network_bounds_source = (*nt)["bounds_source"].value_or(std::string());
   s.smpi_bw_factor = (*nt)["smpi_bw_factor"].value_or(std::string());
   s.smpi_lat_factor = (*nt)["smpi_lat_factor"].value_or(std::string());
-  if (const toml::node* t = root.get("noise")) s.noise = read_noise(top, t);
-  if (const toml::node* t = root.get("mpi")) s.mpi = read_protocol(top, t);
+  if (root.get("noise")) s.noise = read_noise(top);
+  if (root.get("mpi")) s.mpi = read_protocol(top);
   return s;
 }
 

@@ -64,16 +64,14 @@ double TomlReader::non_negative(const std::string& key) {
 
 void TomlReader::reject_unknown() const {
   for (auto&& [k, v] : table_)
-    if (!seen_.count(std::string(k.str()))) fail(&v, std::string(k.str()), "unknown key");
+    if (!seen_.count(std::string(k.str())))
+      fail_at(v.source().begin.line, std::string(k.str()), "unknown key");
 }
 
 void TomlReader::reject_unknown(const std::vector<std::string>& known) const {
   for (auto&& [k, v] : table_)
-    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end()) {
-      const auto line = v.source().begin.line;
-      if (line) fail_at(line, std::string(k.str()), "unknown key");
-      raise(fmt::format("{}: {}: unknown key", file_, qualified(std::string(k.str()))));
-    }
+    if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
+      fail_at(v.source().begin.line, std::string(k.str()), "unknown key");
 }
 
 } // namespace sortlast::sim

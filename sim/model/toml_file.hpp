@@ -46,13 +46,18 @@ public:
     return TomlReader(file_, table, std::move(section), raise_);
   }
 
+  // (A value a sweep patched in has line 0: the sweep's reader strips "FILE:LINE: " and names
+  // the sweep file's line instead.)
   [[noreturn]] void fail(const toml::node* node, const std::string& key,
                          const std::string& what) const {
-    fail_at(node ? node->source().begin.line : table_.source().begin.line, key, what);
+    raise(located(file_, node ? node->source().begin.line : table_.source().begin.line,
+                  qualified(key), what));
   }
-  // At a line this reader does not hold a node of (e.g. a sweep's recorded line).
+  // At a line, or without one where it is 0 (a key a sweep patched in has no line in this
+  // file; the sweep names it): "FILE: SECTION.KEY: what".
   [[noreturn]] void fail_at(std::size_t line, const std::string& key,
                             const std::string& what) const {
+    if (line == 0) raise(fmt::format("{}: {}: {}", file_, qualified(key), what));
     raise(located(file_, line, qualified(key), what));
   }
   // "FILE: what": a problem with the file as a whole.
@@ -71,12 +76,6 @@ public:
     seen_.insert(key);
     return table_.get(key);
   }
-  // The line of `key`, or of the table where it is absent.
-  std::size_t line_of(const std::string& key) const {
-    const toml::node* n = table_.get(key);
-    return (n ? n->source() : table_.source()).begin.line;
-  }
-
   // A value of type T (string, floating point: any number, integer type: an integer that T
   // holds), nullopt when absent; anything else fails with "expected <expected>".
   template <class T> std::optional<T> get(const std::string& key, const char* expected) {
@@ -84,8 +83,6 @@ public:
     if (!n) return std::nullopt;
     if constexpr (std::is_same_v<T, std::string>) {
       if (auto v = n->value<std::string>(); v && n->is_string()) return *v;
-    } else if constexpr (std::is_same_v<T, bool>) {
-      if (n->is_boolean()) return *n->value<bool>();
     } else if constexpr (std::is_floating_point_v<T>) {
       if (n->is_number()) return static_cast<T>(*n->value<double>());
     } else {
@@ -126,12 +123,10 @@ public:
 
   // Call last: a key not asked for (node, get, ...) is an unknown key.
   void reject_unknown() const;
-  // Refuses any key not in `known`. A key patched in by a sweep has no line in this file (the
-  // sweep names it): "FILE: SECTION.KEY: unknown key".
+  // Refuses any key not in `known`.
   void reject_unknown(const std::vector<std::string>& known) const;
 
   const std::string& file() const { return file_; }
-  const std::string& section() const { return section_; }
   const toml::table& table() const { return table_; }
 
 private:

@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <toml++/toml.h>
 
 using sortlast::testing::read_text;

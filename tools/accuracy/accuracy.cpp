@@ -21,10 +21,6 @@ double since(clock::time_point t) {
   return std::chrono::duration<double>(clock::now() - t).count();
 }
 
-BreakdownMs breakdown_ms(const sim::Breakdown& b) {
-  return {{b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3}};
-}
-
 std::string trace_path(SceneRenderer& r, const CacheOptions& cache, int n, int view,
                        const std::string& method) {
   return trace_file(r, cache, CaseSpec{method, n, view}); // the file run_case records
@@ -133,7 +129,7 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
       const auto tc = clock::now();
       std::optional<std::vector<sim::CriticalStep>> critical;
       const sim::Breakdown b = model(method, n, critical);
-      p.cases.push_back({method, n, breakdown_ms(b), since(tc), std::move(critical)});
+      p.cases.push_back({method, n, in_ms(b), since(tc), std::move(critical)});
     }
   return p;
 }

@@ -33,7 +33,7 @@ double gap(const std::map<std::string, double>& t, const char* from, const char*
 }
 
 Ranking ranking(const std::map<std::string, double>& our_all,
-                std::map<std::string, double>& paper_all) {
+                const std::map<std::string, double>& paper_all) {
   auto order = [](const std::map<std::string, double>& t) {
     std::vector<std::string> names;
     names.reserve(t.size());
@@ -48,7 +48,7 @@ Ranking ranking(const std::map<std::string, double>& our_all,
     for (const auto& [b, ob] : our_all)
       if (a < b) {
         ++r.pairs;
-        r.concordant_pairs += ((oa - ob) * (paper_all[a] - paper_all[b]) > 0) ? 1 : 0;
+        r.concordant_pairs += ((oa - ob) * (paper_all.at(a) - paper_all.at(b)) > 0) ? 1 : 0;
       }
   return r;
 }

@@ -27,7 +27,7 @@ struct ErrorSummary {
     int rows = 0;
   };
   std::array<Part, kBreakdownPartCount> parts;
-  const Part& all() const { return parts[5]; }
+  const Part& all() const { return parts[kAllPart]; }
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ErrorSummary::Part, mean_abs, max_abs, rows)
 struct Ranking {

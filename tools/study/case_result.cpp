@@ -1,5 +1,6 @@
 #include "tools/study/case_result.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,15 @@ void to_json(nlohmann::json& j, const BreakdownMs& b) {
 void from_json(const nlohmann::json& j, BreakdownMs& b) {
   for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
     b[i] = j.at(kBreakdownParts[i]).get<double>();
+}
+
+double t_all_spread_ms(const CaseDocument& d) {
+  double lo = 1e300, hi = -1e300;
+  for (const BreakdownMs& p : d.per_proc) {
+    lo = std::min(lo, p.all());
+    hi = std::max(hi, p.all());
+  }
+  return hi - lo;
 }
 
 nlohmann::json to_json(const CaseDocument& d) {

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -18,14 +19,15 @@ namespace sortlast::app {
 // "bytes_per_stage_per_proc".
 inline constexpr int kCaseSchema = 3;
 inline constexpr const char* kBreakdownParts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
-inline constexpr std::size_t kBreakdownPartCount = 6;
+inline constexpr std::size_t kBreakdownPartCount = std::size(kBreakdownParts);
+inline constexpr std::size_t kAllPart = 5; // "all": the sum of the others
 
 // The study's breakdown in milliseconds, indexed in kBreakdownParts order.
 struct BreakdownMs {
   std::array<double, kBreakdownPartCount> ms{};
   double& operator[](std::size_t part) { return ms[part]; }
   double operator[](std::size_t part) const { return ms[part]; }
-  double all() const { return ms[5]; }
+  double all() const { return ms[kAllPart]; }
 };
 
 // One view of one (method, n): the case file. Keys:
@@ -87,6 +89,10 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CaseResult, method, n, volume, platform, mode
                                    breakdown_ms_per_view, t_all_spread_ms, stages,
                                    bytes_match_counters, nonblank_final, nonblank_p0_mean,
                                    image_max_abs_error, wall_s, views_replayed)
+
+// The spread of T_all across a view's processors (max - min, ms): 0 when every processor
+// ends together, as the study's T_fin makes them.
+double t_all_spread_ms(const CaseDocument& d);
 
 nlohmann::json to_json(const CaseDocument& d);
 nlohmann::json to_json(const CaseResult& c);

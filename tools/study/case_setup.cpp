@@ -3,11 +3,9 @@
 #include "compositing/schedules/registry.hpp"
 #include "tools/study/trace_io.hpp"
 
-#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
-#include <fstream>
 #include <string>
 
 namespace sortlast::app {
@@ -81,6 +79,10 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
   return trace_file_for(cache, trace_key(renderer, spec));
 }
 
+BreakdownMs in_ms(const sim::Breakdown& b) {
+  return {{b.cpy * 1e3, b.syn * 1e3, b.com * 1e3, b.cal * 1e3, b.fin * 1e3, b.all() * 1e3}};
+}
+
 CaseDocument case_document(const CaseSpec& spec,
                            const std::vector<std::vector<sim::Breakdown>>& seeds,
                            const std::vector<std::vector<std::uint64_t>>& bytes_per_round,
@@ -89,18 +91,11 @@ CaseDocument case_document(const CaseSpec& spec,
   d.method = spec.method;
   d.n = spec.n;
   d.view = spec.view;
-  auto parts_ms = [](const sim::Breakdown& b) {
-    const double v[kBreakdownPartCount] = {b.cpy, b.syn, b.com, b.cal, b.fin, b.all()};
-    BreakdownMs ms;
-    for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
-      ms[i] = v[i] * 1e3;
-    return ms;
-  };
   // per processor: the mean over the seeds; per seed: the mean over the processors
   for (std::size_t r = 0; r < seeds.front().size(); ++r) {
     BreakdownMs mean;
     for (const auto& seed : seeds) {
-      const BreakdownMs ms = parts_ms(seed[r]);
+      const BreakdownMs ms = in_ms(seed[r]);
       for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
         mean[i] += seeds.size() == 1 ? ms[i] : ms[i] / double(seeds.size());
     }
@@ -109,7 +104,7 @@ CaseDocument case_document(const CaseSpec& spec,
   for (const auto& seed : seeds) {
     BreakdownMs mean;
     for (const sim::Breakdown& b : seed) {
-      const BreakdownMs ms = parts_ms(b);
+      const BreakdownMs ms = in_ms(b);
       for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
         mean[i] += ms[i] / double(seed.size());
     }
@@ -184,17 +179,12 @@ void add_round_bytes(const CaseDocument& v, std::size_t views, std::vector<Round
   }
 }
 
-// One view's breakdown (mean over processors) and the spread of T_all across its processors.
-BreakdownMs view_breakdown(const CaseDocument& v, double& all_spread) {
-  double lo = 1e300, hi = -1e300;
+// One view's breakdown: the mean over processors.
+BreakdownMs view_breakdown(const CaseDocument& v) {
   BreakdownMs parts;
-  for (const BreakdownMs& p : v.per_proc) {
+  for (const BreakdownMs& p : v.per_proc)
     for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
       parts[i] += p[i] / double(v.per_proc.size());
-    lo = std::min(lo, p.all());
-    hi = std::max(hi, p.all());
-  }
-  all_spread = std::max(all_spread, hi - lo);
   return parts;
 }
 } // namespace
@@ -211,7 +201,8 @@ CaseResult aggregate_case(const Scenario& sc, const MachineSpec& machine,
   c.views = views.size();
   c.stages.assign(first.bytes_per_round_per_proc.size(), RoundBytes{});
   for (const CaseDocument& v : views) {
-    const BreakdownMs vb = view_breakdown(v, c.t_all_spread_ms);
+    const BreakdownMs vb = view_breakdown(v);
+    c.t_all_spread_ms = std::max(c.t_all_spread_ms, t_all_spread_ms(v));
     for (std::size_t i = 0; i < kBreakdownPartCount; ++i)
       c.breakdown_ms[i] += vb[i] / double(views.size());
     c.breakdown_ms_per_view.push_back(vb);

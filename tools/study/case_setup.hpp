@@ -63,6 +63,9 @@ std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec, const CompositingTree& tree);
 std::string trace_file_for(const CacheOptions& cache, const std::string& key);
 
+// A breakdown (seconds) in milliseconds.
+BreakdownMs in_ms(const sim::Breakdown& b);
+
 // The case document from its parts, for every engine (the simulator, the dag rung, MPI): per
 // seed every processor's breakdown (seconds), per round the bytes each processor sent, and the
 // trace (its counters, image error and coverage).

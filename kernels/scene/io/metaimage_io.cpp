@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -138,11 +139,11 @@ Spacing meta_spacing(const MetaHeader& h, const std::string& file) {
   return spacing;
 }
 
-// Where the voxels start in their file (HeaderSize; -1: at its end) and how many bytes follow
-// (CompressedDataSize bounds them).
-std::uint64_t data_start(const MetaHeader& h, const std::string& file, bool local, bool compressed,
-                         std::uint64_t size, std::uint64_t need, std::uint64_t start) {
-  if (h.get("headersize").empty() || local) return start;
+// Where a separate data file's voxels start, by its HeaderSize (-1: at its end); nullopt where
+// no HeaderSize applies (LOCAL data starts after the header, a data file at its first byte).
+std::optional<std::uint64_t> header_size(const MetaHeader& h, const std::string& file, bool local,
+                                         bool compressed, std::uint64_t size, std::uint64_t need) {
+  if (h.get("headersize").empty() || local) return std::nullopt;
   const long long hs = parse_int(file, "HeaderSize", h.get("headersize"));
   if (hs == -1 && !compressed) return size >= need ? size - need : 0; // data at the end
   if (hs >= 0 && std::uint64_t(hs) <= size) return std::uint64_t(hs);
@@ -181,9 +182,11 @@ Volume load_metaimage(const std::string& file, float value_max) {
   }
   const std::uint64_t need =
       detail::bytes_per_voxel(vt) * std::uint64_t(dims[0]) * std::uint64_t(dims[1]) * dims[2];
-  const std::uint64_t start = data_start(h, file, local, compressed, size, need,
-                                         local ? static_cast<std::uint64_t>(in.tellg()) : 0);
-  if (!h.get("headersize").empty() && !local) data->seekg(static_cast<std::streamoff>(start));
+  std::uint64_t start = local ? static_cast<std::uint64_t>(in.tellg()) : 0;
+  if (const auto skip = header_size(h, file, local, compressed, size, need)) {
+    start = *skip;
+    data->seekg(static_cast<std::streamoff>(start));
+  }
   std::uint64_t available = size - start;
   if (compressed && !h.get("compresseddatasize").empty()) {
     const long long cs = parse_int(file, "CompressedDataSize", h.get("compresseddatasize"));
