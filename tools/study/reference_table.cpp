@@ -3,6 +3,7 @@
 #include "compositing/codecs/codec.hpp"
 #include "compositing/method.hpp"
 #include "sim/model/toml_file.hpp"
+#include "tools/study/case_result.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -57,7 +58,6 @@ ReferenceTable load_reference(const std::string& file) {
   const toml::node* rows_node = root.get("rows");
   const toml::table* rows = rows_node ? rows_node->as_table() : nullptr;
   if (!rows || rows->empty()) r.fail(rows_node, "rows", "missing table of method rows");
-  static const char* const parts[] = {"cpy", "syn", "com", "cal", "fin", "all"};
   std::vector<std::pair<std::uint32_t, std::string>> in_file_order; // TOML tables sort by key
   for (auto&& [k, v] : *rows) {
     const std::string name(k.str());
@@ -70,11 +70,12 @@ ReferenceTable load_reference(const std::string& file) {
     const toml::table* cells = v.as_table();
     if (!cells) r.fail(&v, "rows." + name, "expected { cpy = ..., ... }");
     for (auto&& [pk, pv] : *cells)
-      if (std::find(std::begin(parts), std::end(parts), pk.str()) == std::end(parts))
+      if (std::find(std::begin(kBreakdownParts), std::end(kBreakdownParts), pk.str()) ==
+          std::end(kBreakdownParts))
         r.fail(&v, "rows." + name + "." + std::string(pk.str()),
                "unknown key (expected cpy, syn, com, cal, fin and all)");
     ReferenceRow row;
-    for (const char* part : parts) {
+    for (const char* part : kBreakdownParts) {
       const auto x = (*cells)[part].value<double>();
       if (!x || !std::isfinite(*x) || *x < 0)
         r.fail(&v, "rows." + name + "." + part, "expected milliseconds >= 0");
@@ -155,7 +156,7 @@ ReferenceTable reference_from_results(const std::string& file) {
     }
     if (t.rows.count(method)) throw fail(key + ".method", method + " appears twice");
     ReferenceRow row;
-    for (const char* part : {"cpy", "syn", "com", "cal", "fin", "all"}) {
+    for (const char* part : kBreakdownParts) {
       const nlohmann::json& v = c["breakdown_ms"].value(part, nlohmann::json());
       if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
         throw fail(key + ".breakdown_ms." + part, "expected a finite number >= 0 (ms)");
