@@ -30,6 +30,7 @@ add_library(sortlast_analytic STATIC
 target_link_libraries(sortlast_analytic PUBLIC sortlast_model PRIVATE Boost::boost)
 
 add_library(sortlast_sim STATIC
+  simgrid/activity_replay.cpp
   simgrid/case_run.cpp
   simgrid/compositing_actor.cpp
   simgrid/platform_build.cpp

@@ -38,6 +38,7 @@ target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
 add_executable(sortlast-sim-tests
   support/main.cpp
+  sim/test_activity_replay.cpp
   sim/test_sim.cpp
   sim/test_sim_precision.cpp
   sim/test_sim_schedules.cpp

@@ -22,15 +22,10 @@ void close_phase(StageTiming& t, const PhaseTimes& p, double end, double origin)
   t.intervals.push_back({Phase::Transfer, p.begin + syn - origin, end - origin});
 }
 
-void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
-                Transport& tr, ActorTimeline& timeline) {
-  const double origin = tr.origin();
-  // where the last interval ended: never before the time zero (on a real machine a rank's
-  // clock, aligned to rank 0's within the offset estimate's error, may read a little earlier)
-  double mark = std::max(tr.clock(), origin);
+StageTiming round_timing(const RoundReadings& r, double origin, bool first_round, double& end) {
   // a clock reading that ends an interval begun at `begin`: never earlier (a simulator's clock
   // never goes back; a real one read before the time zero is held at it)
-  auto reading = [&tr](double begin) { return std::max(tr.clock(), begin); };
+  auto reading = [](double clock, double begin) { return std::max(clock, begin); };
   // a phase as the transport saw it, begun where the previous interval ended
   auto from = [](PhaseTimes p, double begin) {
     p.begin = begin;
@@ -38,30 +33,79 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     p.finish = std::max(p.finish, p.start);
     return p;
   };
+  StageTiming t;
+  t.bytes_sent = r.bytes_sent;
+  // every interval begins where the previous one ended, so a processor's intervals tile
+  // [origin, end] and its parts sum to its end: on a simulator no time passes between them;
+  // on a real machine the bookkeeping between phases (encoding a header, sorting what came)
+  // is counted in the phase that follows
+  const double copy_begin = r.begin;
+  t.start = copy_begin - origin;
+  if (first_round && copy_begin > origin) {
+    // a real rank that started after the common time zero (the broadcast reaching it) waited
+    t.syn += copy_begin - origin;
+    t.intervals.push_back({Phase::Wait, 0.0, t.start});
+    t.start = 0.0;
+  }
+  const double copy_end = reading(r.after_pack, copy_begin);
+  t.cpy = copy_end - copy_begin;
+  // interval ends are all (clock - origin): consecutive intervals share their ends exactly
+  t.intervals.push_back({Phase::Copy, copy_begin - origin, copy_end - origin});
+  const PhaseTimes head = from(r.head, copy_end);
+  double last = reading(r.after_head, head.begin);
+  close_phase(t, head, last, origin);
+  if (r.data) {
+    const PhaseTimes data = from(r.data_phase, last);
+    last = reading(r.after_data, data.begin);
+    close_phase(t, data, last, origin);
+  }
+  const double absorb_end = reading(r.after_absorb, last);
+  t.cal = absorb_end - last;
+  t.intervals.push_back({Phase::Composite, last - origin, absorb_end - origin});
+  end = absorb_end;
+  return t;
+}
+
+std::vector<const PackedStage*>
+in_schedule_order(int rank, int k, const Round& round,
+                  std::vector<std::unique_ptr<PackedStage>>& theirs) {
+  std::sort(theirs.begin(), theirs.end(),
+            [](const auto& a, const auto& b) { return a->from < b->from; });
+  std::vector<std::size_t> where;
+  for (const Receive& rc : round.receives) {
+    const auto it = std::lower_bound(theirs.begin(), theirs.end(), rc.from,
+                                     [](const auto& s, int from) { return s->from < from; });
+    if (it == theirs.end() || (*it)->from != rc.from)
+      throw std::logic_error(
+          fmt::format("processor {} round {}: no message from {}", rank, k, rc.from));
+    where.push_back(static_cast<std::size_t>(it - theirs.begin()));
+  }
+  std::vector<std::unique_ptr<PackedStage>> in_order;
+  in_order.reserve(where.size());
+  for (std::size_t i : where)
+    in_order.push_back(std::move(theirs[i]));
+  theirs = std::move(in_order);
+  std::vector<const PackedStage*> ordered;
+  for (const auto& m : theirs)
+    ordered.push_back(m.get());
+  return ordered;
+}
+
+void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
+                Transport& tr, ActorTimeline& timeline) {
+  const double origin = tr.origin();
+  // where the last interval ended: never before the time zero (on a real machine a rank's
+  // clock, aligned to rank 0's within the offset estimate's error, may read a little earlier)
+  double mark = std::max(tr.clock(), origin);
   for (int k = 1; k <= schedule.rounds(); ++k) {
     const Round round = schedule.round(rank, k);
-    StageTiming t;
-    // every interval begins where the previous one ended, so a processor's intervals tile
-    // [origin, end] and its parts sum to its end: on a simulator no time passes between them;
-    // on a real machine the bookkeeping between phases (encoding a header, sorting what came)
-    // is counted in the phase that follows
-    const double copy_begin = mark;
-    t.start = copy_begin - origin;
-    if (k == 1 && copy_begin > origin) {
-      // a real rank that started after the common time zero (the broadcast reaching it) waited
-      t.syn += copy_begin - origin;
-      t.intervals.push_back({Phase::Wait, 0.0, t.start});
-      t.start = 0.0;
-    }
-
+    RoundReadings r;
+    r.begin = mark;
     // the work, then its modelled cost: a simulator charges the cost (the kernels take no
     // simulated time), a real machine has just spent the work's real time (compute is free)
     PackedRound mine = work.pack(k);
     tr.compute(costs.pack_seconds(mine.counters));
-    const double copy_end = reading(copy_begin);
-    t.cpy = copy_end - copy_begin;
-    // interval ends are all (clock - origin): consecutive intervals share their ends exactly
-    t.intervals.push_back({Phase::Copy, copy_begin - origin, copy_end - origin});
+    r.after_pack = tr.clock();
     if (mine.messages.size() != round.sends.size())
       throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank, k,
                                          mine.messages.size(), round.sends.size()));
@@ -69,41 +113,24 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     // header exchange: sizes and geometry, every direction at once
     PayloadList payloads; // (to, bytes) of what I send
     for (const PackedStage& m : mine.messages) {
-      t.bytes_sent += m.header_bytes + m.payload_bytes;
+      r.bytes_sent += m.header_bytes + m.payload_bytes;
       payloads.emplace_back(m.to, m.payload_bytes);
     }
     std::vector<std::unique_ptr<PackedStage>> theirs;
-    const PhaseTimes head = from(tr.exchange_headers(k, round, mine.messages, theirs), copy_end);
-    double last = reading(head.begin);
-    close_phase(t, head, last, origin);
+    r.head = tr.exchange_headers(k, round, mine.messages, theirs);
+    r.after_head = tr.clock();
 
+    // headers arrive in any order: the data phase (its receives, its clear-to-sends) and the
+    // composite go in the schedule's, so no result hangs on which of two simultaneous
+    // arrivals an engine delivered first
+    const std::vector<const PackedStage*> ordered = in_schedule_order(rank, k, round, theirs);
     // data exchange: only the messages that carry something
-    PhaseTimes data;
-    if (tr.exchange_payloads(k, payloads, theirs, data)) {
-      data = from(data, last);
-      last = reading(data.begin);
-      close_phase(t, data, last, origin);
-    }
+    r.data = tr.exchange_payloads(k, payloads, theirs, r.data_phase);
+    if (r.data) r.after_data = tr.clock();
 
-    // headers arrive in any order: composite in the schedule's
-    std::sort(theirs.begin(), theirs.end(),
-              [](const auto& a, const auto& b) { return a->from < b->from; });
-    std::vector<const PackedStage*> ordered;
-    for (const Receive& rc : round.receives) {
-      const auto it = std::lower_bound(theirs.begin(), theirs.end(), rc.from,
-                                       [](const auto& s, int from) { return s->from < from; });
-      if (it == theirs.end() || (*it)->from != rc.from)
-        throw std::logic_error(
-            fmt::format("processor {} round {}: no message from {}", rank, k, rc.from));
-      ordered.push_back(it->get());
-    }
-    const double absorb_begin = last, absorb_start = absorb_begin - origin;
     tr.compute(costs.absorb_seconds(work.absorb(k, ordered)));
-    const double absorb_end = reading(absorb_begin);
-    t.cal = absorb_end - absorb_begin;
-    t.intervals.push_back({Phase::Composite, absorb_start, absorb_end - origin});
-    timeline.stages.push_back(t);
-    mark = absorb_end;
+    r.after_absorb = tr.clock();
+    timeline.stages.push_back(round_timing(r, origin, k == 1, mark));
   }
   timeline.end = mark - origin;
 }

@@ -17,6 +17,31 @@ namespace sortlast::sim {
 void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const CostModel& costs,
                 Transport& transport, ActorTimeline& timeline);
 
+// The clock readings of one round as a transport gave them, before any clamping: where the
+// round began (the end of the previous one) and the clock after packing, after each exchange
+// phase (its trailing CPU overhead included) and after compositing. Engines that are not a
+// sequential program (the activity replay) fill it from their activities' dates.
+struct RoundReadings {
+  double begin = 0, after_pack = 0;
+  PhaseTimes head;
+  double after_head = 0;
+  bool data = false; // a data phase took place
+  PhaseTimes data_phase;
+  double after_data = 0, after_absorb = 0;
+  std::uint64_t bytes_sent = 0;
+};
+
+// The round's timing from its readings, relative to `origin`: every interval begins where the
+// previous one ended, so a processor's intervals tile [origin, end]. Returns it; `end` is set
+// to where the round ended on the transport's clock (the next round's begin).
+StageTiming round_timing(const RoundReadings& r, double origin, bool first_round, double& end);
+
+// Puts the round's received messages in the schedule's receive order and returns them; throws
+// when one is missing.
+std::vector<const PackedStage*>
+in_schedule_order(int rank, int k, const Round& round,
+                  std::vector<std::unique_ptr<PackedStage>>& theirs);
+
 // Splits a closed phase into waiting and transfer, appends both intervals to `t` and adds them
 // to its T_syn and T_com: the transfers' span plus the CPU overhead of the phase counts as
 // transfer (capped by the phase), the rest of it the processor waited. `end` is the clock when

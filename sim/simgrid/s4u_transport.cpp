@@ -26,6 +26,24 @@ std::pair<double, double> wait_all(std::vector<sg4::CommPtr>& comms, double post
   }
   return {start, finish};
 }
+// Of the clear-to-sends that have arrived, the one to answer first: the earliest, ties to the
+// lowest sender (no result hangs on which of two simultaneous arrivals the engine delivered
+// first; the activity replay follows the same rule).
+std::size_t first_arrived(std::vector<sg4::CommPtr>& pending, const std::vector<int*>& from,
+                          const std::vector<std::size_t>& index) {
+  std::size_t best = pending.size();
+  for (std::size_t i = 0; i < pending.size(); ++i) {
+    if (!pending[i]->test()) continue;
+    if (best == pending.size()) {
+      best = i;
+      continue;
+    }
+    const double t = pending[i]->get_finish_time(), tb = pending[best]->get_finish_time();
+    if (t < tb || (t == tb && *from[index[i]] < *from[index[best]])) best = i;
+  }
+  if (best == pending.size()) throw std::logic_error("wait_any returned with nothing arrived");
+  return best;
+}
 } // namespace
 
 sg4::Mailbox* S4uTransport::mailbox(const char* kind, int receiver, int round) {
@@ -125,7 +143,8 @@ bool S4uTransport::exchange_payloads(int k, const PayloadList& out,
       index.push_back(i);
     }
     while (!pending.empty()) {
-      const auto got = static_cast<std::size_t>(sg4::Comm::wait_any(pending));
+      sg4::Comm::wait_any(pending);
+      const std::size_t got = first_arrived(pending, from, index);
       const std::unique_ptr<int> peer(from[index[got]]);
       pending.erase(pending.begin() + static_cast<std::ptrdiff_t>(got));
       index.erase(index.begin() + static_cast<std::ptrdiff_t>(got));

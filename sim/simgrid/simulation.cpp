@@ -1,5 +1,6 @@
 #include "sim/simgrid/simulation.hpp"
 
+#include "sim/simgrid/activity_replay.hpp"
 #include "sim/simgrid/compositing_actor.hpp"
 #include "sim/simgrid/s4u_transport.hpp"
 
@@ -62,6 +63,9 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
         "--paje: SimGrid's tracer cannot trace the {} topology of platform {} (it registers the "
         "zone's links twice); the star only",
         config_.platform.topology.kind, config_.platform.name));
+  if (!config_.paje_file.empty() && config_.replay == ReplayEngine::Activities)
+    throw std::invalid_argument(
+        "--paje traces SimGrid's actors: the activity replay has none (use --replay actors)");
   const EnginePrecision& prec = config_.precision;
   if (!(prec.clock_s > 0 && prec.clock_s <= 1e-6) || !(prec.sharing > 0 && prec.sharing <= 1))
     throw std::invalid_argument(fmt::format(
@@ -80,6 +84,11 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
   sg4::Engine::set_config("maxmin/precision", prec.sharing);
   sg4::Engine::set_config("network/model:" + config_.model);
   sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
+  // SimGrid's lazy network update (its default) disagrees with the full one by up to 6 % of a
+  // case on schedules with several peers a round and no crosstraffic, and its answer depends on
+  // the order flows start (docs/performance.md, "SimGrid settings"); the full update is the
+  // reference and costs a few per cent here
+  sg4::Engine::set_config("network/optim:Full");
   sg4::Engine::set_config("contexts/stack-size:256"); // KiB: pixels live on the heap
   if (config_.model == "SMPI") {
     if (!config_.platform.smpi_bw_factor.empty())
@@ -107,6 +116,8 @@ std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
                                            std::uint64_t seed) {
   if (static_cast<int>(sources.size()) != processors_ || schedule.processors() != processors_)
     throw std::invalid_argument("simulation: sources, schedule and processor count disagree");
+  if (config_.replay == ReplayEngine::Activities)
+    return run_activities(config_, schedule, sources, seed);
   std::vector<ActorTimeline> timelines(sources.size());
   std::vector<HostNoise> noise(sources.size());
   const double origin = sg4::Engine::get_clock();

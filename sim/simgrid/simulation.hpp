@@ -1,11 +1,13 @@
 #pragma once
 // The one class that owns the SimGrid engine and its configuration (one simulation per
-// process: SimGrid cannot reset an engine). It builds the platform, starts one actor per
-// processor and returns what each measured.
+// process: SimGrid cannot reset an engine). It builds the platform, runs a compositing with the
+// configured engine (one actor per processor, or activities with no actor) and returns what
+// each processor measured.
 #include "compositing/schedule.hpp"
 #include "sim/model/cost_model.hpp"
 #include "sim/model/platform.hpp"
 #include "sim/model/precision.hpp"
+#include "sim/model/replay_engine.hpp"
 #include "sim/model/timeline.hpp"
 #include "sim/model/work_source.hpp"
 
@@ -24,6 +26,7 @@ struct SimulationConfig {
   CostModel costs;
   bool noise = false;    // the platform's [noise] on (seeded per run) or off (deterministic)
   std::string paje_file; // non-empty: SimGrid's own Paje trace of the actors (Vite, Paje)
+  ReplayEngine replay = ReplayEngine::Actors; // Activities: no Paje trace (no actors)
 };
 
 class Simulation {
@@ -43,6 +46,8 @@ public:
   std::vector<ActorTimeline> run(const Schedule& schedule,
                                  std::vector<std::unique_ptr<WorkSource>>& sources,
                                  std::uint64_t seed = 1);
+
+  const SimulationConfig& config() const { return config_; }
 
 private:
   SimulationConfig config_;

@@ -24,6 +24,7 @@ sim::SimulationConfig simulation_config(const Scenario& sc, const MachineSpec& m
   config.costs = machine.calibration.costs;
   config.noise = machine.noise;
   config.paje_file = machine.paje;
+  config.replay = machine.replay;
   return config;
 }
 

@@ -44,6 +44,10 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
         "noise = \"on\" but {} has no [noise] parameters (detours or jitter)", m.platform.file));
   if (!m.noise) m.seeds = 1;
   m.paje = ov.paje;
+  // the activity replay has no actor for a Paje trace to follow
+  m.replay = !ov.replay.empty() ? sim::replay_engine_by_name(ov.replay)
+             : m.paje.empty()   ? sim::ReplayEngine::Activities
+                                : sim::ReplayEngine::Actors;
   return m;
 }
 

@@ -1,0 +1,193 @@
+// The activity replay (sim/simgrid/activity_replay.hpp) against the actor path it replaces: every
+// schedule, with and without the MPI protocol (eager and rendezvous messages), with noise, with
+// two processors per node. Every number of every processor's timeline (each round's start, its
+// five parts, its bytes and every interval's ends) must agree within 1e-9 of the case's length.
+// Each engine runs in a child of its own (SimGrid: one engine per process).
+#include "compositing/synthetic.hpp"
+#include "sim/simgrid/case_run.hpp"
+#include "tests/support/fork_child.hpp"
+#include "tests/support/sim_helpers.hpp"
+
+#include <catch2/catch.hpp>
+#include <fmt/format.h>
+
+using namespace sortlast;
+using namespace sortlast::sim;
+using namespace sortlast::testing;
+
+// a named namespace: the unity build puts this file beside test_sim_schedules.cpp
+namespace activity_replay_test {
+struct Case {
+  const char* schedule;
+  int n;
+};
+const Case kCases[] = {
+    {"directsend", 6}, {"23swap", 7},      {"radixk3x2", 6},   {"tree", 7},
+    {"radixk4x4", 16}, {"directsend", 16}, {"bswap-block", 8}, {"bswap-interleaved", 32}};
+
+// Every number the timelines hold, processor by processor, round by round.
+nlohmann::json timeline_numbers(const std::vector<ActorTimeline>& timelines) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const ActorTimeline& a : timelines) {
+    nlohmann::json p = {a.end};
+    for (const StageTiming& s : a.stages) {
+      p.push_back(s.start);
+      p.push_back(s.cpy);
+      p.push_back(s.syn);
+      p.push_back(s.com);
+      p.push_back(s.cal);
+      p.push_back(s.bytes_sent);
+      for (const Interval& i : s.intervals) {
+        p.push_back(to_string(i.phase));
+        p.push_back(i.begin);
+        p.push_back(i.end);
+      }
+    }
+    j.push_back(p);
+  }
+  return j;
+}
+
+nlohmann::json run_engine(SimulationConfig cfg, ReplayEngine engine,
+                          const std::vector<ProcessorTrace>& trace, const std::string& schedule,
+                          std::uint64_t seed) {
+  return in_child([&] {
+    cfg.replay = engine;
+    const int n = static_cast<int>(trace.size());
+    Simulation sim(cfg, n);
+    const auto s = replay_schedule(n, schedule);
+    nlohmann::json out = timeline_numbers(run_replay(sim, *s, trace, seed));
+    // a second case on the same engine, as a run's other noise seeds are
+    out.push_back(timeline_numbers(run_replay(sim, *s, trace, seed + 1)));
+    return out;
+  });
+}
+
+// The largest difference between two documents of timeline numbers, over the case's length; throws
+// when their shapes or labels differ.
+double largest_difference(const nlohmann::json& a, const nlohmann::json& b, double scale) {
+  if (a.is_array()) {
+    REQUIRE(b.is_array());
+    REQUIRE(a.size() == b.size());
+    double d = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      d = std::max(d, largest_difference(a[i], b[i], scale));
+    return d;
+  }
+  if (a.is_number()) return std::abs(a.get<double>() - b.get<double>()) / scale;
+  REQUIRE(a == b);
+  return 0;
+}
+
+double case_length(const nlohmann::json& j) {
+  double end = 0;
+  for (std::size_t r = 0; r + 1 < j.size(); ++r)
+    end = std::max(end, j[r][0].get<double>());
+  return end;
+}
+
+SimulationConfig protocol(SimulationConfig cfg, std::uint64_t eager_threshold) {
+  cfg.platform.mpi.ideal = false;
+  cfg.platform.mpi.overhead_s = 3e-6;
+  cfg.platform.mpi.eager_threshold_bytes = eager_threshold;
+  cfg.platform.mpi.control_bytes = 64;
+  return cfg;
+}
+
+SimulationConfig noisy(SimulationConfig cfg) {
+  cfg.noise = true;
+  cfg.platform.noise.detour_period_s = 2e-4;
+  cfg.platform.noise.detour_duration_s = 2e-5;
+  cfg.platform.noise.compute_jitter = 0.05;
+  cfg.platform.noise.message_jitter_s = 1e-6;
+  return cfg;
+}
+
+struct Machine {
+  const char* name;
+  SimulationConfig config;
+};
+
+std::vector<Machine> machines() {
+  SimulationConfig two_per_node = protocol(test_config(), 4096);
+  two_per_node.processors_per_node = 2;
+  return {{"ideal protocol, crosstraffic", test_config(true)},
+          {"ideal protocol, no crosstraffic", test_config(false)},
+          {"MPI protocol, every message eager", protocol(test_config(), 1u << 30)},
+          {"MPI protocol, rendezvous above 4 KiB", protocol(test_config(), 4096)},
+          {"MPI protocol, every data message rendezvous", protocol(test_config(), 0)},
+          {"MPI protocol and noise", noisy(protocol(test_config(), 4096))},
+          {"ideal protocol and noise", noisy(test_config())},
+          {"two processors per node", two_per_node}};
+}
+
+TEST_CASE("activity replay equals the actor replay within 1e-9 on every schedule and machine",
+          "[sim][replay]") {
+  for (const Case& c : kCases)
+    for (const char* mode : {"MBR-RLE", "BR-raw"}) {
+      const Method m = method_by_name(fmt::format("{}-{}", c.schedule, mode));
+      const auto scene = random_blob_scene(61, 53, c.n, 7 + static_cast<std::uint64_t>(c.n));
+      const auto trace = run_in_process(m, scene, rank_order(false)).processors;
+      for (const Machine& machine : machines()) {
+        INFO(m.name << " n " << c.n << ": " << machine.name);
+        const auto actors = run_engine(machine.config, ReplayEngine::Actors, trace, m.schedule, 5);
+        const auto activities =
+            run_engine(machine.config, ReplayEngine::Activities, trace, m.schedule, 5);
+        REQUIRE_FALSE(actors.contains("error"));
+        REQUIRE_FALSE(activities.contains("error"));
+        const double length = case_length(actors);
+        REQUIRE(length > 0);
+        CHECK(largest_difference(actors, activities, length) <= 1e-9);
+      }
+    }
+}
+
+TEST_CASE("activity engine runs the kernels live: the same image, trace and timings as the actors",
+          "[sim][replay]") {
+  const Method m = method_by_name("radixk4x2-MBR-RLE");
+  const auto scene = random_blob_scene(47, 41, 8, 3);
+  std::vector<SparseSubimage> sparse;
+  for (const Image& im : scene)
+    sparse.push_back(SparseSubimage::from_image(im));
+  const InProcessResult ref = run_in_process(m, scene, rank_order(false));
+  const SimulationConfig cfg = noisy(protocol(test_config(), 2048));
+  auto live = [&](ReplayEngine engine) {
+    return in_child([&] {
+      SimulationConfig c = cfg;
+      c.replay = engine;
+      Simulation sim(c, 8);
+      const auto s = make_schedule(m.schedule, {47, 41, 8, rank_order(false)});
+      const LiveRun run = run_live(sim, m, *s, sparse, 9);
+      nlohmann::json bytes = nlohmann::json::array();
+      for (const ProcessorTrace& p : run.trace)
+        for (const StageRecord& r : p.stages)
+          bytes.push_back({r.bytes_sent(), r.bytes_received(), r.pack.copied, r.absorb.composited});
+      return nlohmann::json{{"timings", timeline_numbers(run.timelines)},
+                            {"work", bytes},
+                            {"same_image", run.final_image.pixels() == ref.final_image.pixels()}};
+    });
+  };
+  const auto actors = live(ReplayEngine::Actors), activities = live(ReplayEngine::Activities);
+  REQUIRE_FALSE(actors.contains("error"));
+  REQUIRE_FALSE(activities.contains("error"));
+  CHECK(actors["work"] == activities["work"]);
+  CHECK(actors["same_image"].get<bool>());
+  CHECK(activities["same_image"].get<bool>());
+  CHECK(largest_difference(actors["timings"], activities["timings"],
+                           case_length(actors["timings"])) <= 1e-9);
+}
+
+TEST_CASE("activity replay: a trace shorter than its schedule is refused", "[sim][replay]") {
+  auto trace = fixed_trace(4, 32, 1000);
+  trace[2].stages.pop_back();
+  const auto j = in_child([&] {
+    SimulationConfig cfg = test_config();
+    cfg.replay = ReplayEngine::Activities;
+    Simulation sim(cfg, 4);
+    return timeline_numbers(run_replay(sim, *replay_schedule(4), trace));
+  });
+  REQUIRE(j.contains("error"));
+  CHECK_THAT(j["error"].get<std::string>(), Catch::Contains("work trace has 1 rounds"));
+}
+
+} // namespace activity_replay_test
