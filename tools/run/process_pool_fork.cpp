@@ -6,10 +6,12 @@
 #include <cstdio>
 #include <fmt/format.h>
 #include <iostream>
+#include <malloc.h>
 #include <map>
 #include <poll.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -105,12 +107,18 @@ Child start(const ForkJobs& jobs, std::size_t index, int& read_fd) {
     ::sigprocmask(SIG_SETMASK, &before, nullptr);
     if (::getppid() != parent) ::_exit(1); // the parent died before the line above
     int code = 0;
-    try {
-      if (!write_all(fds[1], jobs.work(index))) code = 1;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "sortlast: error: %s\n", e.what());
-      code = 1;
-    }
+    // the job runs on a thread of its own, so its allocations come from a fresh malloc arena:
+    // in the inherited main arena every allocation searched the parent's free chunks, copying
+    // each page it touched (measured: half of a replayed case's time, docs/performance.md)
+    std::thread job([&] {
+      try {
+        if (!write_all(fds[1], jobs.work(index))) code = 1;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "sortlast: error: %s\n", e.what());
+        code = 1;
+      }
+    });
+    job.join();
     ::close(fds[1]);
     std::fflush(nullptr);
     ::_exit(code);
@@ -141,6 +149,10 @@ struct Running {
 
 void run_forked(const ForkJobs& jobs, int parallel) {
   const StopOnSignal stop;
+  // the heap's free chunks merged and its free pages returned before the children inherit it:
+  // a child's first allocations would otherwise merge them again, copying every page it
+  // touches (measured: a third of a replayed case's time, docs/performance.md)
+  ::malloc_trim(0);
   parallel = std::max(1, parallel);
   Running running;
   std::size_t next = 0;

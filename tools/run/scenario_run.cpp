@@ -6,6 +6,7 @@
 #include "tools/run/process_pool.hpp"
 #include "tools/store/atomic_file.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -52,6 +53,8 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
         if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
         if (o.overrides.seeds > 0)
           c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
+        if (!o.overrides.replay.empty())
+          c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
         jobs.push_back(j);
         children.push_back(c);
       }
@@ -77,7 +80,8 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
 }
 // Renders once, here, what the children will read from the cache: one rendering per
 // decomposition the methods' schedules need (the binary tree for every power-of-two schedule
-// of a power-of-two n).
+// of a power-of-two n). A view whose every case has its work trace in the cache is not even
+// read: the cases replay their traces and never touch a pixel.
 void render_scenario(const Scenario& sc, const RunOptions& o,
                      const std::vector<std::string>& methods) {
   const int views = sc.scene.sweep.views;
@@ -88,6 +92,13 @@ void render_scenario(const Scenario& sc, const RunOptions& o,
       const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
       if (!shapes.insert(tree.shape()).second) continue;
       for (int v = 0; v < views; ++v) {
+        const bool traced =
+            o.cache.enabled &&
+            std::all_of(methods.begin(), methods.end(), [&](const std::string& other) {
+              return schedule_tree(method_by_name(other).schedule, n).shape() != tree.shape() ||
+                     std::filesystem::exists(trace_file(renderer, o.cache, {other, n, v}));
+            });
+        if (traced) continue;
         const RenderedView rv = renderer.render(tree, v);
         StopOnSignal::throw_if_received();
         if (!o.quiet && !rv.cache_hit)
