@@ -3,8 +3,18 @@
 (positional counters, one partner per stage) against schema 2 (named fields, sends/receives per
 round; schema 3 adds the byte codecs' counters, which schema 2 lacks, so they are not compared).
 Cases are matched by their key without the version suffixes. Exit 1 on any difference.
+Binary traces (schema 5, *.trace) are read through `sortlast trace` ($SORTLAST, else build/sortlast).
 Usage: bench/compare_traces.py OLD_CACHE_DIR NEW_CACHE_DIR"""
-import glob, json, re, sys
+import glob, json, os, re, subprocess, sys
+
+SORTLAST = os.environ.get("SORTLAST", os.path.join(os.path.dirname(__file__), "..", "build", "sortlast"))
+
+def documents(d):
+    for f in sorted(glob.glob(d + "/*.trace.json")):
+        yield json.load(open(f))
+    for f in sorted(glob.glob(d + "/*.trace")):
+        yield json.loads(subprocess.run([SORTLAST, "trace", f], check=True, capture_output=True,
+                                        text=True).stdout)
 
 NAMES = ["scanned", "copied", "runs_encoded", "composited", "runs_decoded", "rows_updated",
          "bytes_produced"]
@@ -29,8 +39,7 @@ def stages(p):
 
 def load(d):
     cases = {}
-    for f in glob.glob(d + "/*.trace.json"):
-        t = json.load(open(f))
+    for t in documents(d):
         key = re.sub(r" (trace|kernels)=\d+", "", t["key"])
         region = lambda r: r if isinstance(r, list) else [r[k] for k in ("x0", "x1", "y_first", "y_step", "rows")]
         cases[key] = (t["image_max_abs_error"], t["nonblank_final"], t["nonblank_p0_mean"],

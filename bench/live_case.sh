@@ -6,7 +6,7 @@
 #                      [--screen WxH] [--cache-dir DIR] [--min-free-mib M] [--timeout S]
 #
 # How: render the case's subimages once to fill the subimage cache, delete the work traces
-# (*.trace.json) so that nothing can be replayed, then run the case under GNU `/usr/bin/time -v`:
+# (*.trace) so that nothing can be replayed, then run the case under GNU `/usr/bin/time -v`:
 # that run loads the cached subimages and runs the compositing kernels live. Prints one JSON object on stdout
 # and a human line on stderr; exits nonzero with a one-line message on any failure.
 set -euo pipefail
@@ -85,7 +85,7 @@ subimages() { find "$cache" -maxdepth 1 -name '*.subimages' -printf '%f %s %T@\n
 guarded "$tmp/prime.log" "$bin" render "$scenario" --n "$n" --view "$view" --cache-dir "$cache" ||
   die "priming render ${killed:-failed}: $(lastline "$tmp/prime.log")"
 # (2) No trace may be replayed: delete the work traces (from earlier runs), keep the subimages.
-rm -f "$cache"/*.trace.json
+rm -f "$cache"/*.trace
 # (3) The measured run.
 before=$(subimages)
 if ! guarded "$tmp/live.log" /usr/bin/time -v -o "$tmp/time.txt" "$bin" case "$scenario" \

@@ -51,14 +51,15 @@ point() {
   live=$("$root/bench/live_case.sh" --bin "$bin" --scenario "$scenario" --method "$method" \
     --n "$n" --screen "${side}x${side}" --cache-dir "$cache" 2>"$tmp/live.err") ||
     die "live $method n=$n ${side}^2: $(tail -n 1 "$tmp/live.err")"
-  local traces=("$cache"/*.trace.json)
+  local traces=("$cache"/*.trace)
   [[ ${#traces[@]} -eq 1 && -f ${traces[0]} ]] || die "expected one trace in $cache after the live run"
   # the replay: the same case on the same (temporary, screen-patched) scenario
   sed -E "/^\[scene\]/,/^\[/ s/^screen *=.*/screen = [$side, $side]/" "$scenario" >"$replay_sc"
   /usr/bin/time -f '%e %M' -o "$tmp/replay.time" "$bin" case "$replay_sc" --method "$method" \
     --n "$n" --view 0 --cache-dir "$cache" --out "$tmp/replay.json" >"$tmp/replay.log" 2>&1 ||
     die "replay $method n=$n ${side}^2: $(tail -n 1 "$tmp/replay.log")"
-  /usr/bin/python3 - "$axis" "$live" "$tmp/replay.time" "$tmp/replay.json" "${traces[0]}" \
+  "$bin" trace "${traces[0]}" --out "$tmp/trace.json" || die "cannot read ${traces[0]}"
+  /usr/bin/python3 - "$axis" "$live" "$tmp/replay.time" "$tmp/replay.json" "$tmp/trace.json" \
     >>"$tmp/points.jsonl" <<'PY'
 import json, sys
 axis, live, time_file, replay_file, trace_file = sys.argv[1:]

@@ -150,13 +150,13 @@ if wanted profiles; then
   # a live Table 2 case (its subimages cached first; no trace to replay)
   "$bin" render "$root/scenarios/table2.toml" --n 64 --view 0 --cache-dir "$cache/profile" \
     >/dev/null 2>&1
-  rm -f "$cache/profile"/*.trace.json
+  rm -f "$cache/profile"/*.trace
   profile table2-live "$bin" case "$root/scenarios/table2.toml" --method BSLMBRC --n 64 --view 0 \
     --cache-dir "$cache/profile" --out "$out/profile-case.json"
   sc=$(frame_scenario)
   "$bin" render "$sc" --n 1024 --view 0 --cache-dir "$cache/frame" >/dev/null 2>&1 || true
   # the frame's trace exists after frame1024 (or after the live profile below)
-  rm -f "$cache/frame"/*.trace.json
+  rm -f "$cache/frame"/*.trace
   profile frame1024-live "$bin" case "$sc" --method BSLMBRC --n 1024 --view 0 \
     --cache-dir "$cache/frame" --out "$out/profile-case.json"
   profile frame1024-replay "$bin" case "$sc" --method BSLMBRC --n 1024 --view 0 \

@@ -272,7 +272,7 @@ TEST_CASE("the work trace records the codec counters and refuses an older schema
   t.processors[0].stages.push_back(s);
   s.pack.lz4_compressed = 99;
   t.processors[1].stages.push_back(s);
-  const std::string path = dir.file("t.json");
+  const std::string path = dir.file("t.trace");
   app::write_trace(path, t);
   const app::CaseTrace u = app::read_trace(path);
   REQUIRE(u.processors.size() == 2);
@@ -283,16 +283,17 @@ TEST_CASE("the work trace records the codec counters and refuses an older schema
   REQUIRE(u.processors[1].stages[0].pack.lz4_compressed == 99);
   REQUIRE(u.processors[0].stages[0].absorb.zlib_decompressed == 1234);
   // a file without the new fields (schema 2's layout under the new number) is malformed
-  std::ifstream in(path);
-  nlohmann::json j = nlohmann::json::parse(in);
+  nlohmann::json j = app::read_trace_document(path);
   REQUIRE(j["schema"] == app::kTraceSchema);
   REQUIRE(app::kTraceSchema >= 3);
   j["processors"][0]["rounds"][0]["absorb"].erase("lz4_decompressed");
-  std::ofstream(dir.file("old.json")) << j.dump();
-  REQUIRE_THROWS_WITH(app::read_trace(dir.file("old.json")), Contains("lz4_decompressed"));
+  REQUIRE_THROWS_WITH(app::trace_from_document(j, "old"), Contains("lz4_decompressed"));
   j["schema"] = 2;
-  std::ofstream(dir.file("v2.json")) << j.dump();
-  REQUIRE_THROWS_WITH(app::read_trace(dir.file("v2.json")), Contains("schema 2"));
+  REQUIRE_THROWS_WITH(app::trace_from_document(j, "v2"), Contains("schema 2"));
+  // the text form of schema 4 (*.trace.json) is another layout, not read as this one
+  std::ofstream(dir.file("v4.trace.json")) << R"({"checksum":"00000000","schema":4})";
+  REQUIRE_THROWS_WITH(app::read_trace(dir.file("v4.trace.json")),
+                      Contains("not a work trace this program reads"));
 }
 
 TEST_CASE("the codecs' what-if runs the Table 2 scene with the four MBR methods",
@@ -320,29 +321,29 @@ TEST_CASE("a work trace with a byte changed or cut or added is refused as damage
   t.processors.resize(2);
   t.processors[0].final_region = {0, 4};
   t.image_max_abs_error = 0.25;
-  const std::string path = dir.file("t.json");
+  const std::string path = dir.file("t.trace");
   app::write_trace(path, t);
   std::ifstream in(path, std::ios::binary);
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   REQUIRE(app::read_trace(path).image_max_abs_error == 0.25);
-  // every digit changed to another digit still parses: only the checksum can tell
-  std::size_t digits = 0;
-  // (the schema's digit is left alone: a changed schema is refused by its number)
-  bool in_string = true; // the loop starts inside the key "image_max_abs_error"
-  for (std::size_t i = text.find("image_max"); i < text.find("\"schema\""); ++i) {
-    if (text[i] == '"') in_string = !in_string;
-    if (in_string || text[i] < '0' || text[i] > '9') continue; // numbers only, not names
-    std::string bad = text;
-    bad[i] = text[i] == '9' ? '8' : char(text[i] + 1);
-    std::ofstream(dir.file("bad.json"), std::ios::binary) << bad;
-    INFO("digit at byte " << i);
-    REQUIRE_THROWS_WITH(app::read_trace(dir.file("bad.json")), Contains("checksum mismatch"));
-    ++digits;
+  // the body starts after three lines (magic, key, size and checksum): every one of its bytes
+  // changed to another value is refused, most of them would still decode
+  std::size_t at = 0;
+  for (int line = 0; line < 3; ++line)
+    at = bytes.find('\n', at) + 1;
+  REQUIRE(at > 3);
+  REQUIRE(bytes.size() > at + 20);
+  for (std::size_t i = at; i < bytes.size(); ++i) {
+    std::string bad = bytes;
+    bad[i] = static_cast<char>(bad[i] ^ 0x01);
+    std::ofstream(dir.file("bad.trace"), std::ios::binary) << bad;
+    INFO("byte " << i);
+    REQUIRE_THROWS_WITH(app::read_trace(dir.file("bad.trace")), Contains("checksum mismatch"));
   }
-  REQUIRE(digits >= 5);
-  std::ofstream(dir.file("cut.json"), std::ios::binary) << text.substr(0, text.size() / 2);
-  REQUIRE_THROWS_WITH(app::read_trace(dir.file("cut.json")), Contains("malformed work trace"));
-  std::ofstream(dir.file("extra.json"), std::ios::binary)
-      << text.substr(0, text.size() - 2) << " }\n";
-  REQUIRE_THROWS_WITH(app::read_trace(dir.file("extra.json")), Contains("checksum mismatch"));
+  std::ofstream(dir.file("cut.trace"), std::ios::binary) << bytes.substr(0, bytes.size() - 3);
+  REQUIRE_THROWS_WITH(app::read_trace(dir.file("cut.trace")), Contains("damaged work trace"));
+  std::ofstream(dir.file("extra.trace"), std::ios::binary) << bytes << '\0';
+  REQUIRE_THROWS_WITH(app::read_trace(dir.file("extra.trace")), Contains("damaged work trace"));
+  // and the JSON export is the document the file holds
+  CHECK(app::read_trace_document(path)["image_max_abs_error"] == 0.25);
 }

@@ -92,7 +92,7 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
   };
   const nlohmann::json cold = run_to("cold");
   const auto subimages = entries(cache, ".subimages");
-  const auto traces = entries(cache, ".trace.json");
+  const auto traces = entries(cache, ".trace");
   REQUIRE(subimages.size() == 4); // one per view: both methods share the binary tree
   REQUIRE(traces.size() == 8);    // one per method and view
   REQUIRE(replayed(cold) == 0);
@@ -168,7 +168,7 @@ TEST_CASE("two runs sharing one cache folder at once both succeed and leave it c
   CHECK(read_text(dir.file("b.log")).find("warning") == std::string::npos);
   CHECK(leftovers(cache) == 0);
   CHECK(entries(cache, ".subimages").size() == 4);
-  CHECK(entries(cache, ".trace.json").size() == 28);
+  CHECK(entries(cache, ".trace").size() == 28);
   // and what they left is whole: a third run replays every case, warning-free
   REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", kScene, dir.file("c.json"), cache),
               dir.file("c.log")) == 0);
@@ -210,14 +210,14 @@ TEST_CASE("SIGINT and SIGTERM stop run and accuracy with 130 and 143 leaving no 
     // stopped among the simulations: after the first work trace is recorded
     const int status = interrupt_when(
         {"run", kScene, "--out", out, "--jobs", "1", "--cache-dir", cache},
-        [&] { return fs::exists(cache) && !entries(cache, ".trace.json").empty(); }, sig);
+        [&] { return fs::exists(cache) && !entries(cache, ".trace").empty(); }, sig);
     INFO("signal " << sig);
     REQUIRE(WIFEXITED(status));
     CHECK(WEXITSTATUS(status) == 128 + sig);
     CHECK_FALSE(fs::exists(out));
     CHECK(leftovers(dir.file("")) == 0);
     CHECK(leftovers(cache) == 0);
-    const std::size_t finished = entries(cache, ".trace.json").size();
+    const std::size_t finished = entries(cache, ".trace").size();
     CHECK(finished >= 1);
     CHECK(finished < 28);
     // the next run renders nothing again and replays every case that had finished
@@ -231,7 +231,7 @@ TEST_CASE("SIGINT and SIGTERM stop run and accuracy with 130 and 143 leaving no 
     const std::string aout = dir.file("accuracy.json");
     const int astatus = interrupt_when(
         {"accuracy", kScene, "--out", aout, "--cache-dir", acache},
-        [&] { return fs::exists(acache) && !entries(acache, ".trace.json").empty(); }, sig);
+        [&] { return fs::exists(acache) && !entries(acache, ".trace").empty(); }, sig);
     REQUIRE(WIFEXITED(astatus));
     CHECK(WEXITSTATUS(astatus) == 128 + sig);
     CHECK_FALSE(fs::exists(aout));

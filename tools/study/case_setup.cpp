@@ -71,7 +71,7 @@ std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec, const Compo
 }
 std::string trace_file_for(const CacheOptions& cache, const std::string& key) {
   return (std::filesystem::path(cache.directory) /
-          fmt::format("{:016x}.trace.json", fnv1a64(key.data(), key.size())))
+          fmt::format("{:016x}.trace", fnv1a64(key.data(), key.size())))
       .string();
 }
 

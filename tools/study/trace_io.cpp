@@ -3,10 +3,8 @@
 #include "tools/store/atomic_file.hpp"
 #include "tools/store/checked_file.hpp"
 
-#include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
-#include <iterator>
 #include <nlohmann/json.hpp>
 
 namespace sortlast {
@@ -90,64 +88,70 @@ void from_json(const nlohmann::json& j, ProcessorTrace& p) {
 namespace app {
 
 namespace {
-// The checksum is the object's first key (nlohmann orders keys): {"checksum":"xxxxxxxx",REST
-// where "{" + REST is the object without it, byte for byte as dump() wrote it.
-constexpr const char* kChecksumPrefix = "{\"checksum\":\"";
-constexpr std::size_t kChecksumAt = 13;           // length of kChecksumPrefix
-constexpr std::size_t kRestAt = kChecksumAt + 10; // 8 hex digits, '"' and ','
-
-// Throws unless `text` carries a checksum that matches the bytes after it.
-void verify_checksum(const std::string& path, const std::string& text) {
-  if (text.compare(0, kChecksumAt, kChecksumPrefix) != 0 || text.size() < kRestAt + 1 ||
-      text.compare(kChecksumAt + 8, 2, "\",") != 0)
-    throw std::runtime_error(fmt::format("{}: work trace without its checksum", path));
-  unsigned long stored = 0;
-  if (std::sscanf(text.c_str() + kChecksumAt, "%8lx", &stored) != 1)
-    throw std::runtime_error(fmt::format("{}: work trace checksum is not hexadecimal", path));
-  std::string body = "{" + text.substr(kRestAt);
-  while (!body.empty() && body.back() == '\n')
-    body.pop_back();
-  if (crc32_of(body.data(), body.size()) != stored)
-    throw std::runtime_error(fmt::format("{}: damaged work trace (checksum mismatch)", path));
-}
+// The file's first line (checked_file.hpp): the layout, so another version's file is told apart.
+const std::string kTraceMagic = fmt::format("sortlast work trace {} (CBOR)", kTraceSchema);
+const std::string kTraceTag = "work trace"; // the key line (the case's key is inside the body)
 } // namespace
 
-void write_trace(const std::string& path, const CaseTrace& t) {
-  const nlohmann::json j = {{"schema", kTraceSchema},
-                            {"key", t.key},
-                            {"image_max_abs_error", t.image_max_abs_error},
-                            {"nonblank_final", t.nonblank_final},
-                            {"nonblank_p0_mean", t.nonblank_p0_mean},
-                            {"processors", t.processors}};
-  const std::string body = j.dump();
-  const unsigned long crc = crc32_of(body.data(), body.size());
-  write_atomically(path, [&](std::ostream& os) {
-    os << fmt::format("{}{:08x}\",", kChecksumPrefix, crc);
-    os.write(body.data() + 1, static_cast<std::streamsize>(body.size() - 1));
-    os << '\n';
-  });
+nlohmann::json trace_document(const CaseTrace& t) {
+  return {{"schema", kTraceSchema},
+          {"key", t.key},
+          {"image_max_abs_error", t.image_max_abs_error},
+          {"nonblank_final", t.nonblank_final},
+          {"nonblank_p0_mean", t.nonblank_p0_mean},
+          {"processors", t.processors}};
 }
 
-CaseTrace read_trace(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open work trace", path));
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+CaseTrace trace_from_document(const nlohmann::json& j, const std::string& path) {
   try {
-    const nlohmann::json j = nlohmann::json::parse(text);
-    CaseTrace t;
     if (j.at("schema") != kTraceSchema)
       throw std::runtime_error(fmt::format("{}: work trace schema {}, this program reads {}", path,
                                            j.at("schema").dump(), kTraceSchema));
+    CaseTrace t;
     t.key = j.at("key");
     t.image_max_abs_error = j.at("image_max_abs_error");
     t.nonblank_final = j.at("nonblank_final");
     t.nonblank_p0_mean = j.at("nonblank_p0_mean");
     t.processors = j.at("processors").get<std::vector<ProcessorTrace>>();
-    verify_checksum(path, text); // last: a hand-edited file is told which field it lacks first
     return t;
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, e.what()));
   }
+}
+
+void write_trace(const std::string& path, const CaseTrace& t) {
+  const std::vector<std::uint8_t> body = nlohmann::json::to_cbor(trace_document(t));
+  write_checked(path, kTraceMagic, kTraceTag, [&](std::ostream& os) {
+    os.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
+  });
+}
+
+nlohmann::json read_trace_document(const std::string& path) {
+  CheckedEntry e = open_checked(path, kTraceMagic, kTraceTag);
+  switch (e.state) {
+  case CheckedEntry::State::Missing:
+    throw std::runtime_error(fmt::format("{}: cannot open work trace", path));
+  case CheckedEntry::State::Stale:
+    throw std::runtime_error(
+        fmt::format("{}: not a work trace this program reads ({})", path, e.problem));
+  case CheckedEntry::State::Damaged:
+    throw std::runtime_error(fmt::format("{}: damaged work trace ({})", path, e.problem));
+  case CheckedEntry::State::Intact:
+    break;
+  }
+  std::vector<std::uint8_t> body(e.size);
+  e.body.read(reinterpret_cast<char*>(body.data()), static_cast<std::streamsize>(body.size()));
+  if (static_cast<std::size_t>(e.body.gcount()) != body.size())
+    throw std::runtime_error(fmt::format("{}: damaged work trace (shorter than it says)", path));
+  try {
+    return nlohmann::json::from_cbor(body);
+  } catch (const nlohmann::json::exception& err) {
+    throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, err.what()));
+  }
+}
+
+CaseTrace read_trace(const std::string& path) {
+  return trace_from_document(read_trace_document(path), path);
 }
 
 } // namespace app

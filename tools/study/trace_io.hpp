@@ -1,8 +1,9 @@
 #pragma once
-// The work trace of one case (scene, view, n, method) as JSON: per processor and round the
-// kernels' counters and every message's size, all as named fields, plus what the live run measured
-// on the pixels. A case that differs only in platform, network model or costs replays it without
-// touching a pixel.
+// The work trace of one case (scene, view, n, method): per processor and round the kernels'
+// counters and every message's size, all as named fields, plus what the live run measured on the
+// pixels. On disk it is CBOR (nlohmann's binary JSON: the same document, read about 4x faster
+// than its text) in a checked file (size and CRC-32); `sortlast trace FILE` prints it as JSON. A
+// case that differs only in platform, network model or costs replays it without touching a pixel.
 #include "compositing/inprocess.hpp"
 
 #include <nlohmann/json.hpp>
@@ -21,9 +22,10 @@ namespace sortlast::app {
 // Version of the trace file's layout (named fields; schema 1 had positional arrays and one
 // partner per stage; 3 adds the byte codecs' counters zlib_compressed, zlib_decompressed,
 // lz4_compressed, lz4_decompressed; 4 adds "checksum", the CRC-32 of the file's bytes after that
-// field, so a damaged cache entry is recorded again instead of replayed). Part of the cache key: a
-// layout change never reads an old file.
-constexpr int kTraceSchema = 4;
+// field, so a damaged cache entry is recorded again instead of replayed; 5 is the same document as
+// CBOR in a checked file, *.trace instead of *.trace.json). Part of the cache key: a layout change
+// never reads an old file.
+constexpr int kTraceSchema = 5;
 
 struct CaseTrace {
   std::string key; // what the trace was recorded for
@@ -34,7 +36,12 @@ struct CaseTrace {
 };
 
 void write_trace(const std::string& path, const CaseTrace& trace);
-// Throws std::runtime_error on a malformed file.
+// Throws std::runtime_error naming the file on a missing, damaged, other-version or malformed one.
 CaseTrace read_trace(const std::string& path);
+
+// The document a trace file holds (what `sortlast trace` prints), and back.
+nlohmann::json trace_document(const CaseTrace& trace);
+nlohmann::json read_trace_document(const std::string& path);
+CaseTrace trace_from_document(const nlohmann::json& document, const std::string& path);
 
 } // namespace sortlast::app
