@@ -107,6 +107,9 @@ expect_bad_file(render "/no/such.toml: no such scenario file" render /no/such.to
 expect_bad_file(sparsity "/no/such.toml: no such scenario file" sparsity /no/such.toml)
 expect_bad_file(table2 "/no/such.toml: no such reference file" table2 --reference /no/such.toml)
 expect_bad_file(calibrate "/no/such.toml: no such reference file" calibrate /no/such.toml --rows BS)
+expect_bad_file(trace "/no/such.trace: cannot open work trace" trace /no/such.trace)
+expect_bad_file(trace_not_binary "CMakeLists.txt: not a work trace this program reads"
+                trace ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt)
 expect_bad_file(directory "data: is a directory, expected a scenario file"
                 run ${CMAKE_CURRENT_SOURCE_DIR}/data)
 # The bad-input corpus (tests/bad/README.md): one test per malformed input or bad flag.
