@@ -1,26 +1,32 @@
 #!/usr/bin/env bash
-# How fast a replayed case is, measured side by side in one run on a warm cache (issue 11):
-#   - one Table 2 frame (7 methods x 12 views = 84 cases, n = 64) replayed with every case in a
-#     process of its own (`sortlast run --per-process`: `sortlast case` per case, the path
-#     before fork_pool) and with every case forked from one prepared process (the default);
-#   - the engine alone: the case documents' wall_s (engine built, trace replayed);
-#   - per point, the ladder's analytic and dag rungs against SimGrid CM02 (`sortlast accuracy`).
+# How fast a replayed case is, actors, activities and dag side by side in one run, on a warm
+# cache (issues 11 and 27):
+#   - one Table 2 frame (7 methods x 12 views = 84 cases, n = 64) with every case forked from one
+#     prepared process (the default), once per engine: `--replay actors` (one SimGrid actor per
+#     processor, the reference) and `--replay activities` (no actor, the default); and, as the
+#     baseline, every case in a process of its own (`--per-process`, the path before fork_pool);
+#   - the engine alone: the case documents' wall_s (engine built, trace replayed), per engine;
+#   - per frame in one engine (`sortlast accuracy`): the analytic and dag rungs against SimGrid
+#     CM02 with each engine.
+# Every timed step runs --reps times (default 3); the medians are reported, with every sample.
+# The two engines' results must agree within 1e-9 of each case's T_all (checked here).
 #
-#   bench/replay.sh [--bin PATH] [--jobs J] [--cache-dir DIR]
+#   bench/replay.sh [--bin PATH] [--jobs J] [--cache-dir DIR] [--reps R]
 # Prints one JSON object on stdout, a table on stderr.
 set -euo pipefail
 die() { echo "replay.sh: $*" >&2; exit 1; }
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-bin=$root/build/sortlast jobs=2 cache=/tmp/bench-cache
+bin=$root/build/sortlast jobs=2 cache=/tmp/bench-cache reps=3
 while (($#)); do
   [[ $# -ge 2 ]] || die "option $1 needs a value"
   case $1 in
-    --bin) bin=$2 ;; --jobs) jobs=$2 ;; --cache-dir) cache=$2 ;;
+    --bin) bin=$2 ;; --jobs) jobs=$2 ;; --cache-dir) cache=$2 ;; --reps) reps=$2 ;;
     *) die "unknown option $1" ;;
   esac
   shift 2
 done
 [[ -x $bin ]] || die "no program $bin (build first)"
+[[ $reps =~ ^[1-9][0-9]*$ ]] || die "--reps $reps: expected a positive integer"
 scenario=$root/scenarios/table2.toml
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -28,33 +34,74 @@ trap 'rm -rf "$tmp"' EXIT
 "$bin" run "$scenario" --cache-dir "$cache" --jobs "$jobs" --out "$tmp/warm.json" >/dev/null 2>&1 ||
   die "warming run failed"
 now() { date +%s.%N; }
-t0=$(now); "$bin" run "$scenario" --cache-dir "$cache" --jobs "$jobs" --out "$tmp/pp.json" --per-process >/dev/null 2>&1
-t1=$(now); "$bin" run "$scenario" --cache-dir "$cache" --jobs "$jobs" --out "$tmp/fork.json" >/dev/null 2>&1
-t2=$(now)
-"$bin" accuracy "$scenario" --cache-dir "$cache" --models analytic,dag,simgrid-CM02 \
-  --out "$tmp/acc.json" >/dev/null 2>&1 || die "accuracy failed"
-/usr/bin/python3 - "$tmp" "$t0" "$t1" "$t2" "$jobs" <<'PY'
-import json, sys
-tmp, t0, t1, t2, jobs = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5])
-pp, fork = json.load(open(f"{tmp}/pp.json")), json.load(open(f"{tmp}/fork.json"))
+# timed NAME ARGS...: one sample of `sortlast ARGS` into $tmp/NAME-<rep>.{json,wall}
+timed() {
+  local name=$1 rep=$2
+  shift 2
+  local t0 t1
+  t0=$(now)
+  "$bin" "$@" --cache-dir "$cache" --out "$tmp/$name-$rep.json" >"$tmp/$name-$rep.log" 2>&1 ||
+    die "$name: $(tail -n 1 "$tmp/$name-$rep.log")"
+  t1=$(now)
+  echo "$t0 $t1" >"$tmp/$name-$rep.wall"
+}
+for ((r = 1; r <= reps; r++)); do
+  timed per-process "$r" run "$scenario" --jobs "$jobs" --per-process
+  timed fork-actors "$r" run "$scenario" --jobs "$jobs" --replay actors
+  timed fork-activities "$r" run "$scenario" --jobs "$jobs" --replay activities
+  timed acc-actors "$r" accuracy "$scenario" --models analytic,dag,simgrid-CM02 --replay actors
+  timed acc-activities "$r" accuracy "$scenario" --models simgrid-CM02 --replay activities
+done
+/usr/bin/python3 - "$tmp" "$reps" "$jobs" <<'PY'
+import json, statistics, sys
+tmp, reps, jobs = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+def doc(name, r): return json.load(open(f"{tmp}/{name}-{r}.json"))
+def wall(name, r):
+    a, b = map(float, open(f"{tmp}/{name}-{r}.wall").read().split())
+    return b - a
 def strip(x):
     if isinstance(x, dict): return {k: strip(v) for k, v in x.items() if k != "wall_s"}
     if isinstance(x, list): return [strip(v) for v in x]
     return x
-cases = sum(c["views"] for c in fork["cases"])
-engine = sum(c["wall_s"] for c in fork["cases"])  # summed over the cases' own processes
-acc = json.load(open(f"{tmp}/acc.json"))
-rung = {m["model"]: m["wall_s"] for m in acc["models"]}
-out = {"cases": cases, "jobs": jobs,
-       "per_process_ms_per_case": 1e3 * (t1 - t0) / cases, "forked_ms_per_case": 1e3 * (t2 - t1) / cases,
-       "engine_ms_per_case": 1e3 * engine / cases, "identical": strip(pp["cases"]) == strip(fork["cases"]),
-       "rung_wall_s": rung}
-cm = rung.get("simgrid-CM02")
-for r in ("analytic", "dag"):
-    if cm and rung.get(r): out[f"{r}_speedup_vs_CM02"] = cm / rung[r]
+first = doc("fork-activities", 1)
+cases = sum(c["views"] for c in first["cases"])
+def summary(samples):
+    return {"median": statistics.median(samples), "samples": samples}
+out = {"cases": cases, "jobs": jobs, "reps": reps, "wall_ms_per_case": {}, "engine_ms_per_case": {}}
+for name in ("per-process", "fork-actors", "fork-activities"):
+    out["wall_ms_per_case"][name] = summary([1e3 * wall(name, r) / cases for r in range(1, reps + 1)])
+for name in ("fork-actors", "fork-activities"):
+    out["engine_ms_per_case"][name] = summary(
+        [1e3 * sum(c["wall_s"] for c in doc(name, r)["cases"]) / cases for r in range(1, reps + 1)])
+# per-process and forked give the same results; the two engines agree within 1e-9 of T_all
+out["per_process_equals_forked"] = strip(doc("per-process", 1)["cases"]) == strip(first["cases"])
+worst = 0.0
+for a, b in zip(doc("fork-actors", 1)["cases"], first["cases"]):
+    scale = a["breakdown_ms"]["all"]
+    for part in a["breakdown_ms"]:
+        worst = max(worst, abs(a["breakdown_ms"][part] - b["breakdown_ms"][part]) / scale)
+    for va, vb in zip(a["breakdown_ms_per_view"], b["breakdown_ms_per_view"]):
+        for part in va:
+            worst = max(worst, abs(va[part] - vb[part]) / scale)
+out["engines_max_difference_over_t_all"] = worst
+rung = {}
+for r in range(1, reps + 1):
+    for m in doc("acc-actors", r)["models"]:
+        key = m["model"] + (" (actors)" if m["model"].startswith("simgrid") else "")
+        rung.setdefault(key, []).append(m["wall_s"])
+    for m in doc("acc-activities", r)["models"]:
+        rung.setdefault(m["model"] + " (activities)", []).append(m["wall_s"])
+out["rung_wall_s_per_frame"] = {k: summary(v) for k, v in rung.items()}
 print(json.dumps(out, indent=1))
-print(f"{cases} replayed cases, --jobs {jobs}: per process {out['per_process_ms_per_case']:.1f} ms/case (wall), "
-      f"forked {out['forked_ms_per_case']:.1f} ms/case (wall), engine alone {out['engine_ms_per_case']:.1f} ms/case "
-      f"(CPU of one core); identical results: {out['identical']}", file=sys.stderr)
-print("rungs, wall per frame: " + ", ".join(f"{k} {v:.3f} s" for k, v in rung.items()), file=sys.stderr)
+w = out["wall_ms_per_case"]
+print(f"{cases} replayed cases, --jobs {jobs}, median of {reps}: per process "
+      f"{w['per-process']['median']:.1f} ms/case, forked actors {w['fork-actors']['median']:.1f}, "
+      f"forked activities {w['fork-activities']['median']:.1f} (wall); engine alone "
+      f"{out['engine_ms_per_case']['fork-actors']['median']:.1f} / "
+      f"{out['engine_ms_per_case']['fork-activities']['median']:.1f} ms/case; engines agree to "
+      f"{worst:.1e} of T_all; per-process == forked: {out['per_process_equals_forked']}",
+      file=sys.stderr)
+print("rungs, wall per frame (median): " +
+      ", ".join(f"{k} {v['median']:.3f} s" for k, v in out["rung_wall_s_per_frame"].items()),
+      file=sys.stderr)
 PY

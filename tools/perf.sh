@@ -6,7 +6,7 @@
 #   tools/perf.sh [--out DIR] [--cache-dir DIR] [--skip STEP,...] [--no-page]
 #
 # Steps (each writes DIR/<step>.*): machine, kernels, vectorize, render, scaling, frame1024,
-# replay, smpi, profiles. --skip leaves steps out (their old files in DIR are used by the page if
+# replay, sweep, smpi, profiles. --skip leaves steps out (their old files in DIR are used by the page if
 # present). Needs a Release build in build/ (cmake --build build), GNU time, jq and linux-perf
 # (tools/setup.sh installs them). About 12 minutes on 2 cores with an empty cache.
 set -euo pipefail
@@ -107,12 +107,29 @@ if wanted frame1024; then
   /usr/bin/time -f '%e %M' -o "$out/frame1024-replay.time" "$bin" case "$sc" --method BSLMBRC \
     --n 1024 --view 0 --cache-dir "$cache/frame" --out "$out/frame1024-replay.json" \
     >>"$out/frame1024.txt" 2>&1 || die "replayed frame failed"
+  # the same replay on the reference engine (one SimGrid actor per processor)
+  /usr/bin/time -f '%e %M' -o "$out/frame1024-replay-actors.time" "$bin" case "$sc" \
+    --method BSLMBRC --n 1024 --view 0 --cache-dir "$cache/frame" --replay actors \
+    --out "$out/frame1024-replay-actors.json" >>"$out/frame1024.txt" 2>&1 ||
+    die "replayed frame (actors) failed"
 fi
 
 if wanted replay; then
   step "replay paths (Table 2: one process per case vs forked; the rungs)"
   "$root/bench/replay.sh" --bin "$bin" --cache-dir "$cache/replay" >"$out/replay.json" \
     2>"$out/replay.txt"
+fi
+
+# The what-if network sweep (637 points of 12 views, CM02 with contention), per engine; its
+# cases' traces are Table 2's (the replay step above records them).
+if wanted sweep; then
+  step "whatif-network sweep (637 points, CM02; activities, then actors)"
+  for engine in activities actors; do
+    /usr/bin/time -f '%e' -o "$out/sweep-$engine.time" "$bin" sweep \
+      "$root/scenarios/whatif-network.toml" --cache-dir "$cache/replay" --jobs 2 \
+      --replay "$engine" --out "$out/sweep-$engine.jsonl" >"$out/sweep-$engine.txt" 2>&1 ||
+      die "sweep ($engine) failed (see $out/sweep-$engine.txt)"
+  done
 fi
 
 if wanted smpi; then

@@ -170,6 +170,14 @@ def scaling(d):
     return "\n".join(out)
 
 
+def actors_row(d):
+    try:
+        wall, rss = open(f"{d}/frame1024-replay-actors.time").read().split()
+    except (OSError, ValueError):
+        return "| replayed frame, actors | not measured | | | |"
+    return f"| replayed frame, actors (`--replay actors`, the reference) | {float(wall):.2f} | {int(rss) / 1024:.0f} | | |"
+
+
 def frame1024(d):
     live = None
     try:
@@ -189,28 +197,51 @@ def frame1024(d):
         "|---|---:|---:|---|---|",
         f"| live frame (subimages cached, no trace) | {live['wall_s']:.2f} | {live['peak_rss_mib']:.0f} | "
         f"<= 120 s, <= 4096 MiB | {ok(live['wall_s'] <= 120 and live['peak_rss_mib'] <= 4096)} |",
-        f"| replayed frame (trace_replayed = {str(rep['trace_replayed']).lower()}) | {float(wall):.2f} | "
-        f"{int(rss) / 1024:.0f} | <= 2 s | {ok(float(wall) <= 2 and rep['trace_replayed'])} |",
+        f"| replayed frame, activities (trace_replayed = {str(rep['trace_replayed']).lower()}) | {float(wall):.2f} | "
+        f"{int(rss) / 1024:.0f} | <= 0.5 s | {ok(float(wall) <= 0.5 and rep['trace_replayed'])} |",
+        actors_row(d),
         "",
         f"Live: user {live['user_s']} s, sys {live['sys_s']} s, {live['minor_faults']} minor page faults."])
 
 
 def replay(d):
     r = load(f"{d}/replay.json")
-    if not r:
+    if not r or "wall_ms_per_case" not in r:
         return missing("replay.json")
-    rung = ", ".join(f"{k} {v:.3f} s" for k, v in r["rung_wall_s"].items())
-    return "\n".join([
-        f"| Table 2, {r['cases']} replayed cases, --jobs {r['jobs']} | ms per case (wall) | ratio to one process per case |",
-        "|---|---:|---:|",
-        f"| one process per case (`run --per-process`, the baseline) | {r['per_process_ms_per_case']:.1f} | 1 |",
-        f"| forked from one prepared process (the default) | {r['forked_ms_per_case']:.1f} | "
-        f"{r['forked_ms_per_case'] / r['per_process_ms_per_case']:.2f} |",
-        f"| the engine alone (case documents' wall_s, one core) | {r['engine_ms_per_case']:.1f} | "
-        f"{r['engine_ms_per_case'] / r['per_process_ms_per_case']:.2f} |",
+    w, e = r["wall_ms_per_case"], r["engine_ms_per_case"]
+    base = w["per-process"]["median"]
+    spread = lambda v: f"{min(v['samples']):.1f}-{max(v['samples']):.1f}"  # noqa: E731
+    ok = lambda c: "met" if c else "**missed**"  # noqa: E731
+    rows = [
+        f"| Table 2, {r['cases']} replayed cases, --jobs {r['jobs']}, median of {r['reps']} | ms per case (wall) | range | ratio to one process per case | target |",
+        "|---|---:|---:|---:|---|",
+        f"| one process per case (`run --per-process`, activities: the path before the fork pool) | {base:.1f} | {spread(w['per-process'])} | 1 | |",
+        f"| forked, actors (`--replay actors`, the reference) | {w['fork-actors']['median']:.1f} | {spread(w['fork-actors'])} | {w['fork-actors']['median'] / base:.2f} | |",
+        f"| forked, activities (the default) | {w['fork-activities']['median']:.1f} | {spread(w['fork-activities'])} | {w['fork-activities']['median'] / base:.2f} | <= 10 ms: {ok(w['fork-activities']['median'] <= 10)} |",
+        f"| the engine alone, actors (case documents' wall_s, one core) | {e['fork-actors']['median']:.1f} | {spread(e['fork-actors'])} | | |",
+        f"| the engine alone, activities | {e['fork-activities']['median']:.1f} | {spread(e['fork-activities'])} | | |",
         "",
-        f"Identical results on both paths: {r['identical']}. A whole frame (84 cases) on each rung of "
-        f"the accuracy ladder: {rung}."])
+        f"The two engines agree to {r['engines_max_difference_over_t_all']:.1e} of T_all (every part, every view); "
+        f"one process per case and forked give identical results: {r['per_process_equals_forked']}.",
+        "",
+        "| a whole frame (84 cases) in one engine, per rung (`sortlast accuracy`) | wall (s), median | range |",
+        "|---|---:|---:|"]
+    for k, v in r["rung_wall_s_per_frame"].items():
+        rows.append(f"| {k} | {v['median']:.3f} | {min(v['samples']):.3f}-{max(v['samples']):.3f} |")
+    return "\n".join(rows)
+
+
+def sweep(d):
+    rows = ["| `scenarios/whatif-network.toml`, 637 points x 12 views, CM02, --jobs 2 | wall (s) | target |",
+            "|---|---:|---|"]
+    for engine in ("activities", "actors"):
+        try:
+            wall = float(open(f"{d}/sweep-{engine}.time").read().split()[0])
+        except (OSError, ValueError, IndexError):
+            return missing(f"sweep-{engine}.time")
+        target = "<= 60 s: " + ("met" if wall <= 60 else "**missed**") if engine == "activities" else ""
+        rows.append(f"| {engine} | {wall:.1f} | {target} |")
+    return "\n".join(rows)
 
 
 def smpi(d):
@@ -241,7 +272,7 @@ def runtime(d):
 
 
 BLOCKS = {"machine": machine, "kernels": kernels, "vectorize": vectorize, "render": render,
-          "scaling": scaling, "frame1024": frame1024, "replay": replay, "smpi": smpi, "profiles": profiles,
+          "scaling": scaling, "frame1024": frame1024, "replay": replay, "sweep": sweep, "smpi": smpi, "profiles": profiles,
           "runtime": runtime}
 
 

@@ -11,7 +11,7 @@ namespace sortlast::cli {
 
 namespace {
 struct SweepCommandOptions {
-  std::string sweep, out, shard;
+  std::string sweep, out, shard, replay;
   app::SweepOptions run;
 };
 
@@ -45,9 +45,16 @@ void register_sweep(CLI::App& app) {
   cmd->add_option("--cache-dir", o->run.cache.directory, "subimage and work-trace cache")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->run.quiet, "no progress on stderr");
+  cmd->add_option("--replay", o->replay,
+                  "engine: activities (SimGrid activities, no actor; the default) or actors (the "
+                  "reference)")
+      ->check(CLI::IsMember({"actors", "activities"}));
   cmd->callback([o] {
     if (!o->shard.empty()) std::sscanf(o->shard.c_str(), "%d/%d", &o->run.shard, &o->run.shards);
-    const app::SweepFile sw = app::load_sweep(o->sweep);
+    app::SweepFile sw = app::load_sweep(o->sweep);
+    if (!o->replay.empty())
+      for (app::SweepPoint& pt : sw.points)
+        pt.machine.replay = sim::replay_engine_by_name(o->replay);
     app::SweepOptions run = o->run;
     run.out = !o->out.empty()
                   ? o->out
