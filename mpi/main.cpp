@@ -19,6 +19,9 @@
 #include <mpi.h>
 #include <optional>
 #include <set>
+#if defined(__GLIBC__) && !defined(SORTLAST_SMPI)
+#include <malloc.h>
+#endif
 
 using namespace sortlast;
 
@@ -200,6 +203,17 @@ int parse_and_run(int argc, char** argv) {
 } // namespace
 
 int main(int argc, char** argv) {
+#if defined(__GLIBC__) && !defined(SORTLAST_SMPI)
+  // Every round allocates its messages (std::vector: the packed pixels, the receive buffers,
+  // MiBs each) and frees them when it is done. By default glibc serves such blocks from fresh
+  // mappings and hands the heap's free top back to the kernel, so every round of every frame
+  // touched new pages: a page fault per 4 KiB, which was most of T_all (docs/performance-icet.md:
+  // a dense 512^2 frame on 2 ranks went from about 20 ms to about 1.2 ms). Freed memory stays in
+  // the heap for the next round instead; the images keep their own mappings (pixel_buffer.hpp).
+  // Under SMPI the process is smpirun's, not ours: left alone.
+  mallopt(M_MMAP_MAX, 0);       // no mapping of its own per large block
+  mallopt(M_TRIM_THRESHOLD, -1); // never give the heap's top back
+#endif
   MPI_Init(&argc, &argv);
   int code = 1;
   try {
