@@ -211,7 +211,7 @@ int main(int argc, char** argv) {
   // a dense 512^2 frame on 2 ranks went from about 20 ms to about 1.2 ms). Freed memory stays in
   // the heap for the next round instead; the images keep their own mappings (pixel_buffer.hpp).
   // Under SMPI the process is smpirun's, not ours: left alone.
-  mallopt(M_MMAP_MAX, 0);       // no mapping of its own per large block
+  mallopt(M_MMAP_MAX, 0);        // no mapping of its own per large block
   mallopt(M_TRIM_THRESHOLD, -1); // never give the heap's top back
 #endif
   MPI_Init(&argc, &argv);
