@@ -112,12 +112,14 @@ run_icet() { # run_icet LOG SIZE NP ARGS...
   grep -q '^LOG,' "$log" || die "IceT printed no LOG line (log $log)"
 }
 
+prefix=() # run_ours under it: `nice -n 19` while rendering, nothing while measuring
 run_ours() { # run_ours PROGRAM JSON LOG SCENARIO NP METHODS
-  "${mpi[@]}" -np "$5" "$1" "$4" --methods "$6" --cache-dir "$work/cache" --out "$2" \
+  "${prefix[@]}" "${mpi[@]}" -np "$5" "$1" "$4" --methods "$6" --cache-dir "$work/cache" --out "$2" \
     --quiet >"$3" 2>&1 || die "$1 failed: $(tail -n 3 "$3" | tr '\n' ' ')(log $3)"
 }
 
-echo "icet.sh: rendering what the cache lacks (not timed)" >&2
+echo "icet.sh: rendering what the cache lacks (not timed, nice 19)" >&2
+prefix=(nice -n 19)
 for s in $sizes; do
   for n in $nps; do
     for d in dense sparse; do
@@ -126,6 +128,8 @@ for s in $sizes; do
     done
   done
 done
+
+prefix=()
 
 # The measured run: per size, np and density, IceT (no collect), ours, the baseline, IceT
 # (collect), one after the other; the load average is recorded before each job.
