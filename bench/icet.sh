@@ -4,15 +4,16 @@
 # swap and radix-k, in ONE run, the two programs alternating job by job. Writes one JSON file
 # (--out) and prints a markdown table on stdout; docs/performance-icet.md reads it.
 #
-#   bench/icet.sh --icet-tests PATH [--sortlast-mpi PATH] [--baseline PATH] [--sizes "512 2048"]
-#                 [--np "2 4"] [--frames 20] [--repeats 5] [--work DIR] [--out FILE]
-#                 [--icet-label TEXT]
+#   bench/icet.sh --icet-src DIR | --icet-tests PATH [--icet-build DIR] [--sortlast-mpi PATH]
+#                 [--baseline PATH] [--sizes "512 2048"] [--np "2 4"] [--frames 20]
+#                 [--repeats 5] [--work DIR] [--out FILE] [--icet-label TEXT]
 #
-# IceT is not a dependency of this project and nothing here fetches or builds it: this machine
-# has no internet, so the user supplies IceT's test program `icetTests_mpi`, built from an IceT
-# source tree of their own with its MPI layer and its tests (no OpenGL is needed for
-# SimpleTiming), and names it with --icet-tests. --icet-label is free text recorded beside it
-# (e.g. the IceT version and commit it was built from).
+# IceT is not a dependency of this project and nothing here fetches it: this machine has no
+# internet, so the user supplies IceT. Either --icet-src DIR, a checkout of IceT's source
+# (https://gitlab.kitware.com/icet/icet, e.g. release 2.2), which this script configures and
+# builds into --icet-build (default /tmp/icet-build: Release, its MPI layer and tests, no
+# OpenGL, which SimpleTiming does not need), or --icet-tests PATH, an `icetTests_mpi` built
+# already. --icet-label is free text recorded beside it (e.g. the IceT version and commit).
 #
 # The jobs, per size S and rank count np:
 #   dense, IceT:  SimpleTiming -transparent -dense-images -bswap|-radixk -no-collect
@@ -40,12 +41,13 @@ die() { echo "icet.sh: $*" >&2; exit 1; }
 
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 command_line="bench/icet.sh $*"
-icet='' ours=$root/build/sortlast-mpi baseline='' sizes='512 2048' nps='2 4' frames=20 repeats=5
+icet='' icet_src='' icet_build=/tmp/icet-build ours=$root/build/sortlast-mpi baseline='' sizes='512 2048' nps='2 4' frames=20 repeats=5
 work=/tmp/icet-bench out='' label=''
 while (($#)); do
   [[ $# -ge 2 ]] || die "option $1 needs a value"
   case $1 in
-    --icet-tests) icet=$2 ;; --sortlast-mpi) ours=$2 ;; --baseline) baseline=$2 ;;
+    --icet-tests) icet=$2 ;; --icet-src) icet_src=$2 ;; --icet-build) icet_build=$2 ;;
+    --sortlast-mpi) ours=$2 ;; --baseline) baseline=$2 ;;
     --sizes) sizes=$2 ;; --np) nps=$2 ;;
     --frames) frames=$2 ;; --repeats) repeats=$2 ;; --work) work=$2 ;; --out) out=$2 ;;
     --icet-label) label=$2 ;;
@@ -53,7 +55,21 @@ while (($#)); do
   esac
   shift 2
 done
-[[ -n $icet ]] || die "--icet-tests PATH (IceT's icetTests_mpi, built by you) is required"
+if [[ -n $icet_src ]]; then
+  [[ -z $icet ]] || die "--icet-src and --icet-tests: give one of them"
+  [[ -f $icet_src/CMakeLists.txt && -d $icet_src/tests ]] ||
+    die "--icet-src: $icet_src is not an IceT source tree (no CMakeLists.txt and tests/)"
+  command -v cmake >/dev/null || die "cmake missing"
+  echo "icet.sh: building IceT from $icet_src into $icet_build" >&2
+  cmake -S "$icet_src" -B "$icet_build" -DCMAKE_BUILD_TYPE=Release -DICET_USE_MPI=ON \
+    -DICET_USE_OPENGL=OFF -DICET_BUILD_TESTING=ON >"$icet_build.log" 2>&1 ||
+    die "configuring IceT failed (see $icet_build.log)"
+  cmake --build "$icet_build" -j"$(nproc)" >>"$icet_build.log" 2>&1 ||
+    die "building IceT failed (see $icet_build.log)"
+  icet=$icet_build/bin/icetTests_mpi
+  [[ -z $label ]] && label="IceT built from $icet_src"
+fi
+[[ -n $icet ]] || die "--icet-src DIR (IceT's source) or --icet-tests PATH (its icetTests_mpi) is required"
 [[ -f $icet && -x $icet ]] || die "--icet-tests: $icet is not an executable file"
 [[ -f $ours && -x $ours ]] || die "--sortlast-mpi: $ours is not an executable file (build the sortlast-mpi target)"
 [[ -z $baseline || (-f $baseline && -x $baseline) ]] || die "--baseline: $baseline is not an executable file"

@@ -291,10 +291,15 @@ def main(argv):
         pattern = re.compile(rf"(<!-- perf:{name} -->\n)(?:.*?\n)?(<!-- /perf:{name} -->)", re.S)
         if not pattern.search(text):
             sys.exit(f"perf_report.py: {page}: no '<!-- perf:{name} -->' ... '<!-- /perf:{name} -->' block")
-        body = make(d)
         step = STEP_OF.get(name, name)
+        body = make(d)
         if run is not None and step not in run:
-            body = f"_(from an earlier run: `--skip {step}` left this step out)_\n\n" + body
+            note = f"_(from an earlier run: `--skip {step}` left this step out)_\n\n"
+            if body.startswith("_not measured"):  # no files of it here: the page's block stays
+                old = pattern.search(text).group(0).split("\n", 1)[1].rsplit("\n", 1)[0]
+                body = old if old.startswith("_(from an earlier run") else note + old
+            else:
+                body = note + body
         text = pattern.sub(lambda m: m.group(1) + body + "\n" + m.group(2), text)
     tmp = page + ".tmp"
     with open(tmp, "w") as f:
