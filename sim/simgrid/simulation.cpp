@@ -86,9 +86,10 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
   sg4::Engine::set_config("network/crosstraffic", config_.crosstraffic);
   // SimGrid's lazy network update (its default) disagrees with the full one by up to 6 % of a
   // case on schedules with several peers a round and no crosstraffic, and its answer depends on
-  // the order flows start (docs/performance.md, "SimGrid settings"); the full update is the
-  // reference and costs a few per cent here
-  sg4::Engine::set_config("network/optim:Full");
+  // the order flows start (docs/performance.md, "SimGrid settings"): Full unless the case is
+  // one where Lazy was measured to agree
+  sg4::Engine::set_config(config_.network_update == NetworkUpdate::Lazy ? "network/optim:Lazy"
+                                                                        : "network/optim:Full");
   sg4::Engine::set_config("contexts/stack-size:256"); // KiB: pixels live on the heap
   if (config_.model == "SMPI") {
     if (!config_.platform.smpi_bw_factor.empty())
@@ -110,6 +111,15 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
 }
 
 Simulation::~Simulation() = default;
+
+NetworkUpdate network_update_for(const Schedule& schedule) {
+  for (int r = 0; r < schedule.processors(); ++r)
+    for (int k = 1; k <= schedule.rounds(); ++k) {
+      const Round round = schedule.round(r, k);
+      if (round.sends.size() > 1 || round.receives.size() > 1) return NetworkUpdate::Full;
+    }
+  return NetworkUpdate::Lazy;
+}
 
 std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
                                            std::vector<std::unique_ptr<WorkSource>>& sources,

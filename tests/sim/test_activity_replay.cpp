@@ -142,6 +142,34 @@ TEST_CASE("activity replay equals the actor replay within 1e-9 on every schedule
     }
 }
 
+TEST_CASE("the lazy network update is used only where it equals the full one within 1e-9",
+          "[sim][replay]") {
+  // where it is chosen: one peer a round (binary swap) and nowhere else
+  for (const Case& c : kCases) {
+    const auto s = replay_schedule(c.n, c.schedule);
+    const bool one_peer = std::string(c.schedule).rfind("bswap", 0) == 0;
+    INFO(c.schedule << " n " << c.n);
+    CHECK((network_update_for(*s) == NetworkUpdate::Lazy) == one_peer);
+  }
+  // and there it gives the full update's numbers, on both engines and every machine
+  for (const char* schedule : {"bswap-block", "bswap-interleaved"})
+    for (const int n : {8, 32}) {
+      const Method m = method_by_name(fmt::format("{}-MBR-RLE", schedule));
+      const auto scene = random_blob_scene(61, 53, n, 11 + static_cast<std::uint64_t>(n));
+      const auto trace = run_in_process(m, scene, rank_order(false)).processors;
+      for (Machine machine : machines()) {
+        INFO(m.name << " n " << n << ": " << machine.name);
+        const auto full = run_engine(machine.config, ReplayEngine::Activities, trace, schedule, 5);
+        machine.config.network_update = NetworkUpdate::Lazy;
+        for (const ReplayEngine engine : {ReplayEngine::Activities, ReplayEngine::Actors}) {
+          const auto lazy = run_engine(machine.config, engine, trace, schedule, 5);
+          REQUIRE_FALSE(lazy.contains("error"));
+          CHECK(largest_difference(full, lazy, case_length(full)) <= 1e-9);
+        }
+      }
+    }
+}
+
 TEST_CASE("activity engine runs the kernels live: the same image, trace and timings as the actors",
           "[sim][replay]") {
   const Method m = method_by_name("radixk4x2-MBR-RLE");

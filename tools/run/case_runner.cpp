@@ -52,7 +52,9 @@ SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
                                 const CacheOptions& cache) {
   const CaseSpec& spec = p.spec;
   const Schedule& schedule = *p.schedule;
-  sim::Simulation simulation(simulation_config(sc, machine), spec.n); // validates before pixels
+  sim::SimulationConfig config = simulation_config(sc, machine);
+  config.network_update = sim::network_update_for(schedule);
+  sim::Simulation simulation(config, spec.n); // validates before pixels
   CaseTrace trace;
   std::vector<sim::ActorTimeline> timelines;
   if (p.trace) {

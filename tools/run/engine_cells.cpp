@@ -54,7 +54,13 @@ EngineCells::evaluate(const MachineSpec& machine, const std::vector<std::size_t>
   const nlohmann::json j = in_child([&] {
     MachineSpec quiet = machine;
     quiet.noise = false;
-    sim::Simulation simulation(simulation_config(scenario_, quiet), n_);
+    sim::SimulationConfig config = simulation_config(scenario_, quiet);
+    config.network_update = sim::NetworkUpdate::Lazy; // unless a case needs the full update
+    for (std::size_t m : which)
+      for (const Case& c : cases_.at(m))
+        if (sim::network_update_for(*c.schedule) == sim::NetworkUpdate::Full)
+          config.network_update = sim::NetworkUpdate::Full;
+    sim::Simulation simulation(config, n_);
     nlohmann::json out = nlohmann::json::array();
     for (std::size_t m : which) {
       nlohmann::json views = nlohmann::json::array();
