@@ -60,6 +60,8 @@ if [[ -n $icet_src ]]; then
   [[ -f $icet_src/CMakeLists.txt && -d $icet_src/tests ]] ||
     die "--icet-src: $icet_src is not an IceT source tree (no CMakeLists.txt and tests/)"
   command -v cmake >/dev/null || die "cmake missing"
+  icet_build=${icet_build%/}
+  mkdir -p "$icet_build" || die "--icet-build: cannot create $icet_build"
   echo "icet.sh: building IceT from $icet_src into $icet_build" >&2
   cmake -S "$icet_src" -B "$icet_build" -DCMAKE_BUILD_TYPE=Release -DICET_USE_MPI=ON \
     -DICET_USE_OPENGL=OFF -DICET_BUILD_TESTING=ON >"$icet_build.log" 2>&1 ||

@@ -27,6 +27,7 @@ while (($#)); do
 done
 [[ -x $bin ]] || die "no program $bin (build first)"
 [[ $reps =~ ^[1-9][0-9]*$ ]] || die "--reps $reps: expected a positive integer"
+[[ $jobs =~ ^[1-9][0-9]*$ ]] || die "--jobs $jobs: expected a positive integer"
 scenario=$root/scenarios/table2.toml
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
@@ -104,4 +105,6 @@ print(f"{cases} replayed cases, --jobs {jobs}, median of {reps}: per process "
 print("rungs, wall per frame (median): " +
       ", ".join(f"{k} {v['median']:.3f} s" for k, v in out["rung_wall_s_per_frame"].items()),
       file=sys.stderr)
+if worst > 1e-9 or not out["per_process_equals_forked"]:
+    sys.exit("replay.sh: the engines disagree by more than 1e-9 of T_all, or per-process and forked differ")
 PY

@@ -224,7 +224,7 @@ def replay(d):
         f"The two engines agree to {r['engines_max_difference_over_t_all']:.1e} of T_all (every part, every view); "
         f"one process per case and forked give identical results: {r['per_process_equals_forked']}.",
         "",
-        "| a whole frame (84 cases) in one engine, per rung (`sortlast accuracy`) | wall (s), median | range |",
+        "| a whole frame (84 cases) per rung of `sortlast accuracy` (SimGrid rungs: a forked case per process, --jobs 2) | wall (s), median | range |",
         "|---|---:|---:|"]
     for k, v in r["rung_wall_s_per_frame"].items():
         rows.append(f"| {k} | {v['median']:.3f} | {min(v['samples']):.3f}-{max(v['samples']):.3f} |")
@@ -297,6 +297,8 @@ def main(argv):
             note = f"_(from an earlier run: `--skip {step}` left this step out)_\n\n"
             if body.startswith("_not measured"):  # no files of it here: the page's block stays
                 old = pattern.search(text).group(0).split("\n", 1)[1].rsplit("\n", 1)[0]
+                if old.startswith("<!--"):  # the block was empty
+                    old = body
                 body = old if old.startswith("_(from an earlier run") else note + old
             else:
                 body = note + body

@@ -1,7 +1,7 @@
 #pragma once
-// How a recorded work trace is replayed on SimGrid: one actor per processor running the round
-// driver (the reference), or a graph of activities with no actor (sim/simgrid/activity_replay.hpp):
-// the same results at a fraction of the engine's cost. Live runs always use actors.
+// The SimGrid engine a case runs on, live or replayed: one actor per processor running the round
+// driver (the reference), or a state machine of activities per processor with no actor
+// (sim/simgrid/activity_replay.hpp): the same results within 1e-9, at a fraction of the cost.
 #include <fmt/format.h>
 #include <stdexcept>
 #include <string>

@@ -22,6 +22,18 @@ void close_phase(StageTiming& t, const PhaseTimes& p, double end, double origin)
   t.intervals.push_back({Phase::Transfer, p.begin + syn - origin, end - origin});
 }
 
+void check_sends(int rank, int k, const Round& round, const PackedRound& packed) {
+  if (packed.messages.size() != round.sends.size())
+    throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank, k,
+                                       packed.messages.size(), round.sends.size()));
+  for (std::size_t i = 0; i < round.sends.size(); ++i)
+    if (packed.messages[i].to != round.sends[i].to)
+      throw std::logic_error(
+          fmt::format("processor {} round {}: message {} goes to {}, the schedule "
+                      "sends it to {}",
+                      rank, k, i, packed.messages[i].to, round.sends[i].to));
+}
+
 StageTiming round_timing(const RoundReadings& r, double origin, bool first_round, double& end) {
   // a clock reading that ends an interval begun at `begin`: never earlier (a simulator's clock
   // never goes back; a real one read before the time zero is held at it)
@@ -106,9 +118,7 @@ void run_rounds(int rank, const Schedule& schedule, WorkSource& work, const Cost
     PackedRound mine = work.pack(k);
     tr.compute(costs.pack_seconds(mine.counters));
     r.after_pack = tr.clock();
-    if (mine.messages.size() != round.sends.size())
-      throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", rank, k,
-                                         mine.messages.size(), round.sends.size()));
+    check_sends(rank, k, round, mine);
 
     // header exchange: sizes and geometry, every direction at once
     PayloadList payloads; // (to, bytes) of what I send

@@ -36,6 +36,10 @@ struct RoundReadings {
 // to where the round ended on the transport's clock (the next round's begin).
 StageTiming round_timing(const RoundReadings& r, double origin, bool first_round, double& end);
 
+// Throws unless `packed` holds one message per send of the round, in its order (both engines
+// walk the schedule's sends and the packed messages as one list).
+void check_sends(int rank, int k, const Round& round, const PackedRound& packed);
+
 // Puts the round's received messages in the schedule's receive order and returns them; throws
 // when one is missing.
 std::vector<const PackedStage*>

@@ -161,6 +161,9 @@ private:
 
   // One of the posts a message waits for has been made.
   void post(Link& l) {
+    if (l.waits <= 0)
+      throw std::logic_error(fmt::format(
+          "activity engine: message {} -> {} of round {} posted twice", l.from, l.to, l.round));
     if (--l.waits > 0) return;
     l.comm = sg4::Comm::sendto_init(procs_[static_cast<std::size_t>(l.from)].host,
                                     procs_[static_cast<std::size_t>(l.to)].host);
@@ -211,9 +214,7 @@ private:
     p.cts_arrived.clear(); // (a round's come only once its headers have gone)
     // the work, then its modelled cost (the kernels take no simulated time)
     p.mine = p.work->pack(p.k);
-    if (p.mine.messages.size() != p.round.sends.size())
-      throw std::logic_error(fmt::format("processor {} round {}: {} messages for {} sends", p.rank,
-                                         p.k, p.mine.messages.size(), p.round.sends.size()));
+    check_sends(p.rank, p.k, p.round, p.mine);
     cpu(p, span(p, config_.costs.pack_seconds(p.mine.counters), clock()), Then::Pack);
   }
 
@@ -234,6 +235,9 @@ private:
     for (PackedStage& s : p.mine.messages) {
       p.r.bytes_sent += s.header_bytes + s.payload_bytes;
       Link& l = link(Kind::Head, p.k, p.rank, s.to);
+      if (l.message)
+        throw std::logic_error(
+            fmt::format("processor {} round {}: two messages to {}", p.rank, p.k, s.to));
       l.bytes = s.header_bytes;
       l.payload_bytes = s.payload_bytes;
       // each message travels with its header and belongs to the receiver from then on

@@ -116,7 +116,12 @@ NetworkUpdate network_update_for(const Schedule& schedule) {
   for (int r = 0; r < schedule.processors(); ++r)
     for (int k = 1; k <= schedule.rounds(); ++k) {
       const Round round = schedule.round(r, k);
-      if (round.sends.size() > 1 || round.receives.size() > 1) return NetworkUpdate::Full;
+      // one peer: at most one send and one receive, with the same processor
+      if (round.sends.size() > 1 || round.receives.size() > 1 ||
+          (round.sends.size() == 1 && round.receives.size() == 1 &&
+           round.sends[0].to != round.receives[0].from) ||
+          round.sends.size() != round.receives.size())
+        return NetworkUpdate::Full;
     }
   return NetworkUpdate::Lazy;
 }

@@ -29,14 +29,15 @@ struct SimulationConfig {
   bool noise = false;    // the platform's [noise] on (seeded per run) or off (deterministic)
   std::string paje_file; // non-empty: SimGrid's own Paje trace of the actors (Vite, Paje)
   ReplayEngine replay = ReplayEngine::Actors; // Activities: no Paje trace (no actors)
-  // SimGrid's network update: Full is the reference; Lazy (faster at scale: 0.64 s against
-  // 1.0 s for a 1024-node frame) agrees with it only where every processor has one peer a
-  // round (network_update_for); docs/performance.md, "SimGrid settings"
+  // SimGrid's network update: Full is the reference; Lazy (faster at scale: 0.68 s against
+  // 1.0 s for a 1024-node replay) was measured to agree with it only where every processor
+  // exchanges with one peer a round (network_update_for); docs/performance.md, "SimGrid
+  // settings"
   NetworkUpdate network_update = NetworkUpdate::Full;
 };
 
-// Lazy where it was measured to agree with Full (every round of every processor has at most
-// one send and one receive: binary swap), Full otherwise.
+// Lazy where it was measured to agree with Full (every round of every processor sends to and
+// receives from one and the same peer: binary swap), Full otherwise.
 NetworkUpdate network_update_for(const Schedule& schedule);
 
 class Simulation {

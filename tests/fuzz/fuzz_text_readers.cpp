@@ -1,5 +1,5 @@
 // The text readers from hostile bytes, one target each (FUZZ_READER picks it at compile time):
-// scenario (TOML), platform (TOML), calibration (TOML), sweep (TOML), work trace (JSON), case
+// scenario (TOML), platform (TOML), calibration (TOML), sweep (TOML), work trace (CBOR), case
 // result (JSON), results file as a calibration reference (JSON), reference table (TOML), the
 // subimage cache's body (binary). Each must take any bytes and either read them or throw an
 // exception naming the problem.
@@ -14,6 +14,7 @@
 #include "tools/study/trace_io.hpp"
 
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 using namespace sortlast;
@@ -35,7 +36,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)base;
     app::load_sweep(fuzz::write_input("sweep.toml", data, size));
 #elif FUZZ_READER == 5
-    app::read_trace(fuzz::write_input("trace.json", data, size));
+    // a work trace's body (after checked_file.hpp's checksum line, which no fuzzed byte passes):
+    // the CBOR document and its named fields
+    app::trace_from_document(nlohmann::json::from_cbor(data, data + size), "fuzz");
 #elif FUZZ_READER == 6
     app::read_case_document(fuzz::write_input("case.json", data, size));
 #elif FUZZ_READER == 7

@@ -103,6 +103,11 @@ SimulationConfig noisy(SimulationConfig cfg) {
   return cfg;
 }
 
+SimulationConfig model(SimulationConfig cfg, const char* network_model) {
+  cfg.model = network_model;
+  return cfg;
+}
+
 struct Machine {
   const char* name;
   SimulationConfig config;
@@ -118,7 +123,9 @@ std::vector<Machine> machines() {
           {"MPI protocol, every data message rendezvous", protocol(test_config(), 0)},
           {"MPI protocol and noise", noisy(protocol(test_config(), 4096))},
           {"ideal protocol and noise", noisy(test_config())},
-          {"two processors per node", two_per_node}};
+          {"two processors per node", two_per_node},
+          {"LV08, MPI protocol", model(protocol(test_config(), 4096), "LV08")},
+          {"SMPI, MPI protocol", model(protocol(test_config(), 4096), "SMPI")}};
 }
 
 TEST_CASE("activity replay equals the actor replay within 1e-9 on every schedule and machine",
@@ -151,9 +158,14 @@ TEST_CASE("the lazy network update is used only where it equals the full one wit
     INFO(c.schedule << " n " << c.n);
     CHECK((network_update_for(*s) == NetworkUpdate::Lazy) == one_peer);
   }
+  // a tree at a power of two has one message a round too, but to a processor that does not
+  // send back: the full update
+  CHECK(network_update_for(*replay_schedule(8, "tree")) == NetworkUpdate::Full);
+  CHECK(network_update_for(*replay_schedule(8, "radixk2x2x2")) == NetworkUpdate::Lazy);
   // and there it gives the full update's numbers, on both engines and every machine
-  for (const char* schedule : {"bswap-block", "bswap-interleaved"})
+  for (const char* schedule : {"bswap-block", "bswap-interleaved", "radixk2x2x2"})
     for (const int n : {8, 32}) {
+      if (std::string(schedule) == "radixk2x2x2" && n != 8) continue;
       const Method m = method_by_name(fmt::format("{}-MBR-RLE", schedule));
       const auto scene = random_blob_scene(61, 53, n, 11 + static_cast<std::uint64_t>(n));
       const auto trace = run_in_process(m, scene, rank_order(false)).processors;

@@ -27,7 +27,7 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
                   "noise draws per case (overrides run.seeds; results give mean and spread)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--replay", o.replay,
-                  "how a recorded trace is replayed: activities (SimGrid activities, no actor; the "
+                  "the engine, live and replayed: activities (SimGrid activities, no actor; the "
                   "default) or actors (one SimGrid actor per processor, the reference)")
       ->check(CLI::IsMember({"actors", "activities"}));
 }

@@ -35,8 +35,8 @@ struct RunOverrides {
   std::string noise;    // empty: the scenario's; "on" | "off"
   int seeds = 0;        // 0: the scenario's
   std::string paje;     // non-empty: write SimGrid's Paje trace of the case there
-  std::string
-      replay; // empty: activities (actors when a Paje trace is asked); "actors" | "activities"
+  // the engine: empty for activities (actors when a Paje trace is asked), "actors", "activities"
+  std::string replay;
   // A sweep point's machine values (sweep_file.hpp; forked cases only, never passed to a
   // `sortlast case` process): keys of the platform file's tables, and cost constants by name.
   // They win over the calibration's network override.
@@ -52,7 +52,7 @@ struct MachineSpec {
   bool noise = false;
   int seeds = 1;    // noise draws per case (1 when noise is off: every draw would be the same)
   std::string paje; // SimGrid's Paje trace file (empty: none)
-  sim::ReplayEngine replay = sim::ReplayEngine::Activities; // how a recorded trace is replayed
+  sim::ReplayEngine replay = sim::ReplayEngine::Activities; // the engine, live and replayed
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 
