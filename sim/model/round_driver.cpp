@@ -98,6 +98,7 @@ in_schedule_order(int rank, int k, const Round& round,
     in_order.push_back(std::move(theirs[i]));
   theirs = std::move(in_order);
   std::vector<const PackedStage*> ordered;
+  ordered.reserve(theirs.size());
   for (const auto& m : theirs)
     ordered.push_back(m.get());
   return ordered;

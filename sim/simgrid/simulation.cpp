@@ -28,6 +28,7 @@ struct Simulation::EngineHolder {
   }
   static std::vector<char*> pointers(std::vector<std::string>& a) {
     std::vector<char*> p;
+    p.reserve(a.size() + 1);
     for (std::string& s : a)
       p.push_back(s.data());
     p.push_back(nullptr);

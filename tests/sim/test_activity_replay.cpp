@@ -187,6 +187,7 @@ TEST_CASE("activity engine runs the kernels live: the same image, trace and timi
   const Method m = method_by_name("radixk4x2-MBR-RLE");
   const auto scene = random_blob_scene(47, 41, 8, 3);
   std::vector<SparseSubimage> sparse;
+  sparse.reserve(scene.size());
   for (const Image& im : scene)
     sparse.push_back(SparseSubimage::from_image(im));
   const InProcessResult ref = run_in_process(m, scene, rank_order(false));
