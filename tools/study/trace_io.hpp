@@ -1,8 +1,9 @@
 #pragma once
 // The work trace of one case (scene, view, n, method): per processor and round the kernels'
 // counters and every message's size, all as named fields, plus what the live run measured on the
-// pixels. On disk it is CBOR (nlohmann's binary JSON: the same document, read about 4x faster
-// than its text) in a checked file (size and CRC-32); `sortlast trace FILE` prints it as JSON. A
+// pixels. On disk it is CBOR (nlohmann's binary JSON: the same document, 21 % smaller and parsed
+// 1.2 x faster than its text, 2.6 against 3.1 ms for a 64-processor trace: building the document
+// is most of a read) in a checked file (size and CRC-32); `sortlast trace FILE` prints it as JSON. A
 // case that differs only in platform, network model or costs replays it without touching a pixel.
 #include "compositing/inprocess.hpp"
 
