@@ -251,8 +251,9 @@ private:
   }
 
   // The received headers, in the schedule's receive order (as the round driver orders them).
-  std::vector<const Link*> headers_in(Proc& p) {
-    std::vector<const Link*> in;
+  std::vector<Link*> headers_in(Proc& p) {
+    std::vector<Link*> in;
+    in.reserve(p.round.receives.size());
     for (const Receive& rc : p.round.receives)
       in.push_back(&link(Kind::Head, p.k, rc.from, p.rank));
     return in;
@@ -361,12 +362,11 @@ private:
   // The composite, in the schedule's receive order; the messages are done with after it.
   void absorb(Proc& p) {
     p.stage = Stage::Other;
-    std::vector<Link*> in;
+    const std::vector<Link*> in = headers_in(p);
     std::vector<const PackedStage*> ordered;
-    for (const Receive& rc : p.round.receives) {
-      in.push_back(&link(Kind::Head, p.k, rc.from, p.rank));
-      ordered.push_back(in.back()->message.get());
-    }
+    ordered.reserve(in.size());
+    for (const Link* l : in)
+      ordered.push_back(l->message.get());
     const WorkCounters done = p.work->absorb(p.k, ordered);
     for (Link* l : in)
       l->message.reset();

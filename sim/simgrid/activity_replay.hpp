@@ -27,7 +27,9 @@ namespace sortlast::sim {
 
 // Runs one compositing on the current engine (its clock at the call is the case's time zero):
 // sources[r] feeds processor r, live kernels or a recorded trace. Returns one timeline per
-// processor, as the actor path does.
+// processor, as the actor path does. A bad trace or schedule throws from inside the engine's
+// run: the engine is unusable after that (its activities still point at the replay), so the
+// process must end, as every caller's does (a case runs in a child of its own).
 std::vector<ActorTimeline> run_activities(const SimulationConfig& config, const Schedule& schedule,
                                           std::vector<std::unique_ptr<WorkSource>>& sources,
                                           std::uint64_t seed);

@@ -58,8 +58,6 @@ public:
                                  std::vector<std::unique_ptr<WorkSource>>& sources,
                                  std::uint64_t seed = 1);
 
-  const SimulationConfig& config() const { return config_; }
-
 private:
   SimulationConfig config_;
   int processors_;
