@@ -3,8 +3,8 @@
 // counters and every message's size, all as named fields, plus what the live run measured on the
 // pixels. On disk it is CBOR (nlohmann's binary JSON: the same document, 21 % smaller and parsed
 // 1.2 x faster than its text, 2.6 against 3.1 ms for a 64-processor trace: building the document
-// is most of a read) in a checked file (size and CRC-32); `sortlast trace FILE` prints it as JSON. A
-// case that differs only in platform, network model or costs replays it without touching a pixel.
+// is most of a read) in a checked file (size and CRC-32); `sortlast trace FILE` prints it as JSON.
+// A case that differs only in platform, network model or costs replays it without touching a pixel.
 #include "compositing/inprocess.hpp"
 
 #include <nlohmann/json.hpp>
