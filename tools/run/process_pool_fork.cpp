@@ -9,6 +9,7 @@
 #include <malloc.h>
 #include <map>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
@@ -110,7 +111,17 @@ Child start(const ForkJobs& jobs, std::size_t index, int& read_fd) {
     // the job runs on a thread of its own, so its allocations come from a fresh malloc arena:
     // in the inherited main arena every allocation searched the parent's free chunks, copying
     // each page it touched (measured: half of a replayed case's time, docs/performance.md)
+    // the stop signals go to the job's thread only: atomic_file.hpp holds them back on the
+    // writing thread while a file is written, which a main thread open to them would undo
+    // (the process would die of one mid-write and leave a temporary behind)
+    sigset_t stop_signals, open_mask;
+    sigemptyset(&stop_signals);
+    sigaddset(&stop_signals, SIGINT);
+    sigaddset(&stop_signals, SIGTERM);
+    sigaddset(&stop_signals, SIGHUP);
+    ::pthread_sigmask(SIG_BLOCK, &stop_signals, &open_mask);
     std::thread job([&] {
+      ::pthread_sigmask(SIG_SETMASK, &open_mask, nullptr);
       try {
         if (!write_all(fds[1], jobs.work(index))) code = 1;
       } catch (const std::exception& e) {
