@@ -80,8 +80,9 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
 }
 // Renders once, here, what the children will read from the cache: one rendering per
 // decomposition the methods' schedules need (the binary tree for every power-of-two schedule
-// of a power-of-two n). A view whose every case has its work trace in the cache is not even
-// read: the cases replay their traces and never touch a pixel.
+// of a power-of-two n). A view whose every case has an intact work trace in the cache is not
+// even read: the cases replay their traces and never touch a pixel (a damaged trace is recorded
+// again, live, so its view is rendered here first, once, not by each case's child).
 void render_scenario(const Scenario& sc, const RunOptions& o,
                      const std::vector<std::string>& methods) {
   const int views = sc.scene.sweep.views;
@@ -96,7 +97,7 @@ void render_scenario(const Scenario& sc, const RunOptions& o,
             o.cache.enabled &&
             std::all_of(methods.begin(), methods.end(), [&](const std::string& other) {
               return schedule_tree(method_by_name(other).schedule, n).shape() != tree.shape() ||
-                     std::filesystem::exists(trace_file(renderer, o.cache, {other, n, v}));
+                     trace_file_intact(trace_file(renderer, o.cache, {other, n, v}));
             });
         if (traced) continue;
         const RenderedView rv = renderer.render(tree, v);

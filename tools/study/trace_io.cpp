@@ -150,6 +150,10 @@ nlohmann::json read_trace_document(const std::string& path) {
   }
 }
 
+bool trace_file_intact(const std::string& path) {
+  return open_checked(path, kTraceMagic, kTraceTag).state == CheckedEntry::State::Intact;
+}
+
 CaseTrace read_trace(const std::string& path) {
   return trace_from_document(read_trace_document(path), path);
 }

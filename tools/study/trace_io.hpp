@@ -40,6 +40,10 @@ void write_trace(const std::string& path, const CaseTrace& trace);
 // Throws std::runtime_error naming the file on a missing, damaged, other-version or malformed one.
 CaseTrace read_trace(const std::string& path);
 
+// True when the file is a whole trace of this layout (its size and CRC-32 check out): what
+// a run asks before it decides a view needs no rendering. Reads the file, parses nothing.
+bool trace_file_intact(const std::string& path);
+
 // The document a trace file holds (what `sortlast trace` prints), and back.
 nlohmann::json trace_document(const CaseTrace& trace);
 nlohmann::json read_trace_document(const std::string& path);
