@@ -10,6 +10,7 @@
 
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
+#include <simgrid/s4u.hpp>
 
 using namespace sortlast;
 using namespace sortlast::sim;
@@ -229,6 +230,47 @@ TEST_CASE("activity replay: a trace shorter than its schedule is refused", "[sim
   });
   REQUIRE(j.contains("error"));
   CHECK_THAT(j["error"].get<std::string>(), Catch::Contains("work trace has 1 rounds"));
+}
+
+// A run's cases of one n and method share one engine, one after another (case_runner.hpp,
+// simulate_group): the last case of such a group must equal the same case alone on a fresh
+// engine, whatever ran before it and on either engine.
+TEST_CASE("a case run after others on one engine equals the case alone within 1e-9",
+          "[sim][replay]") {
+  for (const Case& c : {kCases[0], kCases[1], kCases[6], kCases[7]}) {
+    const Method m = method_by_name(fmt::format("{}-MBR-RLE", c.schedule));
+    std::vector<std::vector<ProcessorTrace>> views;
+    for (std::uint64_t v = 0; v < 3; ++v)
+      views.push_back(
+          run_in_process(m, random_blob_scene(61, 53, c.n, 40 + v), rank_order(false)).processors);
+    for (const Machine& machine : machines())
+      for (const ReplayEngine engine : {ReplayEngine::Activities, ReplayEngine::Actors}) {
+        INFO(m.name << " n " << c.n << ": " << machine.name << ", engine "
+                    << (engine == ReplayEngine::Actors ? "actors" : "activities"));
+        auto replay = [&](std::size_t first) {
+          return in_child([&] {
+            SimulationConfig cfg = machine.config;
+            cfg.replay = engine;
+            Simulation sim(cfg, c.n);
+            const auto s = replay_schedule(c.n, m.schedule);
+            nlohmann::json last;
+            for (std::size_t v = first; v < views.size(); ++v)
+              last = timeline_numbers(run_replay(sim, *s, views[v], 5));
+            return nlohmann::json{{"clock", simgrid::s4u::Engine::get_clock()}, {"last", last}};
+          });
+        };
+        const nlohmann::json alone = replay(2), after = replay(0);
+        REQUIRE_FALSE(alone.contains("error"));
+        REQUIRE_FALSE(after.contains("error"));
+        // the group's engine did run the others first: its clock went further
+        REQUIRE(after["clock"].get<double>() > 1.5 * alone["clock"].get<double>());
+        double length = 0; // the latest processor's end
+        for (const auto& processor : alone["last"])
+          length = std::max(length, processor[0].get<double>());
+        REQUIRE(length > 0);
+        CHECK(largest_difference(alone["last"], after["last"], length) <= 1e-9);
+      }
+  }
 }
 
 } // namespace activity_replay_test

@@ -5,11 +5,13 @@
 #include "sim/simgrid/simulation.hpp"
 #include "tools/study/trace_io.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
+#include <map>
 #include <string>
 
 namespace sortlast::app {
@@ -28,37 +30,49 @@ sim::SimulationConfig simulation_config(const Scenario& sc, const MachineSpec& m
   return config;
 }
 
+namespace {
+// The cached trace of a case, or nothing (a damaged or foreign one is recorded again, live).
+std::optional<CaseTrace> read_cached_trace(const PreparedCase& p) {
+  try {
+    CaseTrace trace = read_trace(p.trace_path);
+    if (trace.key == p.key && trace.processors.size() == static_cast<std::size_t>(p.spec.n))
+      return trace;
+  } catch (const std::runtime_error& e) {
+    fmt::print(stderr, "sortlast: warning: {} (recording it again)\n", e.what());
+  }
+  return std::nullopt;
+}
+} // namespace
+
 PreparedCase prepare_case(const Scenario& sc, SceneRenderer& renderer, const CaseSpec& spec,
-                          const CacheOptions& cache) {
+                          const CacheOptions& cache, TraceRead read) {
   PreparedCase p;
   p.spec = spec;
   p.schedule = case_schedule(sc, renderer, method_by_name(spec.method), spec);
   p.key = trace_key(renderer, spec, p.schedule->tree());
   p.trace_path = trace_file_for(cache, p.key);
-  if (cache.enabled && std::filesystem::exists(p.trace_path)) {
-    try {
-      CaseTrace trace = read_trace(p.trace_path);
-      if (trace.key == p.key && trace.processors.size() == static_cast<std::size_t>(spec.n))
-        p.trace = std::move(trace);
-    } catch (const std::runtime_error& e) {
-      fmt::print(stderr, "sortlast: warning: {} (recording it again)\n", e.what());
-    }
-  }
+  if (!cache.enabled || !std::filesystem::exists(p.trace_path)) return p;
+  if (read == TraceRead::InChild) p.trace_on_file = trace_file_intact(p.trace_path);
+  // read now, or said why not now: a damaged entry is named here, once, and recorded again
+  if (!p.trace_on_file) p.trace = read_cached_trace(p);
   return p;
 }
 
-SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
-                                const PreparedCase& p, SceneRenderer& renderer,
-                                const CacheOptions& cache) {
+namespace {
+// One case on an engine that may have run others before it: its times are read from its own
+// start (the timelines' origin), so only the clock's rounding tells it from a fresh engine.
+SimulatedCase simulate_on(sim::Simulation& simulation, const MachineSpec& machine,
+                          const PreparedCase& p, SceneRenderer& renderer,
+                          const CacheOptions& cache) {
   const CaseSpec& spec = p.spec;
   const Schedule& schedule = *p.schedule;
-  sim::SimulationConfig config = simulation_config(sc, machine);
-  config.network_update = sim::network_update_for(schedule);
-  sim::Simulation simulation(config, spec.n); // validates before pixels
   CaseTrace trace;
   std::vector<sim::ActorTimeline> timelines;
-  if (p.trace) {
-    trace = *p.trace;
+  std::optional<CaseTrace> recorded = p.trace;
+  if (!recorded && p.trace_on_file) recorded = read_cached_trace(p);
+  const bool replayed = recorded.has_value();
+  if (recorded) {
+    trace = std::move(*recorded);
     timelines = sim::run_replay(simulation, schedule, trace.processors, 1);
   } else {
     const RenderedView rv = renderer.render(schedule.tree(), spec.view);
@@ -82,8 +96,48 @@ SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
   for (int seed = 2; seed <= machine.seeds; ++seed)
     others.push_back(
         sim::run_replay(simulation, schedule, trace.processors, static_cast<std::uint64_t>(seed)));
-  return {std::move(timelines), std::move(others), std::move(trace), p.trace.has_value(),
-          schedule.rounds()};
+  return {std::move(timelines), std::move(others), std::move(trace), replayed, schedule.rounds()};
+}
+} // namespace
+
+std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs) {
+  std::vector<std::vector<std::size_t>> groups;
+  std::map<std::pair<int, std::string>, std::size_t> group_of;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto [at, fresh] = group_of.try_emplace({specs[i].n, specs[i].method}, groups.size());
+    if (fresh) groups.emplace_back();
+    groups[at->second].push_back(i);
+  }
+  for (auto& g : groups)
+    std::stable_sort(g.begin(), g.end(),
+                     [&](std::size_t a, std::size_t b) { return specs[a].view < specs[b].view; });
+  return groups;
+}
+
+std::vector<SimulatedCase> simulate_group(const Scenario& sc, const MachineSpec& machine,
+                                          const std::vector<const PreparedCase*>& cases,
+                                          SceneRenderer& renderer, const CacheOptions& cache) {
+  if (cases.empty()) return {};
+  sim::SimulationConfig config = simulation_config(sc, machine);
+  config.network_update = sim::NetworkUpdate::Lazy; // unless a case needs the full update
+  for (const PreparedCase* p : cases) {
+    if (p->spec.n != cases.front()->spec.n)
+      throw std::invalid_argument("simulate_group: cases of different processor counts");
+    if (sim::network_update_for(*p->schedule) == sim::NetworkUpdate::Full)
+      config.network_update = sim::NetworkUpdate::Full;
+  }
+  sim::Simulation simulation(config, cases.front()->spec.n); // validates before pixels
+  std::vector<SimulatedCase> out;
+  out.reserve(cases.size());
+  for (const PreparedCase* p : cases)
+    out.push_back(simulate_on(simulation, machine, *p, renderer, cache));
+  return out;
+}
+
+SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
+                                const PreparedCase& p, SceneRenderer& renderer,
+                                const CacheOptions& cache) {
+  return std::move(simulate_group(sc, machine, {&p}, renderer, cache).front());
 }
 
 SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
@@ -94,12 +148,26 @@ SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunO
   return simulate_prepared(sc, machine, prepared, renderer, cache);
 }
 
-CaseDocument run_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
-                      const CacheOptions& cache) {
+std::vector<CaseDocument> run_case_group(const Scenario& sc, const std::vector<CaseSpec>& specs,
+                                         const RunOverrides& overrides, const CacheOptions& cache) {
   const auto t0 = std::chrono::steady_clock::now();
-  const SimulatedCase run = simulate_case(sc, spec, overrides, cache);
-  return case_document(
-      spec, run, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  const MachineSpec machine = resolve_machine(sc, overrides);
+  SceneRenderer renderer(sc.scene, cache);
+  std::vector<PreparedCase> prepared;
+  std::vector<const PreparedCase*> members;
+  prepared.reserve(specs.size());
+  members.reserve(specs.size());
+  for (const CaseSpec& spec : specs)
+    prepared.push_back(prepare_case(sc, renderer, spec, cache));
+  for (const PreparedCase& p : prepared)
+    members.push_back(&p);
+  const std::vector<SimulatedCase> runs = simulate_group(sc, machine, members, renderer, cache);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                      double(std::max<std::size_t>(1, runs.size()));
+  std::vector<CaseDocument> docs;
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    docs.push_back(case_document(specs[k], runs[k], wall));
+  return docs;
 }
 
 CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s) {

@@ -44,19 +44,42 @@ struct PreparedCase {
   CaseSpec spec;
   std::unique_ptr<Schedule> schedule;
   std::string key, trace_path;
-  std::optional<CaseTrace> trace; // empty: the case runs live (and records it)
+  std::optional<CaseTrace> trace; // read here; empty: read by the child, or the case runs live
+  bool trace_on_file = false;     // an intact trace is in the cache, for the child to read
+  bool replays() const { return trace || trace_on_file; }
 };
+// When the trace is read: here, by the parent (TraceRead::Now: cases that share a trace, as a
+// sweep's points do), or by the child that simulates the case (TraceRead::InChild: each trace
+// used once, as by `run`; the children read them in parallel while the parent only checks the
+// file's size and checksum).
+enum class TraceRead { Now, InChild };
 PreparedCase prepare_case(const Scenario& scenario, SceneRenderer& renderer, const CaseSpec& spec,
-                          const CacheOptions& cache);
+                          const CacheOptions& cache, TraceRead read = TraceRead::Now);
 // Simulates a prepared case on a machine: replays its trace, or runs the kernels on the cached
 // subimages and records the trace. simulate_case is prepare_case and this, in one process.
+// Cases of one processor count and method, simulated on one engine one after another in view
+// order (SimGrid cannot reset its engine, and building one per case cost more than the case).
+// Each case starts at the clock where the one before it stopped and reads its times from its
+// own start, so it differs from the case alone on a fresh engine by the clock's rounding only
+// (within 1e-12 relative, tests/tools/test_case_groups.cpp). Every command groups a scenario's
+// cases the same way (case_groups), so a case's numbers do not depend on which command ran it,
+// nor on --jobs, --shard or --resume. The network update is Full if any case needs it.
 SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& machine,
                                 const PreparedCase& prepared, SceneRenderer& renderer,
                                 const CacheOptions& cache);
+std::vector<SimulatedCase> simulate_group(const Scenario& scenario, const MachineSpec& machine,
+                                          const std::vector<const PreparedCase*>& cases,
+                                          SceneRenderer& renderer, const CacheOptions& cache);
+// The groups of a list of cases: indexes into `specs`, one group per (n, method) in order of
+// first appearance, each in view order.
+std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs);
 // The case document of a simulated case (case_result.hpp); wall_s is its only wall-clock field.
 CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
 
-CaseDocument run_case(const Scenario& scenario, const CaseSpec& spec, const RunOverrides& overrides,
-                      const CacheOptions& cache);
+// `sortlast case`: one group's cases (the same n and method; case_groups), prepared and
+// simulated in this process, in the order given.
+std::vector<CaseDocument> run_case_group(const Scenario& scenario,
+                                         const std::vector<CaseSpec>& specs,
+                                         const RunOverrides& overrides, const CacheOptions& cache);
 
 } // namespace sortlast::app

@@ -31,37 +31,45 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
   const std::string tmp_dir =
       (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
   std::filesystem::create_directories(tmp_dir);
-  struct Job {
+  struct Job { // one (n, method): its views on one engine, as the forked path groups them
     std::string method;
-    int n, view;
-    std::string out;
+    int n;
+    std::vector<std::string> outs;
   };
   std::vector<Job> jobs;
   std::vector<ChildJob> children;
   for (int n : sc.run.n)
-    for (const std::string& m : methods)
+    for (const std::string& m : methods) {
+      Job j{m, n, {}};
+      ChildJob c;
+      c.label = fmt::format("{} n={} views 0-{}", m, n, views - 1);
+      c.args = {"case", sc.path, "--method", m, "--n", std::to_string(n)};
       for (int v = 0; v < views; ++v) {
-        Job j{m, n, v, fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v)};
-        ChildJob c;
-        c.label = fmt::format("{} n={} view={}", m, n, v);
-        c.args = {"case",   sc.path,           "--method", m,     "--n",         std::to_string(n),
-                  "--view", std::to_string(v), "--out",    j.out, "--cache-dir", o.cache.directory};
-        if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
-        if (!o.overrides.platform.empty())
-          c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
-        if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
-        if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
-        if (o.overrides.seeds > 0)
-          c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
-        if (!o.overrides.replay.empty())
-          c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
-        jobs.push_back(j);
-        children.push_back(c);
+        j.outs.push_back(fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v));
+        c.args.insert(c.args.end(), {"--view", std::to_string(v), "--out", j.outs.back()});
       }
-  total = children.size();
+      c.args.insert(c.args.end(), {"--cache-dir", o.cache.directory});
+      if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
+      if (!o.overrides.platform.empty())
+        c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
+      if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+      if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
+      if (o.overrides.seeds > 0)
+        c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
+      if (!o.overrides.replay.empty())
+        c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
+      jobs.push_back(j);
+      children.push_back(c);
+    }
+  total = children.size() * static_cast<std::size_t>(views);
   try {
     run_children(
-        children, o.jobs, [&](std::size_t) { progress(); }, o.case_timeout_s);
+        children, o.jobs,
+        [&](std::size_t) {
+          for (int v = 0; v < views; ++v)
+            progress();
+        },
+        o.case_timeout_s * double(views));
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -69,7 +77,8 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
   std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
   try {
     for (const Job& j : jobs)
-      grouped[{j.n, j.method}].push_back(read_case_document(j.out));
+      for (const std::string& out : j.outs)
+        grouped[{j.n, j.method}].push_back(read_case_document(out));
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -78,11 +87,21 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o,
 
   return grouped;
 }
-// Renders once, here, what the children will read from the cache: one rendering per
-// decomposition the methods' schedules need (the binary tree for every power-of-two schedule
-// of a power-of-two n). A view whose every case has an intact work trace in the cache is not
-// even read: the cases replay their traces and never touch a pixel (a damaged trace is recorded
-// again, live, so its view is rendered here first, once, not by each case's child).
+// Renders one view on a tree into the cache (a hit only reads it), saying so when it rendered.
+void render_view(SceneRenderer& renderer, const CompositingTree& tree, int view, int n, int views,
+                 bool quiet) {
+  const RenderedView rv = renderer.render(tree, view);
+  StopOnSignal::throw_if_received();
+  if (!quiet && !rv.cache_hit)
+    fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", view + 1, views, n,
+               rv.volume_wall_s + rv.render_wall_s);
+}
+
+// Renders once, here, what the per-process children will read from the cache: one rendering
+// per decomposition the methods' schedules need (the binary tree for every power-of-two
+// schedule of a power-of-two n). A view whose every case has an intact work trace in the cache
+// is not even read: the cases replay their traces and never touch a pixel (a damaged trace is
+// recorded again, live, so its view is rendered here first, once, not by each case's child).
 void render_scenario(const Scenario& sc, const RunOptions& o,
                      const std::vector<std::string>& methods) {
   const int views = sc.scene.sweep.views;
@@ -92,26 +111,31 @@ void render_scenario(const Scenario& sc, const RunOptions& o,
     for (const std::string& m : methods) {
       const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
       if (!shapes.insert(tree.shape()).second) continue;
-      for (int v = 0; v < views; ++v) {
-        const bool traced =
-            o.cache.enabled &&
-            std::all_of(methods.begin(), methods.end(), [&](const std::string& other) {
-              return schedule_tree(method_by_name(other).schedule, n).shape() != tree.shape() ||
-                     trace_file_intact(trace_file(renderer, o.cache, {other, n, v}));
-            });
-        if (traced) continue;
-        const RenderedView rv = renderer.render(tree, v);
-        StopOnSignal::throw_if_received();
-        if (!o.quiet && !rv.cache_hit)
-          fmt::print(stderr, "rendered view {}/{} for n = {} in {:.1f} s\n", v + 1, views, n,
-                     rv.volume_wall_s + rv.render_wall_s);
-      }
+      for (int v = 0; v < views; ++v)
+        if (!view_traced(renderer, o.cache, methods, n, v, tree.shape()))
+          render_view(renderer, tree, v, n, views, o.quiet);
     }
   }
 }
 
-// One forked child per case (process_pool.hpp): the scenario, schedules and work traces are
-// prepared here once and inherited; each child builds its own engine.
+// The views the prepared cases still need pixels for (those without an intact work trace),
+// rendered here once each, on a renderer of their own that is dropped before the children are
+// forked: the volumes the renders built are not inherited.
+void render_missing_views(const Scenario& sc, const RunOptions& o,
+                          const std::vector<PreparedCase>& cases) {
+  SceneRenderer renderer(sc.scene, o.cache);
+  std::set<std::pair<std::string, int>> done;
+  for (const PreparedCase& c : cases) {
+    if (c.replays()) continue;
+    const CompositingTree& tree = c.schedule->tree();
+    if (done.insert({tree.shape(), c.spec.view}).second)
+      render_view(renderer, tree, c.spec.view, c.spec.n, sc.scene.sweep.views, o.quiet);
+  }
+}
+
+// One forked child per group of cases (process_pool.hpp, case_groups): the scenario, schedules
+// and work traces are prepared here once and inherited; each child builds one engine and runs
+// its group's views on it, one after another.
 std::map<std::pair<int, std::string>, std::vector<CaseDocument>>
 run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& machine,
                  const std::vector<std::string>& methods, const std::function<void()>& progress,
@@ -120,41 +144,57 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
   std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
   SceneRenderer renderer(sc.scene, o.cache);
   std::vector<PreparedCase> cases;
+  std::vector<CaseSpec> specs;
   for (int n : sc.run.n)
     for (const std::string& m : methods)
       for (int v = 0; v < views; ++v) {
-        cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache));
+        cases.push_back(prepare_case(sc, renderer, {m, n, v}, o.cache, TraceRead::InChild));
+        specs.push_back(cases.back().spec);
         StopOnSignal::throw_if_received();
       }
+  render_missing_views(sc, o, cases);
   total = cases.size();
+  const std::vector<std::vector<std::size_t>> groups = case_groups(specs);
   std::vector<CaseDocument> docs(cases.size());
   ForkJobs jobs;
-  jobs.count = cases.size();
-  jobs.work = [&](std::size_t i) {
+  jobs.count = groups.size();
+  jobs.work = [&](std::size_t g) {
+    std::vector<const PreparedCase*> members;
+    for (std::size_t i : groups[g])
+      members.push_back(&cases[i]);
     const auto c0 = std::chrono::steady_clock::now();
-    const SimulatedCase run = simulate_prepared(sc, machine, cases[i], renderer, o.cache);
-    return to_json(
-               case_document(
-                   cases[i].spec, run,
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count()))
-        .dump();
+    const std::vector<SimulatedCase> runs = simulate_group(sc, machine, members, renderer, o.cache);
+    // the group's wall time, shared evenly: its cases ran on one engine
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count() /
+        double(runs.size());
+    nlohmann::json out = nlohmann::json::array();
+    for (std::size_t k = 0; k < runs.size(); ++k)
+      out.push_back(to_json(case_document(members[k]->spec, runs[k], wall)));
+    return out.dump();
   };
-  jobs.label = [&](std::size_t i) {
-    return fmt::format("{} n={} view={}", cases[i].spec.method, cases[i].spec.n,
-                       cases[i].spec.view);
+  jobs.label = [&](std::size_t g) {
+    const CaseSpec& s = specs[groups[g].front()];
+    return fmt::format("{} n={} views {}-{}", s.method, s.n, s.view, specs[groups[g].back()].view);
   };
-  jobs.on_done = [&](std::size_t i, std::string&& text) {
+  jobs.on_done = [&](std::size_t g, std::string&& text) {
     nlohmann::json j;
     try {
       j = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
       throw std::runtime_error(
-          fmt::format("case {}: unreadable result ({})", jobs.label(i), e.what()));
+          fmt::format("cases {}: unreadable result ({})", jobs.label(g), e.what()));
     }
-    docs[i] = case_document_from_json(j, jobs.label(i));
-    progress();
+    if (!j.is_array() || j.size() != groups[g].size())
+      throw std::runtime_error(
+          fmt::format("cases {}: expected {} case documents", jobs.label(g), groups[g].size()));
+    for (std::size_t k = 0; k < groups[g].size(); ++k) {
+      docs[groups[g][k]] = case_document_from_json(j[k], jobs.label(g));
+      progress();
+    }
   };
-  jobs.timeout_s = o.case_timeout_s;
+  // the limit is per case: a group has as many times as it has cases
+  jobs.timeout_s = o.case_timeout_s * double(views);
   run_forked(jobs, o.jobs);
   for (std::size_t i = 0; i < cases.size(); ++i)
     grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));
@@ -233,7 +273,7 @@ ScenarioResults run_scenario(const Scenario& sc, const RunOptions& o) {
   for (const std::string& m : methods)
     for (int n : sc.run.n)
       make_schedule(method_by_name(m).schedule, {sc.scene.width, sc.scene.height, n, rank_order()});
-  render_scenario(sc, o, methods);
+  if (o.per_process) render_scenario(sc, o, methods); // the forked path renders what it lacks
 
   std::size_t done = 0, total = 0;
   auto progress = [&] {

@@ -205,22 +205,7 @@ public:
         todo_.push_back(&p);
   }
 
-  // 1. subimages: one scene per screen and view count, rendered here once. The volumes the
-  // renders built are dropped after (camera and visibility come without them), so that the
-  // children are forked from a small process.
-  void render_scenes() {
-    std::set<std::string> rendered;
-    for (const SweepPoint* p : todo_)
-      for (int n : p->scenario.run.n)
-        for (const std::string& m : p->scenario.run.methods) {
-          const CompositingTree tree = schedule_tree(method_by_name(m).schedule, n);
-          const std::string key = scene_signature(p->scenario) + " " + tree.shape();
-          if (rendered.insert(key).second) render_views(*p, tree, n);
-        }
-    renderers_.clear();
-  }
-
-  // 2. the cases' schedules and work traces, prepared once for every point that uses them
+  // 1. the cases' schedules and work traces, prepared once for every point that uses them
   void prepare_cases() {
     point_cases_.resize(todo_.size());
     for (std::size_t i = 0; i < todo_.size(); ++i) {
@@ -240,6 +225,31 @@ public:
             point_cases_[i].push_back({&p, slot.get()});
           }
     }
+  }
+
+  // 2. subimages: one scene per screen and view count, rendered here once, and only the views
+  // that a case without a work trace needs (the others replay without a pixel). The volumes the
+  // renders built are dropped after (camera and visibility come without them), so that the
+  // children are forked from a small process.
+  void render_scenes() {
+    std::set<std::string> rendered;
+    for (const auto& [key, c] : prepared_) {
+      if (c->replays()) continue;
+      const SweepPoint& p = *first_user_[key];
+      const CompositingTree& tree = c->schedule->tree();
+      if (!rendered
+               .insert(
+                   fmt::format("{} {} {}", scene_signature(p.scenario), tree.shape(), c->spec.view))
+               .second)
+        continue;
+      const RenderedView rv = renderer_for(p).render(tree, c->spec.view);
+      StopOnSignal::throw_if_received();
+      if (!o_.quiet && !rv.cache_hit)
+        fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", c->spec.view + 1,
+                   p.scenario.scene.sweep.views, scene_signature(p.scenario), c->spec.n,
+                   rv.volume_wall_s + rv.render_wall_s);
+    }
+    renderers_.clear();
   }
 
   // 3. work traces the cache lacks: recorded once (live, the kernels on the pixels), each on
@@ -277,9 +287,13 @@ public:
   void replay() {
     const auto r0 = Clock::now();
     for (std::size_t i = 0; i < todo_.size(); ++i)
-      if (!todo_[i]->dag)
-        for (std::size_t k = 0; k < point_cases_[i].size(); ++k)
-          jobs_.push_back({i, k});
+      if (!todo_[i]->dag) {
+        std::vector<CaseSpec> specs;
+        for (const CaseRef& c : point_cases_[i])
+          specs.push_back(c.prepared->spec);
+        for (std::vector<std::size_t>& g : case_groups(specs))
+          jobs_.push_back({i, std::move(g)});
+      }
     docs_.resize(todo_.size());
     missing_cases_.resize(todo_.size());
     for (std::size_t i = 0; i < todo_.size(); ++i) {
@@ -308,8 +322,8 @@ private:
     const PreparedCase* prepared;
   };
   struct Job {
-    std::size_t point; // index into todo_
-    std::size_t slot;  // index into the point's cases
+    std::size_t point;              // index into todo_
+    std::vector<std::size_t> slots; // a group of the point's cases (case_groups), on one engine
   };
 
   SceneRenderer& renderer_for(const SweepPoint& p) {
@@ -318,31 +332,32 @@ private:
     return *r;
   }
 
-  void render_views(const SweepPoint& p, const CompositingTree& tree, int n) {
-    for (int v = 0; v < p.scenario.scene.sweep.views; ++v) {
-      const RenderedView rv = renderer_for(p).render(tree, v);
-      if (!o_.quiet && !rv.cache_hit)
-        fmt::print(stderr, "rendered view {}/{} of {} for n = {} in {:.1f} s\n", v + 1,
-                   p.scenario.scene.sweep.views, scene_signature(p.scenario), n,
-                   rv.volume_wall_s + rv.render_wall_s);
-    }
-  }
-
-  // The forked replay of jobs_: each child simulates one case and hands back its document.
+  // The forked replay of jobs_: each child simulates one group of a point's cases on one engine
+  // and hands back their documents.
   ForkJobs replay_jobs() {
     ForkJobs fj;
     fj.count = jobs_.size();
     fj.work = [this](std::size_t j) {
-      const CaseRef& c = point_cases_[jobs_[j].point][jobs_[j].slot];
+      const Job& job = jobs_[j];
+      const SweepPoint& p = *todo_[job.point];
+      std::vector<const PreparedCase*> members;
+      for (std::size_t k : job.slots)
+        members.push_back(point_cases_[job.point][k].prepared);
       const auto c0 = Clock::now();
-      const SimulatedCase run = simulate_prepared(c.point->scenario, c.point->machine, *c.prepared,
-                                                  renderer_for(*c.point), o_.cache);
-      return to_json(case_document(c.prepared->spec, run, since(c0))).dump();
+      const std::vector<SimulatedCase> runs =
+          simulate_group(p.scenario, p.machine, members, renderer_for(p), o_.cache);
+      const double wall = since(c0) / double(runs.size()); // shared evenly: one engine
+      nlohmann::json out = nlohmann::json::array();
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        out.push_back(to_json(case_document(members[k]->spec, runs[k], wall)));
+      return out.dump();
     };
     fj.label = [this](std::size_t j) {
-      const CaseRef& c = point_cases_[jobs_[j].point][jobs_[j].slot];
-      return fmt::format("point {} {} n={} view={}", c.point->index, c.prepared->spec.method,
-                         c.prepared->spec.n, c.prepared->spec.view);
+      const Job& job = jobs_[j];
+      const CaseSpec& first = point_cases_[job.point][job.slots.front()].prepared->spec;
+      const CaseSpec& last = point_cases_[job.point][job.slots.back()].prepared->spec;
+      return fmt::format("point {} {} n={} views {}-{}", todo_[job.point]->index, first.method,
+                         first.n, first.view, last.view);
     };
     fj.on_done = [this, label = fj.label](std::size_t j, std::string&& text) {
       nlohmann::json doc;
@@ -351,7 +366,12 @@ private:
       } catch (const nlohmann::json::parse_error& e) {
         throw std::runtime_error(fmt::format("{}: unreadable result ({})", label(j), e.what()));
       }
-      case_done(jobs_[j].point, jobs_[j].slot, case_document_from_json(doc, label(j)));
+      const Job& job = jobs_[j];
+      if (!doc.is_array() || doc.size() != job.slots.size())
+        throw std::runtime_error(
+            fmt::format("{}: expected {} case documents", label(j), job.slots.size()));
+      for (std::size_t k = 0; k < job.slots.size(); ++k)
+        case_done(job.point, job.slots[k], case_document_from_json(doc[k], label(j)));
     };
     return fj;
   }
@@ -412,8 +432,8 @@ SweepSummary run_sweep(const SweepFile& sw, const SweepOptions& o) {
         fmt::format("--shard {}: expected K/N with 1 <= K <= N", shard_name(o.shard, o.shards)));
   SweepRun run(sw, o);
   run.resume();
-  run.render_scenes();
   run.prepare_cases();
+  run.render_scenes();
   run.record_missing_traces();
   run.replay();
   SweepSummary summary = run.summary();

@@ -1,5 +1,7 @@
 #include "tools/study/case_setup.hpp"
 
+#include <algorithm>
+
 #include "compositing/schedules/registry.hpp"
 #include "tools/study/trace_io.hpp"
 
@@ -81,6 +83,15 @@ std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec) {
 
 std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec) {
   return trace_file_for(cache, trace_key(renderer, spec));
+}
+
+bool view_traced(SceneRenderer& renderer, const CacheOptions& cache,
+                 const std::vector<std::string>& methods, int n, int view,
+                 const std::string& shape) {
+  return cache.enabled && std::all_of(methods.begin(), methods.end(), [&](const std::string& m) {
+           return schedule_tree(method_by_name(m).schedule, n).shape() != shape ||
+                  trace_file_intact(trace_file(renderer, cache, {m, n, view}));
+         });
 }
 
 BreakdownMs in_ms(const sim::Breakdown& b) {

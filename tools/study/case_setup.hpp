@@ -66,6 +66,12 @@ std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec);
 std::string trace_file(SceneRenderer& renderer, const CacheOptions& cache, const CaseSpec& spec);
 std::string trace_key(SceneRenderer& renderer, const CaseSpec& spec, const CompositingTree& tree);
 std::string trace_file_for(const CacheOptions& cache, const std::string& key);
+// Whether every case of a view that renders on `shape` (those of `methods` at n whose schedule
+// tree has that shape) has an intact work trace in the cache: such a view is replayed without a
+// pixel, so it need not be rendered nor even read.
+bool view_traced(SceneRenderer& renderer, const CacheOptions& cache,
+                 const std::vector<std::string>& methods, int n, int view,
+                 const std::string& shape);
 
 // A breakdown (seconds) in milliseconds.
 BreakdownMs in_ms(const sim::Breakdown& b);
