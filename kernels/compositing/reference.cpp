@@ -42,6 +42,24 @@ Image composite_reference(const std::vector<Image>& subimages, const std::vector
   return out;
 }
 
+Image composite_reference(const std::vector<SparseSubimage>& subimages,
+                          const std::vector<int>& order) {
+  check_inputs(subimages, order);
+  Image out(subimages[0].width(), subimages[0].height());
+  for (int i : order) {
+    const SparseSubimage& layer = subimages[static_cast<std::size_t>(i)];
+    for (int y = layer.br().y0; y < layer.br().y1; ++y) {
+      const Span sp = layer.span(y);
+      if (sp.empty()) continue;
+      composite_span<Depth::ReceivedBehind>(
+          out.pixels().data() + static_cast<std::size_t>(y) * std::size_t(out.width()) +
+              static_cast<std::size_t>(sp.x0),
+          layer.span_pixels(y), static_cast<std::size_t>(sp.x1 - sp.x0));
+    }
+  }
+  return out;
+}
+
 namespace {
 template <class T>
 WideImage<T> composite_wide(const std::vector<Image>& subimages, const std::vector<int>& order) {

@@ -38,8 +38,10 @@ using ImageLD = WideImage<long double>; // x87 extended: the "exact" result of t
 // `front_to_back` lists subimage indices, nearest first; all images share one size.
 Image composite_reference(const std::vector<Image>& subimages,
                           const std::vector<int>& front_to_back);
-// The same from sparse subimages, streaming: memory is one double screen, not n dense images
-// (pixels outside the spans are blank, which adds exactly +0 to every channel).
+// The same from sparse subimages, streaming: memory is one screen, not n dense images (pixels
+// outside the spans are blank, which adds exactly +0 to every channel: the same result).
+Image composite_reference(const std::vector<SparseSubimage>& subimages,
+                          const std::vector<int>& front_to_back);
 ImageD composite_reference_double(const std::vector<SparseSubimage>& subimages,
                                   const std::vector<int>& front_to_back);
 ImageD composite_reference_double(const std::vector<Image>& subimages,

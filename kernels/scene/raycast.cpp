@@ -177,29 +177,52 @@ std::vector<SparseSubimage> SegmentedRayCaster::render(const Camera& camera,
     j.rect = intersect(Rect{int(std::floor(px0)) - 1, int(std::floor(py0)) - 1,
                             int(std::ceil(px1)) + 1, int(std::ceil(py1)) + 1},
                        Rect{0, 0, camera.width, camera.height});
-    if (j.rect.empty()) continue;
-    j.pixels.assign(static_cast<std::size_t>(j.rect.area()), Pixel{});
-    for (int y = j.rect.y0; y < j.rect.y1; y += kBand)
-      tasks.push_back({r, y, std::min(y + kBand, j.rect.y1)});
   }
+  // The processors' rectangles are rendered dense, then kept sparse. Zoomed in on a large screen
+  // they overlap a lot (n = 1024 at 2048^2 and zoom 4 summed to more than this machine's 24
+  // GiB), so they are rendered in batches of at most kBatchPixels dense pixels (1 GiB), each
+  // batch made sparse before the next: the same pixels, in bounded memory.
+  constexpr std::int64_t kBatchPixels = std::int64_t(1) << 26;
   const int threads = settings_.threads > 0 ? settings_.threads : default_threads();
-  std::vector<RenderStats> task_stats(tasks.size());
-  parallel_for(static_cast<int>(tasks.size()), threads, [&](int i) {
-    const Task& t = tasks[static_cast<std::size_t>(i)];
-    Job& j = jobs[static_cast<std::size_t>(t.job)];
-    const int w = j.rect.x1 - j.rect.x0;
-    for (int y = t.y0; y < t.y1; ++y)
-      cast_row(camera, j.box, y, j.rect.x0, j.rect.x1,
-               j.pixels.data() + static_cast<std::size_t>(y - j.rect.y0) * w,
-               task_stats[static_cast<std::size_t>(i)]);
-  });
   std::vector<SparseSubimage> out(static_cast<std::size_t>(n));
-  parallel_for(n, threads, [&](int r) {
-    Job& j = jobs[static_cast<std::size_t>(r)];
-    out[static_cast<std::size_t>(r)] =
-        SparseSubimage::from_rect(camera.width, camera.height, j.rect, j.pixels);
-    std::vector<Pixel>().swap(j.pixels);
-  });
+  std::vector<RenderStats> task_stats;
+  int first = 0;
+  while (first < n) {
+    int last = first; // the batch [first, last)
+    std::int64_t pixels = 0;
+    tasks.clear();
+    while (last < n) {
+      Job& j = jobs[static_cast<std::size_t>(last)];
+      const std::int64_t area = j.box.empty() || j.rect.empty() ? 0 : j.rect.area();
+      if (last > first && pixels + area > kBatchPixels) break;
+      pixels += area;
+      if (area > 0) {
+        j.pixels.assign(static_cast<std::size_t>(area), Pixel{});
+        for (int y = j.rect.y0; y < j.rect.y1; y += kBand)
+          tasks.push_back({last, y, std::min(y + kBand, j.rect.y1)});
+      }
+      ++last;
+    }
+    std::vector<RenderStats> batch_stats(tasks.size());
+    parallel_for(static_cast<int>(tasks.size()), threads, [&](int i) {
+      const Task& t = tasks[static_cast<std::size_t>(i)];
+      Job& j = jobs[static_cast<std::size_t>(t.job)];
+      const int w = j.rect.x1 - j.rect.x0;
+      for (int y = t.y0; y < t.y1; ++y)
+        cast_row(camera, j.box, y, j.rect.x0, j.rect.x1,
+                 j.pixels.data() + static_cast<std::size_t>(y - j.rect.y0) * w,
+                 batch_stats[static_cast<std::size_t>(i)]);
+    });
+    task_stats.insert(task_stats.end(), batch_stats.begin(), batch_stats.end());
+    parallel_for(last - first, threads, [&](int i) {
+      const int r = first + i;
+      Job& j = jobs[static_cast<std::size_t>(r)];
+      out[static_cast<std::size_t>(r)] =
+          SparseSubimage::from_rect(camera.width, camera.height, j.rect, j.pixels);
+      std::vector<Pixel>().swap(j.pixels);
+    });
+    first = last;
+  }
   if (stats)
     for (const RenderStats& s : task_stats) {
       stats->rays += s.rays;

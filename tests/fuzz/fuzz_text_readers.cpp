@@ -37,8 +37,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     app::load_sweep(fuzz::write_input("sweep.toml", data, size));
 #elif FUZZ_READER == 5
     // a work trace's body (after checked_file.hpp's checksum line, which no fuzzed byte passes):
-    // the CBOR document and its named fields
-    app::trace_from_document(nlohmann::json::from_cbor(data, data + size), "fuzz");
+    // the CBOR document: its columns and rows
+    app::trace_from_body(nlohmann::json::from_cbor(data, data + size), "fuzz");
 #elif FUZZ_READER == 6
     app::read_case_document(fuzz::write_input("case.json", data, size));
 #elif FUZZ_READER == 7

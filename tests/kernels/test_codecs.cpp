@@ -282,14 +282,28 @@ TEST_CASE("the work trace records the codec counters and refuses an older schema
   }
   REQUIRE(u.processors[1].stages[0].pack.lz4_compressed == 99);
   REQUIRE(u.processors[0].stages[0].absorb.zlib_decompressed == 1234);
-  // a file without the new fields (schema 2's layout under the new number) is malformed
-  nlohmann::json j = app::read_trace_document(path);
+  // the JSON export names every field
+  REQUIRE(app::read_trace_document(path)["processors"][1]["rounds"][0]["pack"]["lz4_compressed"] ==
+          99);
+  // a file without the new fields (schema 2's counters under the new number) is malformed, and
+  // the reader names the column it lacks
+  nlohmann::json j = app::trace_body(u);
   REQUIRE(j["schema"] == app::kTraceSchema);
   REQUIRE(app::kTraceSchema >= 3);
-  j["processors"][0]["rounds"][0]["absorb"].erase("lz4_decompressed");
-  REQUIRE_THROWS_WITH(app::trace_from_document(j, "old"), Contains("lz4_decompressed"));
+  REQUIRE(app::trace_from_body(j, "same").processors[1].stages[0].pack.lz4_compressed == 99);
+  nlohmann::json old = j;
+  old["columns"]["counters"].erase(old["columns"]["counters"].size() - 1);
+  REQUIRE_THROWS_WITH(app::trace_from_body(old, "old"), Contains("lz4_decompressed"));
+  // columns in another order are another layout, refused rather than read shifted
+  nlohmann::json swapped = j;
+  std::swap(swapped["columns"]["send"][1], swapped["columns"]["send"][2]);
+  REQUIRE_THROWS_WITH(app::trace_from_body(swapped, "swapped"), Contains("payload_bytes"));
+  // a row shorter than its columns
+  nlohmann::json short_row = j;
+  short_row["processors"][0][2][0][2].erase(0);
+  REQUIRE_THROWS_WITH(app::trace_from_body(short_row, "short"), Contains("counters record of"));
   j["schema"] = 2;
-  REQUIRE_THROWS_WITH(app::trace_from_document(j, "v2"), Contains("schema 2"));
+  REQUIRE_THROWS_WITH(app::trace_from_body(j, "v2"), Contains("schema 2"));
   // the text form of schema 4 (*.trace.json) is another layout, not read as this one
   std::ofstream(dir.file("v4.trace.json")) << R"({"checksum":"00000000","schema":4})";
   REQUIRE_THROWS_WITH(app::read_trace(dir.file("v4.trace.json")),

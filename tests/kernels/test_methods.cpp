@@ -83,6 +83,7 @@ TEST_CASE("the final image does depend on the visibility order", "[methods]") {
 TEST_CASE("dense images: every method sends half its current region per stage", "[methods]") {
   const int w = 64, h = 64, n = 64;
   std::vector<Image> scene;
+  scene.reserve(n);
   for (int i = 0; i < n; ++i)
     scene.push_back(random_sparse(w, h, 1.0, 2000 + static_cast<std::uint64_t>(i)));
   const std::uint64_t A = static_cast<std::uint64_t>(w) * h;
@@ -172,4 +173,25 @@ TEST_CASE("bounding rectangles cut traffic on a sparse scene, MBR most", "[metho
   };
   REQUIRE(scanned("BSLMBRC") < scanned("BSLBRC"));
   REQUIRE(scanned("BSLBRC") < scanned("BSLC"));
+}
+
+TEST_CASE("the serial reference from sparse subimages equals the dense one bit for bit",
+          "[methods][sparse]") {
+  const int n = 8;
+  const auto scene = random_blob_scene(67, 45, n, 19);
+  std::vector<SparseSubimage> sparse;
+  sparse.reserve(scene.size());
+  for (const Image& im : scene)
+    sparse.push_back(SparseSubimage::from_image(im));
+  for (const bool low_in_front : {true, false}) {
+    const std::vector<int> order = rank_order(low_in_front)(CompositingTree::standard(n))
+                                       .front_to_back(CompositingTree::standard(n));
+    const Image dense = composite_reference(scene, order),
+                streamed = composite_reference(sparse, order);
+    REQUIRE(dense.count_nonblank() > 0);
+    CHECK(dense.pixels() == streamed.pixels());
+    // and it follows the order: the reverse one composites another image
+    std::vector<int> reverse(order.rbegin(), order.rend());
+    CHECK_FALSE(composite_reference(sparse, reverse).pixels() == dense.pixels());
+  }
 }

@@ -98,22 +98,9 @@ TEST_CASE("damaged and truncated cache entries are said and recomputed to the sa
   REQUIRE(replayed(cold) == 0);
 
   // one byte changed in the middle of each entry: in a pixel, a span or a counter
-  for (const auto& f : subimages) {
+  for (const auto& f : entries(cache, "")) {
     std::string b = read_text(f);
     b[b.size() / 2] = char(b[b.size() / 2] ^ 0x10);
-    spit(f, b);
-  }
-  for (const auto& f : traces) {
-    std::string b = read_text(f);
-    // a digit of a number (not of a name such as "lz4_compressed"), past the middle
-    std::size_t digit = std::string::npos;
-    bool in_string = false;
-    for (std::size_t i = 0; i < b.size() && digit == std::string::npos; ++i) {
-      if (b[i] == '"') in_string = !in_string;
-      if (!in_string && i > b.size() / 2 && b[i] >= '1' && b[i] <= '9') digit = i;
-    }
-    REQUIRE(digit != std::string::npos);
-    b[digit] = b[digit] == '9' ? '1' : char(b[digit] + 1);
     spit(f, b);
   }
   const nlohmann::json flipped = run_to("flipped");

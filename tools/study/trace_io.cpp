@@ -91,6 +91,82 @@ namespace {
 // The file's first line (checked_file.hpp): the layout, so another version's file is told apart.
 const std::string kTraceMagic = fmt::format("sortlast work trace {} (CBOR)", kTraceSchema);
 const std::string kTraceTag = "work trace"; // the key line (the case's key is inside the body)
+
+// The file's columns: every record is an array of numbers in the order its column list names
+// them, and the lists travel in the file, so the reader names a field the file lacks.
+const std::vector<std::string>& counter_columns() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v{"scanned",      "copied",       "runs_encoded",  "composited",
+                               "runs_decoded", "rows_updated", "bytes_produced"};
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  v.emplace_back(#key "_compressed");                                                              \
+  v.emplace_back(#key "_decompressed");
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+    return v;
+  }();
+  return names;
+}
+const std::vector<std::string> kSendColumns{"to", "header_bytes", "payload_bytes", "pixels"};
+const std::vector<std::string> kReceiveColumns{"from", "in_front", "replaces", "bytes"};
+const std::vector<std::string> kRegionColumns{"x0", "x1", "y_first", "y_step", "rows"};
+
+std::vector<std::uint64_t> counter_row(const WorkCounters& c) {
+  std::vector<std::uint64_t> v{c.scanned,      c.copied,       c.runs_encoded,  c.composited,
+                               c.runs_decoded, c.rows_updated, c.bytes_produced};
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  v.push_back(c.key##_compressed);                                                                 \
+  v.push_back(c.key##_decompressed);
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+  return v;
+}
+
+// A row of `width` numbers (a malformed file throws nlohmann's type or size error).
+const nlohmann::json& row(const nlohmann::json& j, std::size_t width, const char* what) {
+  if (!j.is_array() || j.size() != width)
+    throw std::runtime_error(fmt::format("a {} record of {} numbers, expected {}", what,
+                                         j.is_array() ? j.size() : 0, width));
+  return j;
+}
+
+WorkCounters counters_from_row(const nlohmann::json& j) {
+  const nlohmann::json& r = row(j, counter_columns().size(), "counters");
+  WorkCounters c;
+  std::size_t i = 0;
+  for (std::uint64_t* field : {&c.scanned, &c.copied, &c.runs_encoded, &c.composited,
+                               &c.runs_decoded, &c.rows_updated, &c.bytes_produced})
+    *field = r[i++].get<std::uint64_t>();
+#define SORTLAST_BYTE_CODEC(Enumerator, name, key)                                                 \
+  c.key##_compressed = r[i++].get<std::uint64_t>();                                                \
+  c.key##_decompressed = r[i++].get<std::uint64_t>();
+#include "compositing/codecs/byte_codec_list.def"
+#undef SORTLAST_BYTE_CODEC
+  return c;
+}
+
+nlohmann::json columns() {
+  return {{"counters", counter_columns()},
+          {"send", kSendColumns},
+          {"receive", kReceiveColumns},
+          {"region", kRegionColumns}};
+}
+
+// The file's columns must be this program's, name by name: a field it lacks is named.
+void check_columns(const nlohmann::json& file) {
+  const nlohmann::json ours = columns();
+  for (const auto& [record, names] : ours.items()) {
+    const nlohmann::json& theirs = file.at(record);
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (i >= theirs.size() || theirs[i] != names[i])
+        throw std::runtime_error(fmt::format("{} column {} is {}, expected \"{}\"", record, i,
+                                             i < theirs.size() ? theirs[i].dump() : "missing",
+                                             names[i].get<std::string>()));
+    if (theirs.size() != names.size())
+      throw std::runtime_error(
+          fmt::format("{} has {} columns, expected {}", record, theirs.size(), names.size()));
+  }
+}
 } // namespace
 
 nlohmann::json trace_document(const CaseTrace& t) {
@@ -102,31 +178,92 @@ nlohmann::json trace_document(const CaseTrace& t) {
           {"processors", t.processors}};
 }
 
-CaseTrace trace_from_document(const nlohmann::json& j, const std::string& path) {
+nlohmann::json trace_body(const CaseTrace& t) {
+  nlohmann::json processors = nlohmann::json::array();
+  for (const ProcessorTrace& p : t.processors) {
+    nlohmann::json rounds = nlohmann::json::array();
+    for (const StageRecord& s : p.stages) {
+      nlohmann::json sends = nlohmann::json::array(), receives = nlohmann::json::array();
+      for (const SendRecord& m : s.sends)
+        sends.push_back({m.to, m.header_bytes, m.payload_bytes, m.pixels});
+      for (const ReceiveRecord& m : s.receives)
+        receives.push_back(
+            {m.from, m.depth == Depth::ReceivedInFront ? 1 : 0, m.replaces ? 1 : 0, m.bytes});
+      rounds.push_back({sends, receives, counter_row(s.pack), counter_row(s.absorb)});
+    }
+    const Region& r = p.final_region;
+    processors.push_back(
+        {counter_row(p.prepare), {r.x0, r.x1, r.y_first, r.y_step, r.rows}, rounds});
+  }
+  return {{"schema", kTraceSchema},
+          {"key", t.key},
+          {"image_max_abs_error", t.image_max_abs_error},
+          {"nonblank_final", t.nonblank_final},
+          {"nonblank_p0_mean", t.nonblank_p0_mean},
+          {"columns", columns()},
+          {"processors", processors}};
+}
+
+CaseTrace trace_from_body(const nlohmann::json& j, const std::string& path) {
+  const nlohmann::json schema = j.is_object() ? j.value("schema", nlohmann::json()) : j;
+  if (schema != kTraceSchema)
+    throw std::runtime_error(fmt::format("{}: work trace schema {}, this program reads {}", path,
+                                         schema.dump(), kTraceSchema));
   try {
-    if (j.at("schema") != kTraceSchema)
-      throw std::runtime_error(fmt::format("{}: work trace schema {}, this program reads {}", path,
-                                           j.at("schema").dump(), kTraceSchema));
+    check_columns(j.at("columns"));
     CaseTrace t;
     t.key = j.at("key");
     t.image_max_abs_error = j.at("image_max_abs_error");
     t.nonblank_final = j.at("nonblank_final");
     t.nonblank_p0_mean = j.at("nonblank_p0_mean");
-    t.processors = j.at("processors").get<std::vector<ProcessorTrace>>();
+    const nlohmann::json& processors = j.at("processors");
+    t.processors.reserve(processors.size());
+    for (const nlohmann::json& pj : processors) {
+      const nlohmann::json& p = row(pj, 3, "processor");
+      ProcessorTrace pt;
+      pt.prepare = counters_from_row(p[0]);
+      const nlohmann::json& r = row(p[1], kRegionColumns.size(), "region");
+      pt.final_region = {r[0].get<int>(), r[1].get<int>(), r[2].get<int>(), r[3].get<int>(),
+                         r[4].get<int>()};
+      pt.stages.reserve(p[2].size());
+      for (const nlohmann::json& sj : p[2]) {
+        const nlohmann::json& s = row(sj, 4, "round");
+        StageRecord st;
+        for (const nlohmann::json& mj : s[0]) {
+          const nlohmann::json& m = row(mj, kSendColumns.size(), "send");
+          st.sends.push_back({m[0].get<int>(), m[1].get<std::uint64_t>(), m[2].get<std::uint64_t>(),
+                              m[3].get<std::uint64_t>()});
+        }
+        for (const nlohmann::json& mj : s[1]) {
+          const nlohmann::json& m = row(mj, kReceiveColumns.size(), "receive");
+          st.receives.push_back(
+              {m[0].get<int>(),
+               m[1].get<int>() != 0 ? Depth::ReceivedInFront : Depth::ReceivedBehind,
+               m[2].get<int>() != 0, m[3].get<std::uint64_t>()});
+        }
+        st.pack = counters_from_row(s[2]);
+        st.absorb = counters_from_row(s[3]);
+        pt.stages.push_back(std::move(st));
+      }
+      t.processors.push_back(std::move(pt));
+    }
     return t;
   } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, e.what()));
+  } catch (const std::runtime_error& e) {
     throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, e.what()));
   }
 }
 
 void write_trace(const std::string& path, const CaseTrace& t) {
-  const std::vector<std::uint8_t> body = nlohmann::json::to_cbor(trace_document(t));
+  const std::vector<std::uint8_t> body = nlohmann::json::to_cbor(trace_body(t));
   write_checked(path, kTraceMagic, kTraceTag, [&](std::ostream& os) {
     os.write(reinterpret_cast<const char*>(body.data()), static_cast<std::streamsize>(body.size()));
   });
 }
 
-nlohmann::json read_trace_document(const std::string& path) {
+namespace {
+nlohmann::json read_body(const std::string& path) {
   CheckedEntry e = open_checked(path, kTraceMagic, kTraceTag);
   switch (e.state) {
   case CheckedEntry::State::Missing:
@@ -149,13 +286,18 @@ nlohmann::json read_trace_document(const std::string& path) {
     throw std::runtime_error(fmt::format("{}: malformed work trace: {}", path, err.what()));
   }
 }
+} // namespace
 
 bool trace_file_intact(const std::string& path) {
   return open_checked(path, kTraceMagic, kTraceTag).state == CheckedEntry::State::Intact;
 }
 
 CaseTrace read_trace(const std::string& path) {
-  return trace_from_document(read_trace_document(path), path);
+  return trace_from_body(read_body(path), path);
+}
+
+nlohmann::json read_trace_document(const std::string& path) {
+  return trace_document(read_trace(path));
 }
 
 } // namespace app

@@ -25,14 +25,6 @@ struct RenderOptions {
   std::string cache_dir = app::default_cache_directory(); // as every command (README)
 };
 
-std::vector<Image> dense(const std::vector<SparseSubimage>& subs) {
-  std::vector<Image> out;
-  out.reserve(subs.size());
-  for (const SparseSubimage& s : subs)
-    out.push_back(s.to_dense());
-  return out;
-}
-
 void run_render(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const app::Scenario sc = app::load_scenario(o.scenario);
@@ -44,8 +36,9 @@ void run_render(const RenderOptions& o) {
                                          o.scenario, sc.scene.sweep.views - 1));
   app::SceneRenderer renderer(sc.scene, {!o.no_cache, o.cache_dir});
   const app::RenderedView rv = renderer.render(n, o.view);
-  const Image final_image = composite_reference(
-      dense(rv.subimages), rv.order.front_to_back(CompositingTree::standard(n)));
+  // streaming over the sparse subimages: n dense screens would not fit (n = 1024 at 2048^2)
+  const Image final_image =
+      composite_reference(rv.subimages, rv.order.front_to_back(CompositingTree::standard(n)));
   const app::RenderedView whole = renderer.render(1, o.view);
   const double error = max_abs_difference(final_image, whole.subimages[0].to_dense());
 
