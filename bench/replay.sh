@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # How fast a replayed case is, actors, activities and dag side by side in one run, on a warm
 # cache (issues 11 and 27):
-#   - one Table 2 frame (7 methods x 12 views = 84 cases, n = 64) with every case forked from one
-#     prepared process (the default), once per engine: `--replay actors` (one SimGrid actor per
-#     processor, the reference) and `--replay activities` (no actor, the default); and, as the
-#     baseline, every case in a process of its own (`--per-process`, the path before fork_pool);
-#   - the engine alone: the case documents' wall_s (engine built, trace replayed), per engine;
+#   - one Table 2 frame (7 methods x 12 views = 84 cases, n = 64) with every group of cases (one
+#     method's 12 views on one engine, case_runner.hpp) forked from one prepared process (the
+#     default), once per engine: `--replay actors` (one SimGrid actor per processor, the
+#     reference) and `--replay activities` (no actor, the default); and, as the baseline, every
+#     group in a process of its own (`--per-process`, the path before fork_pool);
+#   - in the child: the case documents' wall_s (a group's wall time over its cases: engine
+#     built, traces read, replayed), per engine;
 #   - per frame in one engine (`sortlast accuracy`): the analytic and dag rungs against SimGrid
 #     CM02 with each engine.
 # Every timed step runs --reps times (default 3); the medians are reported, with every sample.
@@ -97,7 +99,7 @@ print(json.dumps(out, indent=1))
 w = out["wall_ms_per_case"]
 print(f"{cases} replayed cases, --jobs {jobs}, median of {reps}: per process "
       f"{w['per-process']['median']:.1f} ms/case, forked actors {w['fork-actors']['median']:.1f}, "
-      f"forked activities {w['fork-activities']['median']:.1f} (wall); engine alone "
+      f"forked activities {w['fork-activities']['median']:.1f} (wall); in the child "
       f"{out['engine_ms_per_case']['fork-actors']['median']:.1f} / "
       f"{out['engine_ms_per_case']['fork-activities']['median']:.1f} ms/case; engines agree to "
       f"{worst:.1e} of T_all; per-process == forked: {out['per_process_equals_forked']}",

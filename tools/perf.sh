@@ -115,7 +115,7 @@ if wanted frame1024; then
 fi
 
 if wanted replay; then
-  step "replay paths (Table 2: one process per case vs forked; the rungs)"
+  step "replay paths (Table 2: one process per group vs forked; the rungs)"
   "$root/bench/replay.sh" --bin "$bin" --cache-dir "$cache/replay" >"$out/replay.json" \
     2>"$out/replay.txt"
 fi

@@ -213,16 +213,16 @@ def replay(d):
     spread = lambda v: f"{min(v['samples']):.1f}-{max(v['samples']):.1f}"  # noqa: E731
     ok = lambda c: "met" if c else "**missed**"  # noqa: E731
     rows = [
-        f"| Table 2, {r['cases']} replayed cases, --jobs {r['jobs']}, median of {r['reps']} | ms per case (wall) | range | ratio to one process per case | target |",
+        f"| Table 2, {r['cases']} replayed cases, --jobs {r['jobs']}, median of {r['reps']} | ms per case (wall) | range | ratio to one process per group | target |",
         "|---|---:|---:|---:|---|",
-        f"| one process per case (`run --per-process`, activities: the path before the fork pool) | {base:.1f} | {spread(w['per-process'])} | 1 | |",
+        f"| one process per group (`run --per-process`: a `sortlast case` process runs one method's 12 views, activities) | {base:.1f} | {spread(w['per-process'])} | 1 | |",
         f"| forked, actors (`--replay actors`, the reference) | {w['fork-actors']['median']:.1f} | {spread(w['fork-actors'])} | {w['fork-actors']['median'] / base:.2f} | |",
         f"| forked, activities (the default) | {w['fork-activities']['median']:.1f} | {spread(w['fork-activities'])} | {w['fork-activities']['median'] / base:.2f} | <= 10 ms: {ok(w['fork-activities']['median'] <= 10)} |",
-        f"| the engine alone, actors (case documents' wall_s, one core) | {e['fork-actors']['median']:.1f} | {spread(e['fork-actors'])} | | |",
-        f"| the engine alone, activities | {e['fork-activities']['median']:.1f} | {spread(e['fork-activities'])} | | |",
+        f"| in the child, actors (a group's wall time over its cases: engine built, traces read, replayed; one core) | {e['fork-actors']['median']:.1f} | {spread(e['fork-actors'])} | | |",
+        f"| in the child, activities | {e['fork-activities']['median']:.1f} | {spread(e['fork-activities'])} | | |",
         "",
         f"The two engines agree to {r['engines_max_difference_over_t_all']:.1e} of T_all (every part, every view); "
-        f"one process per case and forked give identical results: {r['per_process_equals_forked']}.",
+        f"one process per group and forked give identical results: {r['per_process_equals_forked']}.",
         "",
         "| a whole frame (84 cases) per rung of `sortlast accuracy` (SimGrid rungs: a forked case per process, --jobs 2) | wall (s), median | range |",
         "|---|---:|---:|"]
