@@ -140,6 +140,17 @@ add_test(NAME cli.render
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_render_json.cmake)
 set_tests_properties(cli.render PROPERTIES LABELS unit)
 
+# `sortlast timeline --chrome-trace` against the Trace Event Format's schema and the timeline it
+# draws (skipped without python3-jsonschema).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME cli.chrome_trace
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_chrome_trace.py
+                   $<TARGET_FILE:sortlast> ${CMAKE_CURRENT_SOURCE_DIR}/support/trace_event_format.schema.json
+                   ${CMAKE_CURRENT_BINARY_DIR}/chrome-trace)
+  set_tests_properties(cli.chrome_trace PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+endif()
+
 # Every Catch2 test case is exactly one CTest entry (a ';' in a name would split it into two
 # that run nothing and pass).
 add_test(NAME ctest.every_case_runs

@@ -21,6 +21,7 @@ packages=(
   libopenmpi-dev openmpi-bin  # Open MPI: build/sortlast-mpi and its tests (mpirun)
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
+  python3-jsonschema      # tests/support/check_chrome_trace.py: the Trace Event Format schema
   time jq                 # bench/live_case.sh: GNU time (peak RSS, page faults) and its JSON
   linux-perf              # tools/perf.sh: the profiles in docs/performance.md
 )

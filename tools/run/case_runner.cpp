@@ -100,8 +100,20 @@ SimulatedCase simulate_on(sim::Simulation& simulation, const MachineSpec& machin
 }
 } // namespace
 
-std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs) {
+bool cases_share_engine(const std::string& model) {
+  // ns-3 keeps a simulator of its own beside SimGrid's clock: a second case on the same engine
+  // never sees its messages arrive (measured: "a message never came")
+  return model != "ns-3";
+}
+
+std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs,
+                                                  const std::string& model) {
   std::vector<std::vector<std::size_t>> groups;
+  if (!cases_share_engine(model)) {
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      groups.push_back({i});
+    return groups;
+  }
   std::map<std::pair<int, std::string>, std::size_t> group_of;
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const auto [at, fresh] = group_of.try_emplace({specs[i].n, specs[i].method}, groups.size());
@@ -118,6 +130,9 @@ std::vector<SimulatedCase> simulate_group(const Scenario& sc, const MachineSpec&
                                           const std::vector<const PreparedCase*>& cases,
                                           SceneRenderer& renderer, const CacheOptions& cache) {
   if (cases.empty()) return {};
+  if (cases.size() > 1 && !cases_share_engine(machine.model))
+    throw std::invalid_argument(
+        fmt::format("simulate_group: the {} model runs one case an engine", machine.model));
   sim::SimulationConfig config = simulation_config(sc, machine);
   config.network_update = sim::NetworkUpdate::Lazy; // unless a case needs the full update
   for (const PreparedCase* p : cases) {
@@ -138,14 +153,6 @@ SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
                                 const PreparedCase& p, SceneRenderer& renderer,
                                 const CacheOptions& cache) {
   return std::move(simulate_group(sc, machine, {&p}, renderer, cache).front());
-}
-
-SimulatedCase simulate_case(const Scenario& sc, const CaseSpec& spec, const RunOverrides& overrides,
-                            const CacheOptions& cache) {
-  const MachineSpec machine = resolve_machine(sc, overrides);
-  SceneRenderer renderer(sc.scene, cache);
-  const PreparedCase prepared = prepare_case(sc, renderer, spec, cache);
-  return simulate_prepared(sc, machine, prepared, renderer, cache);
 }
 
 std::vector<CaseDocument> run_case_group(const Scenario& sc, const std::vector<CaseSpec>& specs,

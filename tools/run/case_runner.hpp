@@ -25,7 +25,6 @@ namespace sortlast::app {
 // The engine's configuration for the scenario on a machine.
 sim::SimulationConfig simulation_config(const Scenario& scenario, const MachineSpec& machine);
 
-// Simulates one case (SimGrid: once per process) and returns its case document.
 // One case simulated (live, or replaying its cached trace): every processor's timeline.
 struct SimulatedCase {
   std::vector<sim::ActorTimeline> timelines;                // seed 1
@@ -34,8 +33,6 @@ struct SimulatedCase {
   bool replayed = false;
   int rounds = 0;
 };
-SimulatedCase simulate_case(const Scenario& scenario, const CaseSpec& spec,
-                            const RunOverrides& overrides, const CacheOptions& cache);
 
 // What a case needs that does not depend on the machine, prepared once in a parent process and
 // inherited by the forked child that simulates it (process_pool.hpp): the schedule for the view,
@@ -56,23 +53,28 @@ enum class TraceRead { Now, InChild };
 PreparedCase prepare_case(const Scenario& scenario, SceneRenderer& renderer, const CaseSpec& spec,
                           const CacheOptions& cache, TraceRead read = TraceRead::Now);
 // Simulates a prepared case on a machine: replays its trace, or runs the kernels on the cached
-// subimages and records the trace. simulate_case is prepare_case and this, in one process.
-// Cases of one processor count and method, simulated on one engine one after another in view
-// order (SimGrid cannot reset its engine, and building one per case cost more than the case).
-// Each case starts at the clock where the one before it stopped and reads its times from its
-// own start, so it differs from the case alone on a fresh engine by the clock's rounding only
-// (within 1e-12 relative, tests/tools/test_case_groups.cpp). Every command groups a scenario's
-// cases the same way (case_groups), so a case's numbers do not depend on which command ran it,
-// nor on --jobs, --shard or --resume. The network update is Full if any case needs it.
+// subimages and records the trace; simulate_group does it for a group of cases.
+// A group is the cases of one processor count and method, simulated on one engine one after
+// another in view order (SimGrid cannot reset its engine, and building one per case cost more
+// than the case). Each case starts at the clock where the one before it stopped and reads its
+// times from its own start, so it differs from the case alone on a fresh engine by the clock's
+// rounding only (2.6e-12 relative at most on a 52-point Table 2 sweep, docs/numerics.md; the
+// test "a case run after others on one engine equals the case alone within 1e-9"). Every
+// command groups a scenario's cases the same way (case_groups), so a case's numbers do not
+// depend on which command ran it, nor on --jobs, --shard or --resume. The network update is
+// Full if any case of the group needs it.
 SimulatedCase simulate_prepared(const Scenario& scenario, const MachineSpec& machine,
                                 const PreparedCase& prepared, SceneRenderer& renderer,
                                 const CacheOptions& cache);
 std::vector<SimulatedCase> simulate_group(const Scenario& scenario, const MachineSpec& machine,
                                           const std::vector<const PreparedCase*>& cases,
                                           SceneRenderer& renderer, const CacheOptions& cache);
-// The groups of a list of cases: indexes into `specs`, one group per (n, method) in order of
-// first appearance, each in view order.
-std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs);
+// The groups of a list of cases on a network model: indexes into `specs`, one group per
+// (n, method) in order of first appearance, each in view order; one case a group where the
+// model cannot run several cases on one engine (cases_share_engine: ns-3).
+std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs,
+                                                  const std::string& model);
+bool cases_share_engine(const std::string& model);
 // The case document of a simulated case (case_result.hpp); wall_s is its only wall-clock field.
 CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
 

@@ -21,64 +21,66 @@
 namespace sortlast::app {
 
 namespace {
-// The path every case took before fork_pool: this program run again per case (`sortlast case`),
-// kept to measure the forked path against and to check that both give the same results.
+// The path every case took before fork_pool: this program run again per group of cases
+// (`sortlast case`, case_groups, as the forked path groups them), kept to measure the forked path
+// against and to check that both give the same results.
 std::map<std::pair<int, std::string>, std::vector<CaseDocument>>
-run_cases_per_process(const Scenario& sc, const RunOptions& o,
+run_cases_per_process(const Scenario& sc, const RunOptions& o, const MachineSpec& machine,
                       const std::vector<std::string>& methods,
                       const std::function<void()>& progress, std::size_t& total) {
   const int views = sc.scene.sweep.views;
   const std::string tmp_dir =
       (std::filesystem::path(o.cache.directory) / fmt::format("run-{}", ::getpid())).string();
   std::filesystem::create_directories(tmp_dir);
-  struct Job { // one (n, method): its views on one engine, as the forked path groups them
-    std::string method;
-    int n;
-    std::vector<std::string> outs;
-  };
-  std::vector<Job> jobs;
-  std::vector<ChildJob> children;
+  std::vector<CaseSpec> specs;
   for (int n : sc.run.n)
-    for (const std::string& m : methods) {
-      Job j{m, n, {}};
-      ChildJob c;
-      c.label = fmt::format("{} n={} views 0-{}", m, n, views - 1);
-      c.args = {"case", sc.path, "--method", m, "--n", std::to_string(n)};
-      for (int v = 0; v < views; ++v) {
-        j.outs.push_back(fmt::format("{}/{}-{}-{}.json", tmp_dir, m, n, v));
-        c.args.insert(c.args.end(), {"--view", std::to_string(v), "--out", j.outs.back()});
-      }
-      c.args.insert(c.args.end(), {"--cache-dir", o.cache.directory});
-      if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
-      if (!o.overrides.platform.empty())
-        c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
-      if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
-      if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
-      if (o.overrides.seeds > 0)
-        c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
-      if (!o.overrides.replay.empty())
-        c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
-      jobs.push_back(j);
-      children.push_back(c);
+    for (const std::string& m : methods)
+      for (int v = 0; v < views; ++v)
+        specs.push_back({m, n, v});
+  const std::vector<std::vector<std::size_t>> groups = case_groups(specs, machine.model);
+  std::vector<std::string> outs(specs.size());
+  std::vector<ChildJob> children;
+  std::size_t largest = 1;
+  for (const std::vector<std::size_t>& g : groups) {
+    const CaseSpec& first = specs[g.front()];
+    ChildJob c;
+    c.label =
+        fmt::format("{} n={} views {}-{}", first.method, first.n, first.view, specs[g.back()].view);
+    c.args = {"case", sc.path, "--method", first.method, "--n", std::to_string(first.n)};
+    for (std::size_t i : g) {
+      outs[i] =
+          fmt::format("{}/{}-{}-{}.json", tmp_dir, specs[i].method, specs[i].n, specs[i].view);
+      c.args.insert(c.args.end(), {"--view", std::to_string(specs[i].view), "--out", outs[i]});
     }
-  total = children.size() * static_cast<std::size_t>(views);
+    c.args.insert(c.args.end(), {"--cache-dir", o.cache.directory});
+    if (!o.overrides.model.empty()) c.args.insert(c.args.end(), {"--model", o.overrides.model});
+    if (!o.overrides.platform.empty())
+      c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
+    if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+    if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
+    if (o.overrides.seeds > 0)
+      c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
+    if (!o.overrides.replay.empty()) c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
+    children.push_back(c);
+    largest = std::max(largest, g.size());
+  }
+  total = specs.size();
   try {
     run_children(
         children, o.jobs,
-        [&](std::size_t) {
-          for (int v = 0; v < views; ++v)
+        [&](std::size_t g) {
+          for (std::size_t k = 0; k < groups[g].size(); ++k)
             progress();
         },
-        o.case_timeout_s * double(views));
+        o.case_timeout_s * double(largest)); // the limit is per case
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
   }
   std::map<std::pair<int, std::string>, std::vector<CaseDocument>> grouped;
   try {
-    for (const Job& j : jobs)
-      for (const std::string& out : j.outs)
-        grouped[{j.n, j.method}].push_back(read_case_document(out));
+    for (std::size_t i = 0; i < specs.size(); ++i)
+      grouped[{specs[i].n, specs[i].method}].push_back(read_case_document(outs[i]));
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -154,7 +156,7 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
       }
   render_missing_views(sc, o, cases);
   total = cases.size();
-  const std::vector<std::vector<std::size_t>> groups = case_groups(specs);
+  const std::vector<std::vector<std::size_t>> groups = case_groups(specs, machine.model);
   std::vector<CaseDocument> docs(cases.size());
   ForkJobs jobs;
   jobs.count = groups.size();
@@ -194,7 +196,10 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
     }
   };
   // the limit is per case: a group has as many times as it has cases
-  jobs.timeout_s = o.case_timeout_s * double(views);
+  std::size_t largest = 1;
+  for (const auto& g : groups)
+    largest = std::max(largest, g.size());
+  jobs.timeout_s = o.case_timeout_s * double(largest);
   run_forked(jobs, o.jobs);
   for (std::size_t i = 0; i < cases.size(); ++i)
     grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));
@@ -281,7 +286,7 @@ ScenarioResults run_scenario(const Scenario& sc, const RunOptions& o) {
     if (!o.quiet && (done % 10 == 0 || done == total))
       fmt::print(stderr, "simulated {}/{} cases\n", done, total);
   };
-  auto grouped = o.per_process ? run_cases_per_process(sc, o, methods, progress, total)
+  auto grouped = o.per_process ? run_cases_per_process(sc, o, machine, methods, progress, total)
                                : run_cases_forked(sc, o, machine, methods, progress, total);
 
   ScenarioResults r;

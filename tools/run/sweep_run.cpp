@@ -291,7 +291,7 @@ public:
         std::vector<CaseSpec> specs;
         for (const CaseRef& c : point_cases_[i])
           specs.push_back(c.prepared->spec);
-        for (std::vector<std::size_t>& g : case_groups(specs))
+        for (std::vector<std::size_t>& g : case_groups(specs, todo_[i]->machine.model))
           jobs_.push_back({i, std::move(g)});
       }
     docs_.resize(todo_.size());

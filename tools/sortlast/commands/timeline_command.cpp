@@ -1,12 +1,13 @@
 // `sortlast timeline`: one case's per-processor, per-round intervals (copy, wait, transfer,
 // composite, then finish), as the study's Fig. 4 draws them, written as JSON; --png draws them
-// with tools/plot.py.
+// with tools/plot.py, --chrome-trace writes them for Perfetto's UI and chrome://tracing.
 #include "tools/sortlast/commands.hpp"
 #include "tools/sortlast/machine_options.hpp"
 
 #include "tools/run/case_runner.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/store/code_version.hpp"
+#include "tools/study/chrome_trace.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -16,7 +17,7 @@ namespace sortlast::cli {
 
 namespace {
 struct TimelineOptions {
-  std::string scenario, json, png;
+  std::string scenario, json, png, chrome;
   app::CaseSpec spec;
   app::RunOverrides overrides;
   app::CacheOptions cache;
@@ -70,6 +71,9 @@ void register_timeline(CLI::App& app) {
   cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(view_index());
   cmd->add_option("--json", o->json, "write the intervals as JSON (default: timeline.json)");
   cmd->add_option("--png", o->png, "also draw them (tools/plot.py timeline, python3-matplotlib)");
+  cmd->add_option("--chrome-trace", o->chrome,
+                  "also write the Trace Event Format (JSON) for Perfetto's UI or chrome://tracing: "
+                  "a track per processor, a slice per interval, a flow per message");
   cmd->add_option("--paje", o->overrides.paje,
                   "also write SimGrid's Paje trace of the actors' states (for Vite or Paje)");
   cmd->add_option("--cache-dir", o->cache.directory, "subimage and work-trace cache")
@@ -85,9 +89,23 @@ void register_timeline(CLI::App& app) {
     if (o->spec.view >= sc.scene.sweep.views)
       throw app::ScenarioError(fmt::format("--view {}: the scenario {} has views 0..{}",
                                            o->spec.view, o->scenario, sc.scene.sweep.views - 1));
-    const app::SimulatedCase run = app::simulate_case(sc, o->spec, o->overrides, o->cache);
+    const app::MachineSpec machine = app::resolve_machine(sc, o->overrides);
+    app::SceneRenderer renderer(sc.scene, o->cache);
+    const app::PreparedCase prepared = app::prepare_case(sc, renderer, o->spec, o->cache);
+    const app::SimulatedCase run =
+        app::simulate_prepared(sc, machine, prepared, renderer, o->cache);
     const nlohmann::json j = timeline_json(sc, *o, run);
     app::write_atomically(o->json, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
+    if (!o->chrome.empty()) {
+      nlohmann::json about = j;
+      about.erase("processors");
+      const nlohmann::json trace =
+          app::chrome_trace(run.timelines, *prepared.schedule,
+                            fmt::format("{} n = {} view {} (sortlast, simulated)", o->spec.method,
+                                        o->spec.n, o->spec.view),
+                            about);
+      app::write_atomically(o->chrome, [&](std::ostream& os) { os << trace.dump() << '\n'; });
+    }
     // the breakdown the intervals add up to, for the reader
     fmt::print("{} n = {} view {}: T_all {:.2f} ms; intervals in {}\n", o->spec.method, o->spec.n,
                o->spec.view, j["t_all_ms"].get<double>(), o->json);
