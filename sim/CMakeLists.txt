@@ -17,6 +17,7 @@ add_library(sortlast_model STATIC
   model/toml_file.cpp
   model/topology.cpp
   model/work_source.cpp
+  model/xml_platform_spec.cpp
   ${topology_sources}
 )
 target_include_directories(sortlast_model PUBLIC ${PROJECT_SOURCE_DIR})
@@ -36,6 +37,7 @@ add_library(sortlast_sim STATIC
   simgrid/platform_build.cpp
   simgrid/s4u_transport.cpp
   simgrid/simulation.cpp
+  simgrid/xml_platform.cpp
   ${zone_sources}
 )
 target_link_libraries(sortlast_sim PUBLIC sortlast_model PkgConfig::SIMGRID)

@@ -52,6 +52,7 @@ add_executable(sortlast-sim-tests
   tools/test_results_json.cpp
   tools/test_scenario_run.cpp
   tools/test_sweep.cpp
+  tools/test_xml_platform.cpp
 )
 target_link_libraries(sortlast-sim-tests PRIVATE sortlast_app Catch2::Catch2 PNG::PNG) # PNG: decoding render's output
 target_compile_definitions(sortlast-sim-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

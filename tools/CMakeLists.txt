@@ -49,6 +49,7 @@ add_library(sortlast_run STATIC
   run/scenario_run.cpp
   run/sweep_file.cpp
   run/sweep_run.cpp
+  run/xml_probe.cpp
 )
 target_link_libraries(sortlast_run PUBLIC sortlast_study sortlast_sim sortlast_analytic)
 

@@ -38,7 +38,31 @@ struct PlatformSpec {
   NoiseSpec noise;         // [noise]: applied only when a scenario turns noise on
   ProtocolSpec mpi;        // [mpi]: absent means the ideal protocol
   TopologySpec topology;   // [topology]: absent means the star (backbone as above)
+  // A SimGrid XML platform (run.platform = "FILE.xml"): loaded by SimGrid's own loader, its
+  // hosts in natural name order (xml_hosts), topology.kind "simgrid-xml"; its network is the
+  // file's, so bandwidth_Bps and latency_s stay 0 and the rungs that need them refuse it.
+  std::string simgrid_xml;
+  std::vector<std::string> xml_hosts;
 };
+
+// What a SimGrid XML platform holds for sortlast, as SimGrid's loader reads it (in a process
+// of its own: sim/simgrid/xml_platform.hpp): its hosts in natural name order (c-2 before c-10),
+// the fewest cores of a host, and the properties of its zones whose names start "sortlast.".
+struct XmlPlatformFacts {
+  std::vector<std::string> hosts;
+  int cores = 1;
+  std::vector<std::pair<std::string, std::string>> properties;
+};
+// How a process reads an XML platform: set once by the program (it loads the file in a child,
+// since SimGrid has one engine a process); load_platform calls it for a .xml file.
+using XmlPlatformProbe = XmlPlatformFacts (*)(const std::string& path);
+void set_xml_platform_probe(XmlPlatformProbe probe);
+XmlPlatformFacts probe_xml_platform(const std::string& path); // with the probe set
+// The spec of an XML platform from its facts: hosts, cores, and the sortlast.* properties
+// (sortlast.calibration, relative to the file; sortlast.mpi.overhead_s,
+// sortlast.mpi.eager_threshold_bytes, sortlast.mpi.control_bytes: the MPI protocol, ideal
+// without them). Throws std::runtime_error naming the file and the property.
+PlatformSpec xml_platform_spec(const std::string& path, const XmlPlatformFacts& facts);
 
 // `name_or_path`: a name under `platform_dir` (myrinet2000 -> platform_dir/myrinet2000.toml) or
 // a path to a .toml file. Throws std::runtime_error naming the file, line and key.
@@ -62,8 +86,9 @@ std::vector<std::string> network_model_names();
 const std::string& check_network_model(const std::string& model);
 
 // The same platform as a SimGrid XML <cluster> (for the ns-3 model, which accepts nothing else;
-// it has no loopback, so one processor per node only). The star only: throws
-// std::invalid_argument for another topology.
+// it has no loopback, so one processor per node only), with its calibration and MPI protocol as
+// sortlast.* properties, so that sortlast reads it back as the same machine. The star only:
+// throws std::invalid_argument for another topology.
 std::string cluster_xml(const PlatformSpec& spec, int nodes);
 
 // Builds the platform in the current SimGrid engine: hosts "node-0" ... "node-(nodes-1)". A

@@ -145,6 +145,15 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   const std::string file =
       is_path ? name_or_path
               : (std::filesystem::path(platform_dir) / (name_or_path + ".toml")).string();
+  if (std::filesystem::path(name_or_path).extension() == ".xml") {
+    if (!std::filesystem::exists(name_or_path))
+      throw std::runtime_error(fmt::format("platform '{}': no such file", name_or_path));
+    if (patch)
+      throw std::runtime_error(fmt::format(
+          "{}: a SimGrid XML platform takes no platform keys from a sweep (edit the XML)",
+          name_or_path));
+    return xml_platform_spec(name_or_path, probe_xml_platform(name_or_path));
+  }
   if (!std::filesystem::exists(file)) {
     std::string known;
     if (std::filesystem::is_directory(platform_dir))
@@ -221,14 +230,26 @@ std::string cluster_xml(const PlatformSpec& spec, int nodes) {
         "platform {}: the ns-3 model runs the star topology only (an XML <cluster>); this one is "
         "a {}",
         spec.name, spec.topology.kind));
+  // what sortlast reads back beside the network (xml_platform_spec): costs and MPI protocol
+  std::string props;
+  if (!spec.calibration.empty())
+    props += fmt::format("    <prop id=\"sortlast.calibration\" value=\"{}\"/>\n",
+                         std::filesystem::absolute(spec.calibration).lexically_normal().string());
+  if (!spec.mpi.ideal)
+    props +=
+        fmt::format("    <prop id=\"sortlast.mpi.overhead_s\" value=\"{}\"/>\n"
+                    "    <prop id=\"sortlast.mpi.eager_threshold_bytes\" value=\"{}\"/>\n"
+                    "    <prop id=\"sortlast.mpi.control_bytes\" value=\"{}\"/>\n",
+                    spec.mpi.overhead_s, spec.mpi.eager_threshold_bytes, spec.mpi.control_bytes);
   return fmt::format(
       "<?xml version='1.0'?>\n<!DOCTYPE platform SYSTEM \"https://simgrid.org/simgrid.dtd\">\n"
       "<platform version=\"4.1\">\n  <cluster id=\"{}\" prefix=\"node-\" suffix=\"\" "
       "radical=\"0-{}\" "
-      "speed=\"{}f\" core=\"{}\" bw=\"{}Bps\" lat=\"{}s\" bb_bw=\"{}Bps\" bb_lat=\"0s\" "
-      "sharing_policy=\"SPLITDUPLEX\" bb_sharing_policy=\"{}\"/>\n</platform>\n",
+      "speed=\"{}f\" core=\"{}\" bw=\"{}Bps\" lat=\"{}s\" bb_bw=\"{}Bps\" "
+      "bb_lat=\"0s\" sharing_policy=\"SPLITDUPLEX\" bb_sharing_policy=\"{}\">\n{}  </cluster>\n"
+      "</platform>\n",
       spec.name, nodes - 1, spec.host_speed_flops, spec.cores_per_node, spec.bandwidth_Bps,
-      spec.latency_s / 2, spec.backbone_bandwidth_Bps, spec.backbone);
+      spec.latency_s / 2, spec.backbone_bandwidth_Bps, spec.backbone, props);
 }
 
 } // namespace sortlast::sim

@@ -49,6 +49,7 @@ int TopologySpec::nearest_links() const {
   return kind_of(*this).nearest_links;
 }
 std::string TopologySpec::describe() const {
+  if (kind == "simgrid-xml") return "a SimGrid XML platform (its own zones and routes)";
   return kind_of(*this).describe(*this);
 }
 

@@ -82,14 +82,13 @@ public:
   Replay(const SimulationConfig& config, const Schedule& schedule,
          std::vector<std::unique_ptr<WorkSource>>& sources, std::uint64_t seed)
       : config_(config), schedule_(schedule), protocol_(config.platform.mpi),
-        speed_(config.platform.host_speed_flops), origin_(sg4::Engine::get_clock()),
-        procs_(sources.size()) {
+        origin_(sg4::Engine::get_clock()), procs_(sources.size()) {
     for (std::size_t i = 0; i < procs_.size(); ++i) {
       Proc& p = procs_[i];
       p.rank = static_cast<int>(i);
       const int node = p.rank / config.processors_per_node;
       // by_name: get_all_hosts() sorts names as text, which would scramble ranks
-      p.host = sg4::Host::by_name(fmt::format("node-{}", node));
+      p.host = sg4::Host::by_name(node_host_name(config.platform, node));
       if (config.noise) p.noise = HostNoise(config.platform.noise, seed, node, p.rank);
       p.work = sources[i].get();
       p.wake = {this, &p, nullptr};
@@ -179,7 +178,9 @@ private:
     if (seconds > 0) {
       p.cpu_busy = true;
       p.exec = sg4::Exec::init();
-      p.exec->set_flops_amount(seconds * speed_);
+      // the host's own speed: a cost's seconds are charged as they are (an XML platform's
+      // hosts may differ; the calibration's costs already are this machine's)
+      p.exec->set_flops_amount(seconds * p.host->get_speed());
       p.exec->set_host(p.host);
       p.exec->set_data(&p.wake);
       p.exec->start();
@@ -428,7 +429,6 @@ private:
   const SimulationConfig& config_;
   const Schedule& schedule_;
   const ProtocolSpec& protocol_;
-  double speed_;
   double origin_;
   std::vector<Proc> procs_;
   std::deque<Link> links_; // stable addresses: activities point at their wakes

@@ -3,6 +3,7 @@
 #include "sim/simgrid/activity_replay.hpp"
 #include "sim/simgrid/compositing_actor.hpp"
 #include "sim/simgrid/s4u_transport.hpp"
+#include "sim/simgrid/xml_platform.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -106,9 +107,20 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
     { std::ofstream(xml) << cluster_xml(config_.platform, nodes); }
     engine_->engine.load_platform(xml);
     std::remove(xml.c_str());
+  } else if (!config_.platform.simgrid_xml.empty()) {
+    // SimGrid's loader builds it all; the hosts must be the ones the spec was made from
+    const XmlPlatformFacts facts = load_xml_platform(config_.platform.simgrid_xml);
+    if (facts.hosts != config_.platform.xml_hosts)
+      throw std::runtime_error(
+          fmt::format("{}: its hosts changed since it was read", config_.platform.simgrid_xml));
   } else {
     build_platform(config_.platform, nodes);
   }
+}
+
+std::string node_host_name(const PlatformSpec& platform, int node) {
+  if (!platform.simgrid_xml.empty()) return platform.xml_hosts.at(static_cast<std::size_t>(node));
+  return fmt::format("node-{}", node);
 }
 
 Simulation::~Simulation() = default;
@@ -143,11 +155,11 @@ std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
     if (config_.noise)
       noise[static_cast<std::size_t>(r)] = HostNoise(config_.platform.noise, seed, node, r);
     // host_by_name: get_all_hosts() sorts names as text, which would scramble ranks
-    sg4::Host* host = sg4::Host::by_name(fmt::format("node-{}", node));
+    sg4::Host* host = sg4::Host::by_name(node_host_name(config_.platform, node));
     actors.push_back(sg4::Actor::create(
         fmt::format("p{}", r), host,
         CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)], config_.costs,
-                         config_.platform.host_speed_flops, origin, config_.platform.mpi,
+                         host->get_speed(), origin, config_.platform.mpi,
                          noise[static_cast<std::size_t>(r)],
                          timelines[static_cast<std::size_t>(r)])));
   }

@@ -36,6 +36,10 @@ struct SimulationConfig {
   NetworkUpdate network_update = NetworkUpdate::Full;
 };
 
+// The SimGrid host of a node: "node-i" on the platforms sortlast builds, the i-th host in
+// natural name order on a SimGrid XML platform.
+std::string node_host_name(const PlatformSpec& platform, int node);
+
 // Lazy where it was measured to agree with Full (every round of every processor sends to and
 // receives from one and the same peer: binary swap), Full otherwise.
 NetworkUpdate network_update_for(const Schedule& schedule);

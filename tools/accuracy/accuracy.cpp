@@ -137,6 +137,13 @@ template <class Model> LadderPrediction per_case_rung(const LadderContext& c, Mo
 // Takeuchi's closed form for N_all through the analytic cost model; `measured_p0`: P0 from the
 // traces, else from the block model p n^-2/3.
 LadderPrediction analytic_rung(const LadderContext& c, bool measured_p0) {
+  if (!c.machine.platform.simgrid_xml.empty()) { // its network is the file's routes, not a rate
+    LadderPrediction p;
+    p.status = fmt::format("skipped: the closed form needs one link rate and latency ({} is a "
+                           "SimGrid XML platform)",
+                           c.machine.platform.name);
+    return p;
+  }
   return per_case_rung(
       c, [&](const std::string& method, int n, std::optional<std::vector<sim::CriticalStep>>&) {
         const auto [p, p0] = sparsity_case(c.sc, c.renderer, c.o.run.cache, method, n);

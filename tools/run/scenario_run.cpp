@@ -233,6 +233,11 @@ nlohmann::json machine_document(const ScenarioResults& results) {
   // only beside a [topology] other than the star: star results stay as they were
   if (!machine.platform.topology.star())
     r["machine"]["topology"] = machine.platform.topology.describe();
+  if (!machine.platform.simgrid_xml.empty())
+    r["machine"]["simgrid_xml"] = {{"file", machine.platform.simgrid_xml},
+                                   {"hosts", machine.platform.xml_hosts.size()},
+                                   {"first_host", machine.platform.xml_hosts.front()},
+                                   {"last_host", machine.platform.xml_hosts.back()}};
   const sim::NoiseSpec& nz = machine.platform.noise;
   r["machine"]["noise_parameters"] = {{"detour_period_s", nz.detour_period_s},
                                       {"detour_duration_s", nz.detour_duration_s},
@@ -275,6 +280,8 @@ ScenarioResults run_scenario(const Scenario& sc, const RunOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const MachineSpec machine = resolve_machine(sc, o.overrides);
   const std::vector<std::string>& methods = o.methods.empty() ? sc.run.methods : o.methods;
+  for (int n : sc.run.n)
+    check_fits(machine, n, sc.run.processors_per_node);
   for (const std::string& m : methods)
     for (int n : sc.run.n)
       make_schedule(method_by_name(m).schedule, {sc.scene.width, sc.scene.height, n, rank_order()});

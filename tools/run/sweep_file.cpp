@@ -453,6 +453,8 @@ SweepPoint expand_point(const RawPoint& p, std::size_t i, const std::string& pat
                .first;
     pt.scenario = it->second;
     pt.machine = resolve_machine(pt.scenario, pt.overrides); // the machine's values, checked
+    for (int n : pt.scenario.run.n)
+      check_fits(pt.machine, n, pt.scenario.run.processors_per_node);
     if (pt.dag) {
       if (!pt.machine.platform.topology.star())
         throw std::invalid_argument(fmt::format(

@@ -1,5 +1,6 @@
 // sortlast: a discrete-event simulator of sort-last image compositing on cluster networks.
 #include "tools/run/process_pool.hpp"
+#include "tools/run/xml_probe.hpp"
 #include "tools/sortlast/commands.hpp"
 #include "tools/store/code_version.hpp"
 
@@ -16,6 +17,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string("sortlast ") + SORTLAST_VERSION + " (" +
                                         sortlast::app::code_version() + ")");
   app.require_subcommand(1);
+  sortlast::app::install_xml_platform_probe(); // run.platform = "FILE.xml"
 #define SORTLAST_COMMAND(name) sortlast::cli::register_##name(app);
 #include "tools/sortlast/command_list.def"
 #undef SORTLAST_COMMAND

@@ -21,7 +21,9 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
                                                     : m.platform.calibration;
   if (costs.empty())
     throw std::runtime_error(fmt::format(
-        "{}: no calibration file (set platform.calibration or run.costs)", m.platform.file));
+        "{}: no calibration file (set {} or run.costs)", m.platform.file,
+        m.platform.simgrid_xml.empty() ? "platform.calibration"
+                                       : "the platform's property sortlast.calibration"));
   m.calibration = sim::load_calibration(costs);
   if (m.calibration.network && m.calibration.network->platform == m.platform.name) {
     auto patched = [&](const char* key) {
@@ -51,6 +53,20 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
              : m.paje.empty()   ? sim::ReplayEngine::Activities
                                 : sim::ReplayEngine::Actors;
   return m;
+}
+
+void check_fits(const MachineSpec& machine, int n, int processors_per_node) {
+  const int nodes = (n + processors_per_node - 1) / processors_per_node;
+  if (nodes > machine.platform.max_nodes)
+    throw std::invalid_argument(fmt::format("n = {} needs {} nodes, platform {} ({}) has {}", n,
+                                            nodes, machine.platform.name, machine.platform.file,
+                                            machine.platform.max_nodes));
+  if (processors_per_node > machine.platform.cores_per_node)
+    throw std::invalid_argument(
+        fmt::format("processors_per_node = {}: the nodes of {} ({}) have {} "
+                    "cores",
+                    processors_per_node, machine.platform.name, machine.platform.file,
+                    machine.platform.cores_per_node));
 }
 
 // The schedule of a case, for the view's order on the schedule's tree.

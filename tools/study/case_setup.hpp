@@ -55,6 +55,10 @@ struct MachineSpec {
   sim::ReplayEngine replay = sim::ReplayEngine::Activities; // the engine, live and replayed
 };
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
+// Throws std::invalid_argument (one line naming the platform and its file) when n processors,
+// processors_per_node a node, need more nodes or cores than the machine has: checked before
+// anything is rendered or forked.
+void check_fits(const MachineSpec& machine, int n, int processors_per_node);
 
 // The schedule of a case, for the view's order on the schedule's tree; an n the schedule does
 // not allow is a std::invalid_argument naming the method and n.
