@@ -139,6 +139,12 @@ NetworkUpdate network_update_for(const Schedule& schedule) {
   return NetworkUpdate::Lazy;
 }
 
+NetworkUpdate network_update_for(const std::vector<const Schedule*>& schedules) {
+  for (const Schedule* s : schedules)
+    if (network_update_for(*s) == NetworkUpdate::Full) return NetworkUpdate::Full;
+  return NetworkUpdate::Lazy;
+}
+
 std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
                                            std::vector<std::unique_ptr<WorkSource>>& sources,
                                            std::uint64_t seed) {

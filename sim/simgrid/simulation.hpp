@@ -43,6 +43,8 @@ std::string node_host_name(const PlatformSpec& platform, int node);
 // Lazy where it was measured to agree with Full (every round of every processor sends to and
 // receives from one and the same peer: binary swap), Full otherwise.
 NetworkUpdate network_update_for(const Schedule& schedule);
+// For cases that share one engine (and so its setting): Lazy only if it is for every one.
+NetworkUpdate network_update_for(const std::vector<const Schedule*>& schedules);
 
 class Simulation {
 public:

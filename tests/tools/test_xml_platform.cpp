@@ -45,6 +45,16 @@ double largest_difference(const nlohmann::json& a, const nlohmann::json& b) {
 const char* const kDoctype = "<?xml version='1.0'?>\n"
                              "<!DOCTYPE platform SYSTEM \"https://simgrid.org/simgrid.dtd\">\n";
 
+// A one-cluster XML platform of `hosts` hosts with the Pentium III calibration.
+std::string cluster_file(int hosts) {
+  return fmt::format("{}<platform version=\"4.1\"><zone id=\"z\" routing=\"Full\"><prop "
+                     "id=\"sortlast.calibration\" value=\"{}/platforms/piii-1ghz.toml\"/>"
+                     "<cluster id=\"c\" prefix=\"c-\" suffix=\"\" radical=\"0-{}\" speed=\"1Gf\" "
+                     "bw=\"125MBps\" lat=\"50us\" bb_bw=\"2GBps\" bb_lat=\"0us\"/></zone>"
+                     "</platform>\n",
+                     kDoctype, SORTLAST_SOURCE_DIR, hosts - 1);
+}
+
 TEST_CASE("an exported platform loaded back as XML gives the TOML platform's results",
           "[sim][xml-platform]") {
   const TempDir dir("xml-roundtrip");
@@ -130,14 +140,7 @@ TEST_CASE("XML platforms: a bad file, too few hosts and the rungs that cannot mo
     CHECK(std::count(text.begin(), text.end(), '\n') == 1);
     CHECK_FALSE(std::ifstream(out).good()); // nothing written
   };
-  const std::string calibration = "<prop id=\"sortlast.calibration\" value=\"" SORTLAST_SOURCE_DIR
-                                  "/platforms/piii-1ghz.toml\"/>";
-  const std::string four = dir.write(
-      "four.xml", std::string(kDoctype) +
-                      "<platform version=\"4.1\"><zone id=\"z\" routing=\"Full\">" + calibration +
-                      "<cluster id=\"c\" prefix=\"c-\" suffix=\"\" radical=\"0-3\" speed=\"1Gf\" "
-                      "bw=\"125MBps\" lat=\"50us\" bb_bw=\"2GBps\" bb_lat=\"0us\"/></zone>"
-                      "</platform>\n");
+  const std::string four = dir.write("four.xml", cluster_file(4));
   refused(fmt::format("run {} --platform {}", sc, four), "n = 8 needs 8 nodes, platform four");
   const std::string broken = dir.write(
       "broken.xml", std::string(kDoctype) + "<platform version=\"4.1\"><cluster id=\"c\"\n");
@@ -152,12 +155,7 @@ TEST_CASE("XML platforms: a bad file, too few hosts and the rungs that cannot mo
   refused(fmt::format("run {} --platform {}", sc, dir.file("missing.xml")), "no such file");
   refused(fmt::format("run {} --platform {} --model ns-3", sc, four), "star topology only");
   // the ladder: the SimGrid rungs run it, the closed form and the dag say why they cannot
-  const std::string eight = dir.write(
-      "eight.xml", std::string(kDoctype) +
-                       "<platform version=\"4.1\"><zone id=\"z\" routing=\"Full\">" + calibration +
-                       "<cluster id=\"c\" prefix=\"c-\" suffix=\"\" radical=\"0-7\" speed=\"1Gf\" "
-                       "bw=\"125MBps\" lat=\"50us\" bb_bw=\"2GBps\" bb_lat=\"0us\"/></zone>"
-                       "</platform>\n");
+  const std::string eight = dir.write("eight.xml", cluster_file(8));
   const std::string acc = dir.file("accuracy.json");
   REQUIRE(
       run(fmt::format("accuracy {} --platform {} --models analytic,dag,simgrid-CM02 --out {} {}",

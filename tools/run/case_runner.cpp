@@ -133,14 +133,14 @@ std::vector<SimulatedCase> simulate_group(const Scenario& sc, const MachineSpec&
   if (cases.size() > 1 && !cases_share_engine(machine.model))
     throw std::invalid_argument(
         fmt::format("simulate_group: the {} model runs one case an engine", machine.model));
-  sim::SimulationConfig config = simulation_config(sc, machine);
-  config.network_update = sim::NetworkUpdate::Lazy; // unless a case needs the full update
+  std::vector<const Schedule*> schedules;
   for (const PreparedCase* p : cases) {
     if (p->spec.n != cases.front()->spec.n)
       throw std::invalid_argument("simulate_group: cases of different processor counts");
-    if (sim::network_update_for(*p->schedule) == sim::NetworkUpdate::Full)
-      config.network_update = sim::NetworkUpdate::Full;
+    schedules.push_back(p->schedule.get());
   }
+  sim::SimulationConfig config = simulation_config(sc, machine);
+  config.network_update = sim::network_update_for(schedules);
   sim::Simulation simulation(config, cases.front()->spec.n); // validates before pixels
   std::vector<SimulatedCase> out;
   out.reserve(cases.size());

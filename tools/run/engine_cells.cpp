@@ -55,11 +55,11 @@ EngineCells::evaluate(const MachineSpec& machine, const std::vector<std::size_t>
     MachineSpec quiet = machine;
     quiet.noise = false;
     sim::SimulationConfig config = simulation_config(scenario_, quiet);
-    config.network_update = sim::NetworkUpdate::Lazy; // unless a case needs the full update
+    std::vector<const Schedule*> schedules;
     for (std::size_t m : which)
       for (const Case& c : cases_.at(m))
-        if (sim::network_update_for(*c.schedule) == sim::NetworkUpdate::Full)
-          config.network_update = sim::NetworkUpdate::Full;
+        schedules.push_back(c.schedule.get());
+    config.network_update = sim::network_update_for(schedules);
     sim::Simulation simulation(config, n_);
     nlohmann::json out = nlohmann::json::array();
     for (std::size_t m : which) {
