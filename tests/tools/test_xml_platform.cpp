@@ -156,6 +156,14 @@ TEST_CASE("XML platforms: a bad file, too few hosts and the rungs that cannot mo
   refused(fmt::format("run {} --platform {} --model ns-3", sc, four), "star topology only");
   // the ladder: the SimGrid rungs run it, the closed form and the dag say why they cannot
   const std::string eight = dir.write("eight.xml", cluster_file(8));
+  // a scenario names its XML file as the issue writes it, "mycluster.xml": beside the scenario
+  const std::string beside = dir.write(
+      "beside.toml", "[scene]\nvolume = \"blobs\"\nsize = [24, 24, 24]\nscreen = [32, 32]\n"
+                     "views = 1\n[run]\nn = [8]\nmethods = [\"BS\"]\nplatform = \"eight.xml\"\n");
+  const std::string beside_out = dir.file("beside.json");
+  REQUIRE(run(fmt::format("run {} --out {} {}", beside, beside_out, cache), beside_out + ".log") ==
+          0);
+  CHECK(doc_of(beside_out)["machine"]["simgrid_xml"]["file"] == eight);
   const std::string acc = dir.file("accuracy.json");
   REQUIRE(
       run(fmt::format("accuracy {} --platform {} --models analytic,dag,simgrid-CM02 --out {} {}",

@@ -367,9 +367,11 @@ void read_machine(Reader& r, const std::filesystem::path& dir, RunSpec& run) {
 void check_run_fits(Reader& r, const std::filesystem::path& dir, const SceneSpec& scene,
                     const toml::table* platform_patch, RunSpec& run) {
   try {
-    const std::string path_like = run.platform.find('/') != std::string::npos
-                                      ? (dir / run.platform).lexically_normal().string()
-                                      : run.platform;
+    // a path, or a SimGrid XML file (never a name under platforms/): beside the scenario
+    const bool beside = run.platform.find('/') != std::string::npos ||
+                        std::filesystem::path(run.platform).extension() == ".xml";
+    const std::string path_like =
+        beside ? (dir / run.platform).lexically_normal().string() : run.platform;
     const sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir, platform_patch);
     run.platform = path_like;
     for (int n : run.n) {
