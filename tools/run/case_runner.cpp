@@ -149,6 +149,36 @@ std::vector<SimulatedCase> simulate_group(const Scenario& sc, const MachineSpec&
   return out;
 }
 
+std::string simulate_group_text(const Scenario& sc, const MachineSpec& machine,
+                                const std::vector<const PreparedCase*>& cases,
+                                SceneRenderer& renderer, const CacheOptions& cache) {
+  const auto c0 = std::chrono::steady_clock::now();
+  const std::vector<SimulatedCase> runs = simulate_group(sc, machine, cases, renderer, cache);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count() /
+                      double(std::max<std::size_t>(1, runs.size()));
+  nlohmann::json out = nlohmann::json::array();
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    out.push_back(to_json(case_document(cases[k]->spec, runs[k], wall)));
+  return out.dump();
+}
+
+std::vector<CaseDocument> group_documents(const std::string& text, std::size_t expected,
+                                          const std::string& label) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: unreadable result ({})", label, e.what()));
+  }
+  if (!j.is_array() || j.size() != expected)
+    throw std::runtime_error(fmt::format("{}: expected {} case documents", label, expected));
+  std::vector<CaseDocument> docs;
+  docs.reserve(expected);
+  for (const nlohmann::json& d : j)
+    docs.push_back(case_document_from_json(d, label));
+  return docs;
+}
+
 SimulatedCase simulate_prepared(const Scenario& sc, const MachineSpec& machine,
                                 const PreparedCase& p, SceneRenderer& renderer,
                                 const CacheOptions& cache) {

@@ -75,6 +75,14 @@ std::vector<SimulatedCase> simulate_group(const Scenario& scenario, const Machin
 std::vector<std::vector<std::size_t>> case_groups(const std::vector<CaseSpec>& specs,
                                                   const std::string& model);
 bool cases_share_engine(const std::string& model);
+// A forked group's two ends (process_pool.hpp): the child simulates the group and returns its
+// case documents as JSON text (the group's wall time shared evenly: its cases ran on one
+// engine); the parent reads them back, `expected` of them, naming `label` if the text is not that.
+std::string simulate_group_text(const Scenario& scenario, const MachineSpec& machine,
+                                const std::vector<const PreparedCase*>& cases,
+                                SceneRenderer& renderer, const CacheOptions& cache);
+std::vector<CaseDocument> group_documents(const std::string& text, std::size_t expected,
+                                          const std::string& label);
 // The case document of a simulated case (case_result.hpp); wall_s is its only wall-clock field.
 CaseDocument case_document(const CaseSpec& spec, const SimulatedCase& run, double wall_s);
 

@@ -21,6 +21,14 @@
 namespace sortlast::app {
 
 namespace {
+// --case-timeout is per case: a group's child has as many times as the largest group has cases.
+double group_timeout_s(const RunOptions& o, const std::vector<std::vector<std::size_t>>& groups) {
+  std::size_t largest = 1;
+  for (const auto& g : groups)
+    largest = std::max(largest, g.size());
+  return o.case_timeout_s * double(largest);
+}
+
 // The path every case took before fork_pool: this program run again per group of cases
 // (`sortlast case`, case_groups, as the forked path groups them), kept to measure the forked path
 // against and to check that both give the same results.
@@ -40,7 +48,6 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o, const MachineSpec
   const std::vector<std::vector<std::size_t>> groups = case_groups(specs, machine.model);
   std::vector<std::string> outs(specs.size());
   std::vector<ChildJob> children;
-  std::size_t largest = 1;
   for (const std::vector<std::size_t>& g : groups) {
     const CaseSpec& first = specs[g.front()];
     ChildJob c;
@@ -62,7 +69,6 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o, const MachineSpec
       c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
     if (!o.overrides.replay.empty()) c.args.insert(c.args.end(), {"--replay", o.overrides.replay});
     children.push_back(c);
-    largest = std::max(largest, g.size());
   }
   total = specs.size();
   try {
@@ -72,7 +78,7 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o, const MachineSpec
           for (std::size_t k = 0; k < groups[g].size(); ++k)
             progress();
         },
-        o.case_timeout_s * double(largest)); // the limit is per case
+        group_timeout_s(o, groups));
   } catch (...) {
     std::filesystem::remove_all(tmp_dir);
     throw;
@@ -164,42 +170,21 @@ run_cases_forked(const Scenario& sc, const RunOptions& o, const MachineSpec& mac
     std::vector<const PreparedCase*> members;
     for (std::size_t i : groups[g])
       members.push_back(&cases[i]);
-    const auto c0 = std::chrono::steady_clock::now();
-    const std::vector<SimulatedCase> runs = simulate_group(sc, machine, members, renderer, o.cache);
-    // the group's wall time, shared evenly: its cases ran on one engine
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count() /
-        double(runs.size());
-    nlohmann::json out = nlohmann::json::array();
-    for (std::size_t k = 0; k < runs.size(); ++k)
-      out.push_back(to_json(case_document(members[k]->spec, runs[k], wall)));
-    return out.dump();
+    return simulate_group_text(sc, machine, members, renderer, o.cache);
   };
   jobs.label = [&](std::size_t g) {
     const CaseSpec& s = specs[groups[g].front()];
     return fmt::format("{} n={} views {}-{}", s.method, s.n, s.view, specs[groups[g].back()].view);
   };
   jobs.on_done = [&](std::size_t g, std::string&& text) {
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error& e) {
-      throw std::runtime_error(
-          fmt::format("cases {}: unreadable result ({})", jobs.label(g), e.what()));
-    }
-    if (!j.is_array() || j.size() != groups[g].size())
-      throw std::runtime_error(
-          fmt::format("cases {}: expected {} case documents", jobs.label(g), groups[g].size()));
-    for (std::size_t k = 0; k < groups[g].size(); ++k) {
-      docs[groups[g][k]] = case_document_from_json(j[k], jobs.label(g));
+    std::vector<CaseDocument> in =
+        group_documents(text, groups[g].size(), "cases " + jobs.label(g));
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      docs[groups[g][k]] = std::move(in[k]);
       progress();
     }
   };
-  // the limit is per case: a group has as many times as it has cases
-  std::size_t largest = 1;
-  for (const auto& g : groups)
-    largest = std::max(largest, g.size());
-  jobs.timeout_s = o.case_timeout_s * double(largest);
+  jobs.timeout_s = group_timeout_s(o, groups);
   run_forked(jobs, o.jobs);
   for (std::size_t i = 0; i < cases.size(); ++i)
     grouped[{cases[i].spec.n, cases[i].spec.method}].push_back(std::move(docs[i]));

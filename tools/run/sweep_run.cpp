@@ -343,14 +343,7 @@ private:
       std::vector<const PreparedCase*> members;
       for (std::size_t k : job.slots)
         members.push_back(point_cases_[job.point][k].prepared);
-      const auto c0 = Clock::now();
-      const std::vector<SimulatedCase> runs =
-          simulate_group(p.scenario, p.machine, members, renderer_for(p), o_.cache);
-      const double wall = since(c0) / double(runs.size()); // shared evenly: one engine
-      nlohmann::json out = nlohmann::json::array();
-      for (std::size_t k = 0; k < runs.size(); ++k)
-        out.push_back(to_json(case_document(members[k]->spec, runs[k], wall)));
-      return out.dump();
+      return simulate_group_text(p.scenario, p.machine, members, renderer_for(p), o_.cache);
     };
     fj.label = [this](std::size_t j) {
       const Job& job = jobs_[j];
@@ -360,18 +353,10 @@ private:
                          first.n, first.view, last.view);
     };
     fj.on_done = [this, label = fj.label](std::size_t j, std::string&& text) {
-      nlohmann::json doc;
-      try {
-        doc = nlohmann::json::parse(text);
-      } catch (const nlohmann::json::parse_error& e) {
-        throw std::runtime_error(fmt::format("{}: unreadable result ({})", label(j), e.what()));
-      }
       const Job& job = jobs_[j];
-      if (!doc.is_array() || doc.size() != job.slots.size())
-        throw std::runtime_error(
-            fmt::format("{}: expected {} case documents", label(j), job.slots.size()));
-      for (std::size_t k = 0; k < job.slots.size(); ++k)
-        case_done(job.point, job.slots[k], case_document_from_json(doc[k], label(j)));
+      std::vector<CaseDocument> docs = group_documents(text, job.slots.size(), label(j));
+      for (std::size_t k = 0; k < docs.size(); ++k)
+        case_done(job.point, job.slots[k], std::move(docs[k]));
     };
     return fj;
   }
