@@ -62,6 +62,15 @@ find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage, the zl
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4) # the LZ4 codec
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE) # calibration: least squares, SVD
+find_package(GDCM REQUIRED)             # DICOM series (kernels/scene/io/dicom_io.cpp)
+# NIfTI-1/2 volumes (kernels/scene/io/nifti_io.cpp). Debian's NIFTIConfig.cmake names
+# /usr/lib/libznz.so, which the package installs under the multiarch folder, so the library is
+# found directly.
+find_library(NIFTI2_LIBRARY nifti2 REQUIRED)
+find_path(NIFTI2_INCLUDE_DIR nifti2_io.h PATH_SUFFIXES nifti REQUIRED)
+add_library(sortlast_nifti2 INTERFACE)
+target_link_libraries(sortlast_nifti2 INTERFACE ${NIFTI2_LIBRARY})
+target_include_directories(sortlast_nifti2 SYSTEM INTERFACE ${NIFTI2_INCLUDE_DIR})
 
 add_subdirectory(kernels)
 add_subdirectory(sim)

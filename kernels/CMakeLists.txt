@@ -36,8 +36,10 @@ add_library(sortlast_scene STATIC
   scene/raycast.cpp
   scene/transfer_function.cpp
   scene/volume.cpp
+  scene/io/dicom_io.cpp
   scene/io/inflate.cpp
   scene/io/metaimage_io.cpp
+  scene/io/nifti_io.cpp
   scene/io/nrrd_io.cpp
   scene/io/volume_io.cpp
   scene/io/voxel_decode.cpp
@@ -45,8 +47,9 @@ add_library(sortlast_scene STATIC
   scene/phantoms/phantoms_textured.cpp
 )
 target_include_directories(sortlast_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# GDCM reads DICOM series, libnifti2 NIfTI-1/2 (scene/io/dicom_io.cpp, nifti_io.cpp)
 target_link_libraries(sortlast_scene PUBLIC sortlast_compositing fmt::fmt Threads::Threads
-                      PRIVATE ZLIB::ZLIB)
+                      PRIVATE ZLIB::ZLIB gdcmMSFF sortlast_nifti2)
 
 # Both, for the simulator and the tools.
 add_library(sortlast_kernels INTERFACE)

@@ -21,7 +21,9 @@ add_executable(sortlast-tests
   kernels/test_schedule.cpp
   kernels/test_schedules.cpp
   kernels/test_volume_io.cpp
+  kernels/test_volume_libraries.cpp
   kernels/test_wire.cpp
+  support/volume_writers.cpp
   sim/test_platform_files.cpp
   sim/test_round_driver.cpp
   sim/test_system_model.cpp
@@ -32,7 +34,9 @@ add_executable(sortlast-tests
   tools/test_scene.cpp
 )
 # zlib: test inputs; zlib and LZ4: the codec tests' sizes, from the libraries directly
-target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB PkgConfig::LZ4)
+# GDCM and libnifti2: the volume readers' test inputs, written by each format's own library
+target_link_libraries(sortlast-tests PRIVATE sortlast_app Catch2::Catch2 ZLIB::ZLIB PkgConfig::LZ4
+                      gdcmMSFF sortlast_nifti2)
 target_compile_definitions(sortlast-tests PRIVATE SORTLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SORTLAST_TEST_OUT="${CMAKE_CURRENT_BINARY_DIR}")
 # Simulating tests fork a child per simulation (SimGrid: one engine per process).
@@ -67,7 +71,11 @@ catch_discover_tests(sortlast-sim-tests TEST_SPEC "[scenario]" TEST_PREFIX "scen
                      PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS scenario TIMEOUT 900)
 
 # One CTest test per test case, so `ctest -j2` spreads them over both cores.
-catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
+catch_discover_tests(sortlast-tests TEST_SPEC "~[realdata]~[heavy]~[pydicom]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}" LABELS unit)
+# A real CT series from a Debian package (python3-pydicom's test files): skipped, not passed,
+# where the package is missing.
+catch_discover_tests(sortlast-tests TEST_SPEC "[pydicom]" PROPERTIES FAIL_REGULAR_EXPRESSION "${no_case_ran}"
+                     SKIP_REGULAR_EXPRESSION "SKIPPED: " LABELS unit)
 # Heavier numerical cases (a 4096 x 4096 screen at n = 64, every method, in four cases): label
 # `heavy`. Each peaks at 6.2-6.3 GiB and checks its own peak against an 8 GiB budget
 # (kHeavyBudgetGiB in kernels/test_numerics.cpp), so two at once under CTest -j2 hold at most

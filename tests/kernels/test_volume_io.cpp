@@ -350,7 +350,7 @@ TEST_CASE("bad headers: unknown types and encodings, missing files, directories"
   REQUIRE_THROWS_WITH(load_metaimage(dir.write("x.mha", "NRRD0004\n")),
                       Contains("x.mha: line 1: expected 'Key = Value'"));
   REQUIRE_THROWS_WITH(load_volume_file(dir.write("v.vtk", "")),
-                      Contains("v.vtk: unknown volume file extension '.vtk'"));
+                      Contains("v.vtk: unknown volume file extension (expected"));
   // missing files: the volume itself, and a detached data file
   REQUIRE_THROWS_WITH(load_nrrd(dir.file("none.nrrd")),
                       Contains("none.nrrd: cannot open") && Contains("no such file"));

@@ -81,16 +81,17 @@ std::vector<TfPoint> read_transfer_function(Reader& scene, const toml::table& t,
 bool read_volume(Reader& r, SceneSpec& s) {
   const auto volume = r.get<std::string>("volume", "a string");
   if (!volume)
-    r.fail(nullptr, "volume", "missing (a phantom name, \"raw\", \"nrrd\" or \"metaimage\")");
+    r.fail(nullptr, "volume",
+           "missing (a phantom name, \"raw\", \"nrrd\", \"metaimage\", \"nifti\" or \"dicom\")");
   s.volume = *volume;
   const auto& names = phantom_names();
   const bool phantom = std::find(names.begin(), names.end(), s.volume) != names.end();
-  if (!phantom && s.volume != "raw" && s.volume != "nrrd" && s.volume != "metaimage") {
+  if (!phantom && s.volume != "raw" && !volume_file_kind(s.volume)) {
     std::string valid;
     for (const auto& n : names)
       valid += n + ", ";
     r.fail(r.node("volume"), "volume",
-           fmt::format("'{}' is not {}raw, nrrd or metaimage", s.volume, valid));
+           fmt::format("'{}' is not {}raw, nrrd, metaimage, nifti or dicom", s.volume, valid));
   }
   if (phantom) s.size = phantom_default_dims(s.volume);
   if (auto size = r.get_list<int>("size", "[nx, ny, nz] of positive integers", 3); !size.empty()) {
@@ -200,7 +201,8 @@ void read_values(Reader& r, SceneSpec& s, bool phantom) {
   }
 }
 
-// [scene.raw], [scene.nrrd], [scene.metaimage]: the volume's file, relative to the scenario.
+// [scene.raw], [scene.nrrd], [scene.metaimage], [scene.nifti], [scene.dicom]: the volume's file
+// (or directory), relative to the scenario.
 void read_volume_files(Reader& r, const std::string& file, SceneSpec& s) {
   const auto dir = std::filesystem::path(file).parent_path();
   auto resolve = [&](const std::string& f) { return (dir / f).lexically_normal().string(); };
@@ -240,24 +242,23 @@ void read_volume_files(Reader& r, const std::string& file, SceneSpec& s) {
   } else if (s.volume == "raw") {
     r.fail(nullptr, "raw", "missing table [scene.raw] with file, dims, type, endian, spacing");
   }
-  // [scene.nrrd] and [scene.metaimage]: a header file, relative to the scenario (a misplaced
-  // table is named before a missing one)
-  for (const char* kind : {"nrrd", "metaimage"})
-    if (r.subtable(kind) && s.volume != kind)
-      r.fail(r.node(kind), kind, fmt::format("only for volume = \"{}\"", kind));
-  for (const char* kind : {"nrrd", "metaimage"}) {
-    const std::string k = kind;
+  // [scene.nrrd], [scene.metaimage], [scene.nifti]: a header file; [scene.dicom]: the
+  // series' directory; relative to the scenario (a misplaced table is named before a missing one)
+  for (const VolumeFileKind& kind : kVolumeFileKinds)
+    if (r.subtable(kind.name) && s.volume != kind.name)
+      r.fail(r.node(kind.name), kind.name, fmt::format("only for volume = \"{}\"", kind.name));
+  for (const VolumeFileKind& kind : kVolumeFileKinds) {
+    const std::string k = kind.name;
     if (const toml::table* ft = r.subtable(k)) {
       Reader fr(file, *ft, "scene." + k);
-      const auto f = fr.get<std::string>("file", "a path");
+      const auto f = fr.get<std::string>(kind.key, "a path");
       if (!f)
-        fr.fail(nullptr, "file",
-                fmt::format("missing (path of the {} file, relative to the scenario)",
-                            k == "nrrd" ? ".nrrd/.nhdr" : ".mha/.mhd"));
+        fr.fail(nullptr, kind.key,
+                fmt::format("missing (path of the {}, relative to the scenario)", kind.what));
       s.volume_file = resolve(*f);
       fr.reject_unknown();
     } else if (s.volume == k) {
-      r.fail(nullptr, k, fmt::format("missing table [scene.{}] with file", k));
+      r.fail(nullptr, k, fmt::format("missing table [scene.{}] with {}", k, kind.key));
     }
   }
 }

@@ -20,13 +20,31 @@ struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The volumes read from one file (or a DICOM series' directory) named by [scene.NAME] KEY.
+struct VolumeFileKind {
+  const char* name; // scene.volume and the table's name
+  const char* key;  // the table's path key
+  const char* what; // for messages
+};
+inline constexpr VolumeFileKind kVolumeFileKinds[] = {
+    {"nrrd", "file", ".nrrd/.nhdr file"},
+    {"metaimage", "file", ".mha/.mhd file"},
+    {"nifti", "file", ".nii/.nii.gz file"},
+    {"dicom", "directory", "DICOM series' directory"},
+};
+inline const VolumeFileKind* volume_file_kind(const std::string& volume) {
+  for (const VolumeFileKind& k : kVolumeFileKinds)
+    if (volume == k.name) return &k;
+  return nullptr;
+}
+
 struct SceneSpec {
-  std::string volume;                     // a phantom name, "raw", "nrrd" or "metaimage"
+  std::string volume;                     // a phantom name, "raw" or a kVolumeFileKinds name
   std::array<int, 3> size{0, 0, 0};       // phantom size (default: the study's)
   std::uint64_t seed = 1;                 // phantom seed (blobs)
   RawSpec raw;                            // volume = "raw" (with its spacing)
-  std::string volume_file;                // volume = "nrrd" | "metaimage": the header file
-  float value_max = 0.0f;                 // raw/nrrd/metaimage normalisation (0: the type's)
+  std::string volume_file;                // a kVolumeFileKinds volume: its file or directory
+  float value_max = 0.0f;                 // files' normalisation (0: the type's)
   std::optional<ValueMap> rescale;        // file values -> HU (slope, intercept), files only
   std::vector<TfPoint> transfer_function; // empty: the phantom's default
   TfUnits tf_units = TfUnits::Normalised; // the points' value axis: [0, 1] or HU

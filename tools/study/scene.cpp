@@ -77,7 +77,7 @@ KdDecomposition SceneRenderer::decomposition(const CompositingTree& tree) {
 }
 
 bool SceneRenderer::from_file() const {
-  return scene_.volume == "raw" || scene_.volume == "nrrd" || scene_.volume == "metaimage";
+  return scene_.volume == "raw" || volume_file_kind(scene_.volume) != nullptr;
 }
 
 const Volume& SceneRenderer::volume() {
@@ -88,6 +88,10 @@ const Volume& SceneRenderer::volume() {
       volume_ = std::make_unique<Volume>(load_nrrd(scene_.volume_file, scene_.value_max));
     else if (scene_.volume == "metaimage")
       volume_ = std::make_unique<Volume>(load_metaimage(scene_.volume_file, scene_.value_max));
+    else if (scene_.volume == "nifti")
+      volume_ = std::make_unique<Volume>(load_nifti(scene_.volume_file, scene_.value_max));
+    else if (scene_.volume == "dicom")
+      volume_ = std::make_unique<Volume>(load_dicom_series(scene_.volume_file, scene_.value_max));
     else
       volume_ = std::make_unique<Volume>(make_phantom(scene_.volume, scene_.size, scene_.seed));
     // the scene's rescale maps the file's values to HU, after the loader's storage map
@@ -106,10 +110,11 @@ std::string SceneRenderer::volume_identity() {
       v["type"] = voxel_type_name(scene_.raw.type);
       v["endian"] = scene_.raw.endian == Endian::Little ? "little" : "big";
       v["value_max"] = scene_.value_max;
-    } else if (scene_.volume == "nrrd" || scene_.volume == "metaimage") {
+    } else if (volume_file_kind(scene_.volume)) {
       // the header (type, sizes, spacing, encoding) and the voxels as loaded, so that a change
-      // to a detached data file re-renders too
-      v["header"] = file_content_hash(scene_.volume_file);
+      // to a detached data file re-renders too; a DICOM series' headers are many files, and
+      // what of them reaches the render is the voxels, spacing and value map below
+      if (scene_.volume != "dicom") v["header"] = file_content_hash(scene_.volume_file);
       const Volume& vol = volume();
       v["voxels"] = fmt::format(
           "{:016x}", fnv1a64(vol.data().data(), vol.data().size() * sizeof(std::uint16_t)));

@@ -52,13 +52,23 @@ Volume load_raw(const RawSpec& spec) {
 }
 
 Volume load_volume_file(const std::string& file, float value_max) {
-  std::string ext = std::filesystem::path(file).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec)) return load_dicom_series(file, value_max);
+  std::string name = std::filesystem::path(file).filename().string();
+  std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return std::tolower(c); });
-  if (ext == ".nrrd" || ext == ".nhdr") return load_nrrd(file, value_max);
-  if (ext == ".mha" || ext == ".mhd") return load_metaimage(file, value_max);
+  auto ends_with = [&](const std::string& tail) {
+    return name.size() >= tail.size() &&
+           name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends_with(".nrrd") || ends_with(".nhdr")) return load_nrrd(file, value_max);
+  if (ends_with(".mha") || ends_with(".mhd")) return load_metaimage(file, value_max);
+  if (ends_with(".nii") || ends_with(".nii.gz") || ends_with(".hdr"))
+    return load_nifti(file, value_max);
   throw std::runtime_error(fmt::format(
-      "{}: unknown volume file extension '{}' (expected .nrrd, .nhdr, .mha or .mhd)", file, ext));
+      "{}: unknown volume file extension (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, "
+      ".hdr, or a DICOM series' directory)",
+      file));
 }
 
 } // namespace sortlast

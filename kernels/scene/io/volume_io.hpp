@@ -1,9 +1,10 @@
 #pragma once
 // Loading real volume data into the value convention of volume.hpp: headerless raw files
 // (dimensions, voxel type, endianness and spacing given by the caller), NRRD (raw or gzip
-// encoding, attached or detached data, `spacings` or `space directions`) and MetaImage
-// (.mha with LOCAL data, .mhd with a data file; optionally zlib-compressed). Voxel types
-// uint8, uint16, int16 and float32. Every problem is a one-line std::runtime_error naming the
+// encoding, attached or detached data, `spacings` or `space directions`), MetaImage
+// (.mha with LOCAL data, .mhd with a data file; optionally zlib-compressed), NIfTI-1/2 (.nii,
+// .nii.gz, through libnifti2) and DICOM series (a directory of slices, through GDCM). Voxel
+// types uint8, uint16, int16 and float32 (DICOM: the integer ones). Every problem is a one-line std::runtime_error naming the
 // file and what was wrong; sizes are checked (at most 2^31 voxels, byte counts that match)
 // before anything large is allocated.
 #include "scene/volume.hpp"
@@ -30,7 +31,14 @@ Volume load_raw(const RawSpec& spec);
 // whose storage map is fixed by the loader).
 Volume load_nrrd(const std::string& file, float value_max = 0.0f);
 Volume load_metaimage(const std::string& file, float value_max = 0.0f);
-// By extension: .nrrd/.nhdr, .mha/.mhd.
+// Spacing from the sform, else the qform, else pixdim; scl_slope/scl_inter compose with the
+// stored value map (volume.hpp). One 3-D volume: dim[4..7] must be 1.
+Volume load_nifti(const std::string& file, float value_max = 0.0f);
+// The slices of one series in `directory`, sorted by position along the slice normal; spacing
+// from Pixel Spacing and the positions' step; Rescale Slope/Intercept compose with the stored
+// value map. Mixed series, sizes, orientations or rescales, and gaps, are refused (dicom_io.cpp).
+Volume load_dicom_series(const std::string& directory, float value_max = 0.0f);
+// By extension: .nrrd/.nhdr, .mha/.mhd, .nii/.nii.gz/.hdr; a directory is a DICOM series.
 Volume load_volume_file(const std::string& file, float value_max = 0.0f);
 
 // Throws std::invalid_argument for names other than uint8/uint16/int16/float32, little/big.

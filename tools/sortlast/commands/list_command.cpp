@@ -60,7 +60,7 @@ void register_list(CLI::App& app) {
     fmt::print("\nvolumes:");
     for (const std::string& v : phantom_names())
       fmt::print(" {}", v);
-    fmt::print(" raw nrrd metaimage\ntransfer-function presets:");
+    fmt::print(" raw nrrd metaimage nifti dicom\ntransfer-function presets:");
     for (const std::string& t : transfer_function_preset_names())
       fmt::print(" {}", t);
     fmt::print(
