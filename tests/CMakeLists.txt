@@ -149,8 +149,24 @@ add_test(NAME cli.render
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_render_json.cmake)
 set_tests_properties(cli.render PROPERTIES LABELS unit)
 
+# One volume as NRRD, NIfTI and a DICOM series renders to one image.
+add_executable(write-volume-formats support/write_volume_formats.cpp support/volume_writers.cpp)
+target_include_directories(write-volume-formats PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(write-volume-formats PRIVATE sortlast_kernels gdcmMSFF sortlast_nifti2)
+add_test(NAME cli.volume_formats
+         COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:sortlast>
+                 -DWRITER=$<TARGET_FILE:write-volume-formats>
+                 -DOUT=${CMAKE_CURRENT_BINARY_DIR}/volume-formats
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_volume_formats.cmake)
+set_tests_properties(cli.volume_formats PROPERTIES LABELS unit)
+
 # `sortlast timeline --chrome-trace` against the Trace Event Format's schema and the timeline it
 # draws (skipped without python3-jsonschema).
+# Debian's python3 first: tools/setup.sh installs the modules these checks import there
+# (python3-jsonschema, python3-pydicom), not into a python that comes earlier on PATH.
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME cli.chrome_trace
@@ -158,6 +174,11 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:sortlast> ${CMAKE_CURRENT_SOURCE_DIR}/support/trace_event_format.schema.json
                    ${CMAKE_CURRENT_BINARY_DIR}/chrome-trace)
   set_tests_properties(cli.chrome_trace PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+  # A real CT series (python3-pydicom's test files) read by pydicom as the oracle.
+  add_test(NAME cli.dicom_real_series
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_dicom_real_series.py
+                   $<TARGET_FILE:sortlast> ${CMAKE_CURRENT_BINARY_DIR}/dicom-real-series)
+  set_tests_properties(cli.dicom_real_series PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 endif()
 
 # Every Catch2 test case is exactly one CTest entry (a ';' in a name would split it into two

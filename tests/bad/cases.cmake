@@ -149,7 +149,18 @@ foreach(c
     "raw_size_mismatch|eight.raw: holds 8 bytes of voxel data"
     "raw_missing|no-such.raw: cannot open volume file (no such file)"
     "raw_huge|eight.raw: dims 16384 x 16384 x 16384 of uint16 voxels: reading it needs about"
-    "raw_spacing_negative|raw_spacing_negative.toml:8: scene.raw.spacing: expected")
+    "raw_spacing_negative|raw_spacing_negative.toml:8: scene.raw.spacing: expected"
+    "nifti_garbage|nifti_garbage.nii: not a readable NIfTI-1 or NIfTI-2 file"
+    "nifti_4d|nifti_4d.nii: dim[4] = 5: expected one 3-D volume"
+    "nifti_float64|nifti_float64.nii: datatype 64 (FLOAT64): expected uint8, uint16, int16 or float32"
+    "nifti_truncated|nifti_truncated.nii: cannot read the voxels (truncated or corrupt)"
+    "nifti_dims_huge|nifti_dims_huge.nii: dim 16384 x 16384 x 16384 of int16 voxels: reading it needs about"
+    "nifti_missing|no-such.nii.gz: cannot open volume file (no such file)"
+    "dicom_gap|dicom_gap: slice step 4.0000 mm between IM0711193 and IM0855598, but 2.0000 mm between most slices"
+    "dicom_mixed|dicom_mixed: mixed series: Series Instance UID is 1.2.826.0.1.3680043.2.1125.1.1 in IM0000000 but 1.2.3.4 in other"
+    "dicom_not_dicom|dicom_not_dicom/notes.txt: not a DICOM image GDCM can read"
+    "dicom_not_directory|nifti_4d.nii: cannot open DICOM series: expected a directory"
+    "dicom_file_key|dicom_file_key.toml:5: scene.dicom.directory: missing")
   string(REPLACE "|" ";" c "${c}")
   list(GET c 0 name)
   list(GET c 1 text)

@@ -1,0 +1,36 @@
+# One volume as NRRD, NIfTI and a DICOM series (written by write-volume-formats with each
+# format's library) must render to the same image and the same sparsity report: the readers
+# agree on voxels, axis order, slice order, spacing and value map.
+file(REMOVE_RECURSE "${OUT}")
+execute_process(COMMAND ${WRITER} ${OUT} RESULT_VARIABLE rc ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "write-volume-formats failed (${rc}): ${err}")
+endif()
+foreach(kind nrrd nifti dicom)
+  execute_process(COMMAND ${PROGRAM} render ${OUT}/${kind}.toml --view 1 --no-cache
+                          --png ${OUT}/${kind}.png --json ${OUT}/${kind}.json
+                  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "render of ${kind} failed (${rc}):\n${out}${err}")
+  endif()
+  file(READ "${OUT}/${kind}.json" json_${kind})
+endforeach()
+string(JSON blank GET "${json_nrrd}" nonblank_final)
+if(blank EQUAL 0)
+  message(FATAL_ERROR "the NRRD renders blank: the comparison would show nothing")
+endif()
+foreach(kind nifti dicom)
+  execute_process(COMMAND ${CMAKE_COMMAND} -E compare_files ${OUT}/nrrd.png ${OUT}/${kind}.png
+                  RESULT_VARIABLE differ)
+  if(differ)
+    message(FATAL_ERROR "${kind}.png differs from nrrd.png")
+  endif()
+  foreach(key nonblank_final nonblank_per_proc br_area_per_proc mbr_area_per_proc)
+    string(JSON a GET "${json_nrrd}" ${key})
+    string(JSON b GET "${json_${kind}}" ${key})
+    if(NOT a STREQUAL b)
+      message(FATAL_ERROR "${kind}: ${key} is ${b}, the NRRD's is ${a}")
+    endif()
+  endforeach()
+  message(STATUS "${kind}: the same image and sparsity as the NRRD (${blank} non-blank pixels)")
+endforeach()
