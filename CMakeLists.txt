@@ -62,7 +62,16 @@ find_package(ZLIB REQUIRED)            # gzip NRRD, compressed MetaImage, the zl
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4) # the LZ4 codec
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE) # calibration: least squares, SVD
-find_package(GDCM REQUIRED)             # DICOM series (kernels/scene/io/dicom_io.cpp)
+# DCMTK: DICOM series (kernels/scene/io/dicom_io.cpp). Debian's DCMTKConfig.cmake sets
+# DCMTK_FOUND false without the optional tool packages, and its dcmtk.pc requires sndfile and
+# libtiff's development files; the five libraries the reader uses are found directly.
+add_library(sortlast_dcmtk INTERFACE)
+foreach(lib dcmjpls dcmjpeg dcmimgle dcmdata oflog ofstd)
+  find_library(DCMTK_${lib}_LIBRARY ${lib} REQUIRED)
+  target_link_libraries(sortlast_dcmtk INTERFACE ${DCMTK_${lib}_LIBRARY})
+endforeach()
+find_path(DCMTK_INCLUDE_DIR dcmtk/dcmdata/dcfilefo.h REQUIRED)
+find_package(GDCM REQUIRED)             # the tests' DICOM slices (tests/support/volume_writers.cpp)
 # NIfTI-1/2 volumes (kernels/scene/io/nifti_io.cpp). Debian's NIFTIConfig.cmake names
 # /usr/lib/libznz.so, which the package installs under the multiarch folder, so the library is
 # found directly.

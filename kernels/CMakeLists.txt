@@ -47,9 +47,9 @@ add_library(sortlast_scene STATIC
   scene/phantoms/phantoms_textured.cpp
 )
 target_include_directories(sortlast_scene PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# GDCM reads DICOM series, libnifti2 NIfTI-1/2 (scene/io/dicom_io.cpp, nifti_io.cpp)
+# DCMTK reads DICOM series, libnifti2 NIfTI-1/2 (scene/io/dicom_io.cpp, nifti_io.cpp)
 target_link_libraries(sortlast_scene PUBLIC sortlast_compositing fmt::fmt Threads::Threads
-                      PRIVATE ZLIB::ZLIB gdcmMSFF sortlast_nifti2)
+                      PRIVATE ZLIB::ZLIB sortlast_dcmtk sortlast_nifti2)
 
 # Both, for the simulator and the tools.
 add_library(sortlast_kernels INTERFACE)

@@ -55,6 +55,7 @@ target_link_libraries(sortlast_run PUBLIC sortlast_study sortlast_sim sortlast_a
 
 add_library(sortlast_calibrate STATIC
   calibrate/calibration_fit.cpp
+  calibrate/host_calibration.cpp
   calibrate/identifiability.cpp
   calibrate/least_squares.cpp
   calibrate/table_comparison.cpp

@@ -18,7 +18,8 @@ packages=(
   zlib1g-dev              # gzip NRRD and compressed MetaImage volumes; the zlib codec
   liblz4-dev              # the LZ4 codec (methods ...-LZ4)
   libeigen3-dev           # Eigen: calibration's least squares and SVD
-  libgdcm-dev libgdcm-tools  # GDCM: DICOM series (kernels/scene/io/dicom_io.cpp); gdcmdump
+  libdcmtk-dev            # DCMTK: DICOM series (kernels/scene/io/dicom_io.cpp)
+  libgdcm-dev libgdcm-tools  # GDCM: the tests' DICOM slices, a second implementation; gdcmdump
   libnifti2-dev           # NIfTI-1/2 volumes (kernels/scene/io/nifti_io.cpp)
   python3-pydicom         # a real CT series (its test files) and the DICOM test's oracle
   libopenmpi-dev openmpi-bin  # Open MPI: build/sortlast-mpi and its tests (mpirun)

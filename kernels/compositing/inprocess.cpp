@@ -3,6 +3,7 @@
 #include "compositing/schedules/registry.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <fmt/format.h>
 #include <numeric>
 #include <stdexcept>
@@ -73,6 +74,10 @@ InProcessResult run_in_process(const Method& method, std::vector<Image> subimage
 }
 
 namespace {
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 // Runs every round over the processors' compositors. A processor packs just before it or a
 // processor it sends to absorbs (its image is still the one it had when the round began), and a
 // message is dropped once absorbed: binary swap at 4096^2 and n = 64 then holds a pair's
@@ -91,7 +96,9 @@ InProcessResult run_compositors(const Schedule& schedule, std::vector<ProcessorC
     std::vector<bool> packed(count, false);
     auto ensure_packed = [&](std::size_t i) {
       if (packed[i]) return;
+      const auto t0 = std::chrono::steady_clock::now();
       outbox[i] = procs[i].pack(k, records[i].pack);
+      records[i].pack_wall_s = seconds_since(t0);
       record_sends(records[i], procs[i].round(k), outbox[i]);
       packed[i] = true;
     };
@@ -113,7 +120,10 @@ InProcessResult run_compositors(const Schedule& schedule, std::vector<ProcessorC
         in.push_back(&msg);
         record_receive(records[i], rc, msg);
       }
-      procs[i].absorb(k, std::vector<const Message*>(in.begin(), in.end()), records[i].absorb);
+      const std::vector<const Message*> received(in.begin(), in.end());
+      const auto t0 = std::chrono::steady_clock::now();
+      procs[i].absorb(k, received, records[i].absorb);
+      records[i].absorb_wall_s = seconds_since(t0);
       for (Message* m : in) // each message has one receiver: its pixels are no longer needed
         *m = Message{};
       result.processors[i].stages.push_back(std::move(records[i]));

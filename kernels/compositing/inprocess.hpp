@@ -28,6 +28,9 @@ struct StageRecord {
   std::vector<ReceiveRecord> receives; // the schedule's compositing order
   WorkCounters pack;                   // send side: copy, RLE encode      (the study's T_cpy)
   WorkCounters absorb;                 // receive side: decode, over, BR/MBR update (T_cal)
+  // wall seconds of this machine's pack and absorb (the in-process driver only; never part of a
+  // trace, which holds the counters a cost model charges): what `calibrate-host` fits
+  double pack_wall_s = 0, absorb_wall_s = 0;
 
   std::uint64_t header_bytes_sent() const;
   std::uint64_t payload_bytes_sent() const;

@@ -132,10 +132,15 @@ Calibration load_calibration(const std::string& file) {
   for (auto&& [k, v] : root)
     if (k != "costs" && k != "calibration" && k != "network_override" && k != "fit" &&
         k != "identifiability" && k != "uncertainty" && k != "held_out" && k != "leave_one_out" &&
-        k != "bounds" && k != "network_bounds")
+        k != "bounds" && k != "network_bounds" && k != "host" && k != "repetitions")
       top.fail(&v, std::string(k.str()), "unknown table");
   read_costs(top, c);
   if (const toml::table* meta = root["calibration"].as_table()) read_provenance(*meta, c);
+  if (const toml::table* host = root["host"].as_table()) // calibrate-host: the measured machine
+    for (auto&& [k, v] : *host) {
+      if (!v.is_string()) top.fail(&v, "host." + std::string(k.str()), "expected a string");
+      c.host[std::string(k.str())] = *v.value<std::string>();
+    }
   if (const toml::table* bounds = root["bounds"].as_table())
     read_bounds(top.nested(*bounds, "bounds"), c);
   if (const toml::table* loo = root["leave_one_out"].as_table())

@@ -64,6 +64,8 @@ struct Calibration {
   std::optional<NetworkOverride> network;
   std::vector<std::string> rows; // reference rows the values were fitted to (empty: not fitted)
   std::string command;           // the command that produced the file
+  // [host]: the machine `calibrate-host` measured (cpu, memory, compiler, date; empty: none)
+  std::map<std::string, std::string> host;
   // [calibration].codec_costs_source: how the byte codecs' costs were obtained (measured rates,
   // the command that measured them, the rule that scales them to the target CPU)
   std::string codec_costs_source;

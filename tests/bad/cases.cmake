@@ -158,7 +158,7 @@ foreach(c
     "nifti_missing|no-such.nii.gz: cannot open volume file (no such file)"
     "dicom_gap|dicom_gap: slice step 4.0000 mm between IM0711193 and IM0855598, but 2.0000 mm between most slices"
     "dicom_mixed|dicom_mixed: mixed series: Series Instance UID is 1.2.826.0.1.3680043.2.1125.1.1 in IM0000000 but 1.2.3.4 in other"
-    "dicom_not_dicom|dicom_not_dicom/notes.txt: not a DICOM image GDCM can read"
+    "dicom_not_dicom|dicom_not_dicom/notes.txt: not a DICOM file DCMTK can read"
     "dicom_not_directory|nifti_4d.nii: cannot open DICOM series: expected a directory"
     "dicom_file_key|dicom_file_key.toml:5: scene.dicom.directory: missing")
   string(REPLACE "|" ";" c "${c}")

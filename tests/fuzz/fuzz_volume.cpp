@@ -1,21 +1,24 @@
 // The volume readers from hostile bytes: NRRD (raw and gzip encodings, attached or detached
-// data), MetaImage (.mhd with its data file, raw or zlib-compressed) and headerless raw.
+// data), MetaImage (.mhd with its data file, raw or zlib-compressed), headerless raw, NIfTI
+// (libnifti2) and DICOM series (GDCM).
 // Input: byte 0 picks the reader; for NRRD and MetaImage the header runs to the first NUL byte and
 // the rest is written as the data file "volume.raw" beside it (headers may name it, or carry
 // their data inline); for raw, bytes 1-6 are three little-endian uint16 dims (each at most 64),
-// byte 7 the voxel type and endianness, and the rest the file.
+// byte 7 the voxel type and endianness, and the rest the file; for NIfTI the rest is the .nii
+// file; for DICOM it is one slice in a series directory of its own.
 #include "scene/io/volume_io.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
 #include <algorithm>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 
 using namespace sortlast;
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return 0;
-  const int reader = data[0] % 3;
+  const int reader = data[0] % 5;
   ++data;
   --size;
   try {
@@ -28,6 +31,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         load_nrrd(fuzz::write_input("volume.nrrd", data, header));
       else
         load_metaimage(fuzz::write_input("volume.mhd", data, header));
+    } else if (reader == 3) {
+      load_nifti(fuzz::write_input("volume.nii", data, size));
+    } else if (reader == 4) {
+      std::filesystem::create_directories(fuzz::scratch() / "series");
+      fuzz::write_input("series/slice", data, size);
+      load_dicom_series((fuzz::scratch() / "series").string());
     } else {
       if (size < 7) return 0;
       RawSpec spec;

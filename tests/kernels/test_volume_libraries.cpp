@@ -151,7 +151,7 @@ TEST_CASE("DICOM directories that are not one uniform series are refused naming 
     testing::write_dicom_series(dir.file("n"), v);
     dir.write("n/notes.txt", "scanned on Tuesday");
     REQUIRE_THROWS_WITH(load_dicom_series(dir.file("n")),
-                        Catch::Contains("notes.txt: not a DICOM image"));
+                        Catch::Contains("notes.txt: not a DICOM file DCMTK can read"));
   }
   SECTION("an empty directory, and a file given for a directory") {
     fs::create_directories(dir.file("e"));
