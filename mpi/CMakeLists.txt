@@ -1,14 +1,14 @@
 # The MPI backend: the same method code as the simulator (sim/model/round_driver.hpp) on real MPI
 # ranks. It links the model's pure part and the scene and case code, never the S4U glue:
 # libsimgrid exports SMPI's MPI_* symbols, which would shadow the real library's.
-set(mpi_sources main.cpp mpi_case.cpp mpi_transport.cpp)
+set(mpi_sources main.cpp mpi_case.cpp mpi_transport.cpp ping_pong.cpp)
 
 # build/sortlast-mpi, on a real MPI (Debian: libopenmpi-dev, installed by tools/setup.sh).
 if(MPI_CXX_FOUND)
   add_executable(sortlast-mpi ${mpi_sources})
   target_include_directories(sortlast-mpi PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(sortlast-mpi PRIVATE sortlast_study sortlast_model MPI::MPI_CXX CLI11::CLI11
-                        fmt::fmt)
+                        fmt::fmt Eigen3::Eigen)
   set_target_properties(sortlast-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 else()
   message(STATUS "sortlast: no MPI found, build/sortlast-mpi is not built")
@@ -25,7 +25,7 @@ if(SMPI_INCLUDE_DIR)
   target_include_directories(sortlast-smpi PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(sortlast-smpi PRIVATE SORTLAST_SMPI)
   target_link_libraries(sortlast-smpi PRIVATE sortlast_study sortlast_model PkgConfig::SIMGRID
-                        CLI11::CLI11 fmt::fmt)
+                        CLI11::CLI11 fmt::fmt Eigen3::Eigen)
   target_link_options(sortlast-smpi PRIVATE -Wl,-z,defs)
   set_target_properties(sortlast-smpi PROPERTIES PREFIX "" SUFFIX ""
                         LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

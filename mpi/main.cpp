@@ -7,6 +7,7 @@
 // Exit codes as sortlast's: 0 done, 1 a bad file or a failed check, 2 misuse.
 #include "mpi/mpi_case.hpp"
 #include "mpi/mpi_transport.hpp"
+#include "mpi/ping_pong.hpp"
 #include "tools/store/atomic_file.hpp"
 #include "tools/store/code_version.hpp"
 #include "tools/study/case_setup.hpp"
@@ -30,7 +31,11 @@ struct Options {
   std::string scenario, out, cache_dir = app::default_cache_directory();
   std::vector<std::string> methods; // empty: the scenario's
   int views = 0;                    // 0: the scenario's
+  int warmup = 0;                   // untimed frames of each case before the measured one
   bool check_trace = false, quiet = false;
+  std::string ping_pong;                // --ping-pong FILE: measure the network instead
+  std::uint64_t eager_threshold = 4096; // written into that file's [mpi]
+  bool cold_buffers = false;            // --ping-pong over a pool larger than the caches
 };
 
 nlohmann::json machine(MPI_Comm comm) {
@@ -86,6 +91,34 @@ void check_trace(const mpi::MpiCase& run, const std::string& where,
                                      : run.trace_mismatch));
 }
 
+// --ping-pong FILE: the network between ranks 0 and 1 as a platform file (ping_pong.hpp).
+int run_ping_pong(const Options& o, int argc, char** argv) {
+  MPI_Comm comm = MPI_COMM_WORLD;
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const nlohmann::json m = machine(comm);
+  const mpi::PingPongResult r = mpi::ping_pong(comm, o.eager_threshold, o.cold_buffers);
+  if (rank != 0) return 0;
+  std::string command = "sortlast-mpi";
+  for (int i = 1; i < argc; ++i)
+    command += std::string(" ") + argv[i];
+  std::string hosts;
+  for (const auto& h : m["hosts"])
+    hosts += (hosts.empty() ? "" : ", ") + h.get<std::string>();
+  mpi::write_ping_pong_platform(o.ping_pong, r, o.eager_threshold, hosts,
+                                m["mpi_library"].get<std::string>(), command);
+  if (!o.quiet) {
+    for (const mpi::PingPongPoint& p : r.points)
+      fmt::print("{:>8} B  {:9.2f} us one way (median of {}), charged {:9.2f} us\n", p.bytes,
+                 1e6 * p.median_s, p.iterations, 1e6 * mpi::charged_s(r, p, o.eager_threshold));
+    fmt::print("latency {:.2f} us, bandwidth {:.1f} MB/s (RMS relative residual {:.1f} %), "
+               "platform in {}\n",
+               1e6 * r.latency_s, 1e-6 * r.bandwidth_Bps, 100 * r.rms_relative_residual,
+               o.ping_pong);
+  }
+  return 0;
+}
+
 int run(const Options& o) {
   MPI_Comm comm = MPI_COMM_WORLD;
   int rank = 0, size = 1;
@@ -124,6 +157,10 @@ int run(const Options& o) {
     nlohmann::json per_view = nlohmann::json::array();
     for (int v = 0; v < views; ++v) {
       const app::CaseSpec spec{name, size, v};
+      // untimed frames first: a process's first frames fault in fresh heap pages and MPI's
+      // first large messages set up their single-copy path, which no later frame pays
+      for (int w = 0; w < o.warmup; ++w)
+        mpi::run_mpi_case(comm, sc, renderer, spec, options);
       std::optional<mpi::MpiCase> run = mpi::run_mpi_case(comm, sc, renderer, spec, options);
       if (!run) continue; // not rank 0
       if (o.check_trace)
@@ -166,13 +203,26 @@ int parse_and_run(int argc, char** argv) {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   CLI::App app{"The study's compositing methods on real MPI ranks (n = the number of ranks)"};
   Options o;
-  app.add_option("scenario", o.scenario, "scenario file (TOML)")->required();
+  app.add_option("scenario", o.scenario, "scenario file (TOML)");
+  app.add_option("--ping-pong", o.ping_pong,
+                 "measure latency and bandwidth between ranks 0 and 1 and write them as a "
+                 "platform file (no scenario is run)");
+  app.add_option("--eager-threshold", o.eager_threshold,
+                 "with --ping-pong: the MPI library's eager limit in bytes, for the file's [mpi] "
+                 "(Open MPI: ompi_info --param btl vader --level 9; default 4096)");
+  app.add_flag("--cold-buffers", o.cold_buffers,
+               "with --ping-pong: each iteration on other memory (a 256 MiB pool), not one "
+               "cache-hot buffer");
   app.add_option("--out", o.out, "results file (default: the scenario's [output] json)");
   app.add_option("--methods", o.methods, "comma-separated methods (default: the scenario's)")
       ->delimiter(',');
   app.add_option("--views", o.views, "the first N views only (default: all)")
       ->check(CLI::PositiveNumber);
   app.add_option("--cache-dir", o.cache_dir, "subimage and work-trace cache");
+  app.add_option("--warmup", o.warmup,
+                 "untimed frames of each case before the measured one (default 0): a steady "
+                 "frame, as the simulator models, not a cold process's first")
+      ->check(CLI::Range(0, 100));
   app.add_flag("--check-trace", o.check_trace,
                "fail unless every case's work trace and image error equal the simulator's "
                "cached trace, and the bytes sent equal the bytes counted");
@@ -190,8 +240,14 @@ int parse_and_run(int argc, char** argv) {
     }
     return code;
   }
+  if (o.scenario.empty() == o.ping_pong.empty()) {
+    if (rank == 0)
+      fmt::print(stderr, "sortlast-mpi: error: give a scenario, or --ping-pong FILE (see "
+                         "sortlast-mpi --help)\n");
+    return 2;
+  }
   try {
-    code = run(o);
+    code = o.ping_pong.empty() ? run(o) : run_ping_pong(o, argc, argv);
   } catch (const std::exception& e) {
     // a failure on one rank leaves the others waiting in a collective: stop them all
     fmt::print(stderr, "sortlast-mpi: error: rank {}: {}\n", rank, e.what());

@@ -166,6 +166,10 @@ std::optional<MpiCase> run_mpi_case(MPI_Comm comm, const Scenario& sc, SceneRend
   }
   view.reset(); // only the compositor's copy of this rank's subimage stays
 
+  // the screen resident before the clock starts, as a renderer's framebuffer is: compositing
+  // into a lazy screen's blank pages took a page fault each (about 9 us on a VM), up to 10x
+  // the over operator's time on the views whose halves barely overlap (docs/validation.md)
+  compositor.make_resident();
   ProcessorTrace trace;
   trace.prepare = compositor.prepare(); // before the clock starts, as in the simulator
   trace.final_region = compositor.owned();

@@ -31,6 +31,11 @@ public:
 
   // Builds the BR or MBR of the whole subimage (O(A)); nothing for RectMode::None.
   WorkCounters prepare();
+  // Makes the whole screen's memory resident (pixel_buffer.hpp), as a renderer's framebuffer
+  // is, so that compositing into pixels this subimage left blank does not take a page fault a
+  // page: what a timed run does before its clock starts (sortlast-mpi, calibrate-host). The
+  // simulator's own runs keep the lazy screen: they are charged by counters, not timed.
+  void make_resident() { image_.pixels().make_resident(); }
   // Packs every message of round k, in the round's send order; the counters are the send-side
   // (copy) work.
   std::vector<Message> pack(int k, WorkCounters& counters);

@@ -52,13 +52,13 @@ void record_receive(StageRecord& record, const Receive& receive, const Message& 
 namespace {
 // The method's schedule for these subimages' screen and count, then the run: the same for dense
 // (Image) and sparse (SparseSubimage) subimages.
-template <typename Subimages>
-InProcessResult run_with_order(const Method& method, Subimages subimages,
-                               const OrderForTree& order) {
+template <typename Subimages, typename... Memory>
+InProcessResult run_with_order(const Method& method, Subimages subimages, const OrderForTree& order,
+                               Memory... memory) {
   if (subimages.empty()) throw std::invalid_argument("run_in_process: no subimages");
   const auto schedule = make_schedule(method.schedule, {subimages[0].width(), subimages[0].height(),
                                                         static_cast<int>(subimages.size()), order});
-  return run_schedule(method, *schedule, std::move(subimages));
+  return run_schedule(method, *schedule, std::move(subimages), memory...);
 }
 } // namespace
 
@@ -82,13 +82,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 // processor it sends to absorbs (its image is still the one it had when the round began), and a
 // message is dropped once absorbed: binary swap at 4096^2 and n = 64 then holds a pair's
 // messages at a time, not the whole round's (16 GiB of raw messages at stage 1).
-InProcessResult run_compositors(const Schedule& schedule, std::vector<ProcessorCompositor> procs) {
+InProcessResult run_compositors(const Schedule& schedule, std::vector<ProcessorCompositor> procs,
+                                ScreenMemory memory = ScreenMemory::Lazy) {
   const int n = static_cast<int>(procs.size());
   const auto count = procs.size();
   InProcessResult result;
   result.processors.resize(count);
-  for (std::size_t i = 0; i < count; ++i)
+  for (std::size_t i = 0; i < count; ++i) {
+    if (memory == ScreenMemory::Resident) procs[i].make_resident();
     result.processors[i].prepare = procs[i].prepare();
+  }
 
   for (int k = 1; k <= schedule.rounds(); ++k) {
     std::vector<std::vector<Message>> outbox(count);
@@ -153,7 +156,7 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
 }
 
 InProcessResult run_schedule(const Method& method, const Schedule& schedule,
-                             std::vector<SparseSubimage> subimages) {
+                             std::vector<SparseSubimage> subimages, ScreenMemory memory) {
   check_count(schedule, subimages.size());
   std::vector<ProcessorCompositor> procs;
   procs.reserve(subimages.size());
@@ -161,13 +164,13 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
     procs.emplace_back(method, schedule, static_cast<int>(r), subimages[r]);
     subimages[r] = SparseSubimage(); // the compositor holds its own screen now
   }
-  return run_compositors(schedule, std::move(procs));
+  return run_compositors(schedule, std::move(procs), memory);
 }
 
 InProcessResult run_in_process(const Method& method, std::vector<SparseSubimage> subimages,
-                               const VisibilityOrder& order) {
-  return run_with_order(method, std::move(subimages),
-                        [order](const CompositingTree&) { return order; });
+                               const VisibilityOrder& order, ScreenMemory memory) {
+  return run_with_order(
+      method, std::move(subimages), [order](const CompositingTree&) { return order; }, memory);
 }
 
 Image gather(const std::vector<ProcessorCompositor>& processors) {

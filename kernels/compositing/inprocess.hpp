@@ -56,6 +56,9 @@ struct InProcessResult {
   Image final_image;
 };
 
+// `memory`: ScreenMemory::Resident makes every processor's screen resident before the first
+// round (ProcessorCompositor::make_resident: n screens of memory), for timing the kernels.
+enum class ScreenMemory { Lazy, Resident };
 // Runs the method's schedule (made from the registry for n = subimages.size(), the screen of
 // the subimages and the view's order). Throws std::invalid_argument for an n the schedule does
 // not allow, mismatched sizes or invalid pixels.
@@ -70,9 +73,11 @@ InProcessResult run_schedule(const Method& method, const Schedule& schedule,
 // written, so memory follows the pixels, not n screens; same results and work as from the dense
 // subimages.
 InProcessResult run_schedule(const Method& method, const Schedule& schedule,
-                             std::vector<SparseSubimage> subimages);
+                             std::vector<SparseSubimage> subimages,
+                             ScreenMemory memory = ScreenMemory::Lazy);
 InProcessResult run_in_process(const Method& method, std::vector<SparseSubimage> subimages,
-                               const VisibilityOrder& order);
+                               const VisibilityOrder& order,
+                               ScreenMemory memory = ScreenMemory::Lazy);
 
 // Assembles the final image from each processor's owned region; throws if the regions do not
 // tile the screen exactly once.

@@ -71,6 +71,17 @@ public:
     return b - a;
   }
 
+  // Writes every page of a mapped buffer (each page's first byte, to its own value), so that
+  // none is the kernel's zero page any more and no later write faults: the memory of a frame a
+  // renderer has drawn. Costs the whole buffer in memory. Nothing for a buffer from calloc.
+  void make_resident() {
+    if (data_.get_deleter().bytes == 0) return;
+    volatile unsigned char* p = reinterpret_cast<unsigned char*>(data_.get());
+    const std::size_t bytes = size_ * sizeof(Pixel), page = page_bytes();
+    for (std::size_t i = 0; i < bytes; i += page)
+      p[i] = p[i];
+  }
+
   // Pixels a page, for a buffer whose pages discard() can give back (a mapping, page-aligned);
   // 0 for one from calloc.
   std::size_t page_pixels() const {

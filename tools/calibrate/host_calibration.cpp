@@ -168,7 +168,11 @@ HostCalibration calibrate_host(const HostCalibrationOptions& o) {
     std::vector<Row> pack_rows, absorb_rows;
     for (const RenderedView& view : views)
       for (const std::string& name : kMethods) {
-        const InProcessResult r = run_in_process(method_by_name(name), view.subimages, view.order);
+        // screens resident, as sortlast-mpi's are (compositor.hpp: make_resident): a first
+        // write to a page of a lazy screen faults, 9 us a page on a VM, which no counter
+        // charges
+        const InProcessResult r = run_in_process(method_by_name(name), view.subimages, view.order,
+                                                 ScreenMemory::Resident);
         Row p{std::vector<double>(kPackNames.size(), 0.0), 0.0};
         Row a{std::vector<double>(kAbsorbNames.size(), 0.0), 0.0};
         for (const ProcessorTrace& t : r.processors)
