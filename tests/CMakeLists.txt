@@ -14,6 +14,7 @@ add_executable(sortlast-tests
   kernels/test_naive_packer.cpp
   kernels/test_numerics.cpp
   kernels/test_over.cpp
+  kernels/test_pixel_buffer.cpp
   kernels/test_phantoms_textured.cpp
   kernels/test_region.cpp
   kernels/test_render.cpp
@@ -224,6 +225,21 @@ if(TARGET sortlast-mpi)
                    "set -e; $<TARGET_FILE:sortlast> calibrate --from ${CMAKE_CURRENT_BINARY_DIR}/mpi-4.json --rows BS,BSLMBRC,23swap-BR-raw,directsend-none-raw --network --bootstrap 5 --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml > ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; cat ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; grep -q 'held-out mean |T_all error| [0-9]* %' ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibrate.log; $<TARGET_FILE:sortlast> run ${PROJECT_SOURCE_DIR}/scenarios/ci-mpi.toml --costs ${CMAKE_CURRENT_BINARY_DIR}/mpi-calibration.toml --out ${CMAKE_CURRENT_BINARY_DIR}/mpi-predicted.json")
   set_tests_properties(mpi.calibrate_from PROPERTIES FIXTURES_REQUIRED "mpi_traces;mpi_results_4"
                        LABELS mpi)
+endif()
+
+if(TARGET sortlast-mpi)
+  # a prediction checked against a real run, end to end at 2 ranks on the CI scenario: the host
+  # calibration, both ping-pongs, the prediction, one measured run and the table
+  # (tools/validate-mpi.sh, docs/validation.md)
+  add_test(NAME mpi.validate_np2
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${mpi_cache}
+                   BUILD=${PROJECT_BINARY_DIR} OUT=${CMAKE_CURRENT_BINARY_DIR}/validation
+                   SCENARIOS=scenarios/ci-mpi.toml REPS=1
+                   MPIRUN_ARGS=--oversubscribe
+                   ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/validate-mpi.sh
+                   -DOUT=${CMAKE_CURRENT_BINARY_DIR}/validation
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_validation.cmake)
+  set_tests_properties(mpi.validate_np2 PROPERTIES LABELS mpi RESOURCE_LOCK mpi TIMEOUT 600)
 endif()
 
 # SMPI: the same MPI program under smpirun beside the S4U simulator, on radix-k at n = 8; the

@@ -364,3 +364,8 @@ foreach(c
   list(SUBLIST c 2 -1 args)
   bad_case(flags.${name} EXIT 2 TEXT "${text}" ARGS ${args})
 endforeach()
+
+# --- calibrate-host: a scene it cannot composite with binary swap ----------------------------
+bad_case(calibrate_host.no_power_of_two EXIT 1
+         TEXT "calibrate_host_no_power_of_two.toml: run.n has no power of two >= 2"
+         ARGS calibrate-host --scenario ${s}/calibrate_host_no_power_of_two.toml --out @OUT@/h.toml)
