@@ -42,8 +42,27 @@ struct PlatformSpec {
   // hosts in natural name order (xml_hosts), topology.kind "simgrid-xml"; its network is the
   // file's, so bandwidth_Bps and latency_s stay 0 and the rungs that need them refuse it.
   std::string simgrid_xml;
-  std::vector<std::string> xml_hosts;
+  std::vector<std::string> xml_hosts;      // the hosts processors go on: all, or [run.hosts]
+  std::vector<std::string> xml_file_hosts; // every host of the file, natural name order
+  // zone property sortlast.calibration_host_speed_flops: the speed of the host the calibration's
+  // seconds were measured on (0: not given)
+  double xml_reference_speed_flops = 0;
+  // > 0 (run.compute = "host-speed"): a compute of c seconds is c x this many flops, run at its
+  // host's own speed, so a host twice as fast takes half; 0: c seconds on any host
+  double charged_speed_flops = 0;
 };
+
+// [run.hosts]: which hosts of a SimGrid XML platform the processors go on, in order: `names`
+// as listed, or the hosts whose whole name matches the ECMAScript regex `match`, in natural
+// name order. Empty: every host, in natural name order.
+struct HostSelection {
+  std::vector<std::string> names;
+  std::string match;
+  bool empty() const { return names.empty() && match.empty(); }
+};
+// Narrows spec.xml_hosts (and max_nodes) to the selection. Throws std::runtime_error naming the
+// platform file for a name it lacks, a name given twice, a bad regex or an empty selection.
+void select_xml_hosts(PlatformSpec& spec, const HostSelection& selection);
 
 // What a SimGrid XML platform holds for sortlast, as SimGrid's loader reads it (in a process
 // of its own: sim/simgrid/xml_platform.hpp): its hosts in natural name order (c-2 before c-10),

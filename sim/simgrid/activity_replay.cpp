@@ -180,7 +180,7 @@ private:
       p.exec = sg4::Exec::init();
       // the host's own speed: a cost's seconds are charged as they are (an XML platform's
       // hosts may differ; the calibration's costs already are this machine's)
-      p.exec->set_flops_amount(seconds * p.host->get_speed());
+      p.exec->set_flops_amount(seconds * charged_speed(config_.platform, p.host));
       p.exec->set_host(p.host);
       p.exec->set_data(&p.wake);
       p.exec->start();

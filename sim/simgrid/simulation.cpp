@@ -110,7 +110,7 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
   } else if (!config_.platform.simgrid_xml.empty()) {
     // SimGrid's loader builds it all; the hosts must be the ones the spec was made from
     const XmlPlatformFacts facts = load_xml_platform(config_.platform.simgrid_xml);
-    if (facts.hosts != config_.platform.xml_hosts)
+    if (facts.hosts != config_.platform.xml_file_hosts)
       throw std::runtime_error(
           fmt::format("{}: its hosts changed since it was read", config_.platform.simgrid_xml));
   } else {
@@ -121,6 +121,10 @@ Simulation::Simulation(const SimulationConfig& config, int processors)
 std::string node_host_name(const PlatformSpec& platform, int node) {
   if (!platform.simgrid_xml.empty()) return platform.xml_hosts.at(static_cast<std::size_t>(node));
   return fmt::format("node-{}", node);
+}
+
+double charged_speed(const PlatformSpec& platform, const sg4::Host* host) {
+  return platform.charged_speed_flops > 0 ? platform.charged_speed_flops : host->get_speed();
 }
 
 Simulation::~Simulation() = default;
@@ -165,7 +169,7 @@ std::vector<ActorTimeline> Simulation::run(const Schedule& schedule,
     actors.push_back(sg4::Actor::create(
         fmt::format("p{}", r), host,
         CompositingActor(r, schedule, *sources[static_cast<std::size_t>(r)], config_.costs,
-                         host->get_speed(), origin, config_.platform.mpi,
+                         charged_speed(config_.platform, host), origin, config_.platform.mpi,
                          noise[static_cast<std::size_t>(r)],
                          timelines[static_cast<std::size_t>(r)])));
   }

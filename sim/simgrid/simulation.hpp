@@ -15,6 +15,10 @@
 #include <string>
 #include <vector>
 
+namespace simgrid::s4u {
+class Host;
+} // namespace simgrid::s4u
+
 namespace sortlast::sim {
 
 enum class NetworkUpdate { Full, Lazy };
@@ -39,6 +43,10 @@ struct SimulationConfig {
 // The SimGrid host of a node: "node-i" on the platforms sortlast builds, the i-th host in
 // natural name order on a SimGrid XML platform.
 std::string node_host_name(const PlatformSpec& platform, int node);
+// The flops a second of compute is on `host`: the host's own speed (so a compute takes the
+// seconds the cost model says on any host), or the platform's charged_speed_flops where
+// run.compute = "host-speed" asks for each host's speed to count.
+double charged_speed(const PlatformSpec& platform, const simgrid::s4u::Host* host);
 
 // Lazy where it was measured to agree with Full (every round of every processor sends to and
 // receives from one and the same peer: binary swap), Full otherwise.

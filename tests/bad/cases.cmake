@@ -369,3 +369,19 @@ endforeach()
 bad_case(calibrate_host.no_power_of_two EXIT 1
          TEXT "calibrate_host_no_power_of_two.toml: run.n has no power of two >= 2"
          ARGS calibrate-host --scenario ${s}/calibrate_host_no_power_of_two.toml --out @OUT@/h.toml)
+
+# --- [run.hosts] and run.compute on SimGrid XML platforms --------------------------------------
+foreach(c
+    "hosts_toml_platform|hosts_toml_platform.toml:9: run.hosts: only for a SimGrid XML platform"
+    "hosts_unknown|hosts_unknown.toml:9: run.hosts: host 'c-9' is not in"
+    "hosts_match_none|hosts_match_none.toml:9: run.hosts: match 'z-.*' selects none of the hosts"
+    "hosts_bad_regex|hosts_bad_regex.toml:9: run.hosts: match 'a-([': not a regular expression"
+    "hosts_both|hosts_both.toml:9: run.hosts.match: expected either names"
+    "hosts_too_few|hosts_too_few.toml:7: run.n: n = 8 needs 8 nodes, platform two-cabinets has 2"
+    "compute_unknown|compute_unknown.toml:9: run.compute: expected \"calibration\""
+    "compute_no_speed|compute_no_speed.toml:9: run.compute: \"host-speed\" needs a SimGrid XML platform")
+  string(REPLACE "|" ";" c "${c}")
+  list(GET c 0 name)
+  list(GET c 1 text)
+  bad_case(scenario.${name} EXIT 1 TEXT "${text}" ARGS run ${s}/${name}.toml --out @OUT@/r.json)
+endforeach()

@@ -24,8 +24,7 @@ std::size_t resident_pages(const PixelBuffer& b, std::size_t& pages) {
 }
 } // namespace pixel_buffer_test
 
-TEST_CASE("a mapped pixel buffer is lazy until make_resident writes every page",
-          "[pixel_buffer]") {
+TEST_CASE("a mapped pixel buffer is lazy until make_resident writes every page", "[pixel_buffer]") {
   PixelBuffer b(1 << 20); // 16 MiB of pixels: a mapping of its own
   REQUIRE(b.page_pixels() > 0);
   std::size_t pages = 0;

@@ -126,6 +126,84 @@ TEST_CASE("a hand-written two-cabinet cluster: host order, and its slower uplink
   CHECK(largest_difference(frame(cabinets, 32), frame(single, 32)) <= 1e-9);
 }
 
+TEST_CASE("run.hosts places processors on the hosts it names or matches", "[sim][xml-platform]") {
+  const TempDir dir("xml-hosts");
+  const std::string cabinets = SORTLAST_SOURCE_DIR "/platforms/xml/two-cabinets.xml";
+  auto frame = [&](const std::string& name, const std::string& hosts) {
+    const std::string toml = dir.write(
+        name + ".toml",
+        fmt::format("[scene]\nvolume = \"blobs\"\nsize = [48, 48, 48]\nscreen = [96, 96]\n"
+                    "views = 2\n[run]\nn = [8]\nmethods = [\"BS\", \"BSLMBRC\"]\n"
+                    "platform = \"{}\"\n{}",
+                    cabinets, hosts));
+    const std::string out = dir.file(name + ".json");
+    REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", toml, out, dir.file("cache")),
+                out + ".log") == 0);
+    return doc_of(out);
+  };
+  const nlohmann::json plain = frame("plain", "");
+  // the default order, spelled out: the same machine
+  const nlohmann::json same =
+      frame("same", "[run.hosts]\nnames = [\"a-0\", \"a-1\", \"a-2\", \"a-3\", \"a-4\", \"a-5\", "
+                    "\"a-6\", \"a-7\"]\n");
+  CHECK(largest_difference(plain, same) <= 1e-12);
+  // the other cabinet by a regex: the same switch, so the same frame, on other hosts
+  const nlohmann::json b = frame("b", "[run.hosts]\nmatch = \"b-[0-9]+\"\n");
+  CHECK(b["machine"]["simgrid_xml"]["first_host"] == "b-0");
+  CHECK(b["machine"]["simgrid_xml"]["hosts"] == 32);
+  CHECK(largest_difference(plain, b) <= 1e-12);
+  // alternating cabinets: every binary-swap round's partners 1, 2, 4 apart cross the uplink in
+  // round one (partners 1 apart sit in different cabinets)
+  const nlohmann::json split =
+      frame("split", "[run.hosts]\nnames = [\"a-0\", \"b-0\", \"a-1\", \"b-1\", \"a-2\", \"b-2\", "
+                     "\"a-3\", \"b-3\"]\n");
+  CHECK(split["machine"]["simgrid_xml"]["first_host"] == "a-0");
+  CHECK(split["machine"]["simgrid_xml"]["last_host"] == "b-3");
+  for (std::size_t c = 0; c < 2; ++c) {
+    INFO(plain["cases"][c]["method"]);
+    CHECK(split["cases"][c]["breakdown_ms"]["com"].get<double>() >
+          plain["cases"][c]["breakdown_ms"]["com"].get<double>() + 0.010);
+  }
+}
+
+TEST_CASE("run.compute = host-speed charges compute at each XML host's speed",
+          "[sim][xml-platform]") {
+  const TempDir dir("xml-speed");
+  // one cluster at twice the calibration host's speed
+  const std::string xml = dir.write(
+      "fast.xml",
+      fmt::format("{}<platform version=\"4.1\"><zone id=\"z\" routing=\"Full\"><prop "
+                  "id=\"sortlast.calibration\" value=\"{}/platforms/piii-1ghz.toml\"/><prop "
+                  "id=\"sortlast.calibration_host_speed_flops\" value=\"1e9\"/>"
+                  "<cluster id=\"c\" prefix=\"c-\" suffix=\"\" radical=\"0-7\" speed=\"2Gf\" "
+                  "bw=\"125MBps\" lat=\"50us\" bb_bw=\"2GBps\" bb_lat=\"0us\"/></zone>"
+                  "</platform>\n",
+                  kDoctype, SORTLAST_SOURCE_DIR));
+  auto frame = [&](const std::string& compute) {
+    const std::string toml = dir.write(
+        compute + ".toml",
+        fmt::format("[scene]\nvolume = \"blobs\"\nsize = [48, 48, 48]\nscreen = [96, 96]\n"
+                    "views = 2\n[run]\nn = [8]\nmethods = [\"BS\", \"BSLMBRC\"]\n"
+                    "platform = \"{}\"\ncompute = \"{}\"\n",
+                    xml, compute));
+    const std::string out = dir.file(compute + ".json");
+    REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", toml, out, dir.file("cache")),
+                out + ".log") == 0);
+    return doc_of(out);
+  };
+  const nlohmann::json calib = frame("calibration"), fast = frame("host-speed");
+  CHECK(calib["machine"]["simgrid_xml"]["compute"] == "calibration");
+  CHECK(fast["machine"]["simgrid_xml"]["compute"] == "host-speed");
+  for (std::size_t c = 0; c < 2; ++c)
+    for (const char* part : {"cpy", "cal"}) {
+      INFO(calib["cases"][c]["method"] << " T_" << part);
+      const double slow = calib["cases"][c]["breakdown_ms"][part].get<double>();
+      CHECK(slow > 0);
+      CHECK(fast["cases"][c]["breakdown_ms"][part].get<double>() ==
+            Approx(0.5 * slow).epsilon(1e-9));
+    }
+}
+
 TEST_CASE("XML platforms: a bad file, too few hosts and the rungs that cannot model one",
           "[sim][xml-platform][bad-input]") {
   const TempDir dir("xml-bad");

@@ -219,10 +219,12 @@ nlohmann::json machine_document(const ScenarioResults& results) {
   if (!machine.platform.topology.star())
     r["machine"]["topology"] = machine.platform.topology.describe();
   if (!machine.platform.simgrid_xml.empty())
-    r["machine"]["simgrid_xml"] = {{"file", machine.platform.simgrid_xml},
-                                   {"hosts", machine.platform.xml_hosts.size()},
-                                   {"first_host", machine.platform.xml_hosts.front()},
-                                   {"last_host", machine.platform.xml_hosts.back()}};
+    r["machine"]["simgrid_xml"] = {
+        {"file", machine.platform.simgrid_xml},
+        {"hosts", machine.platform.xml_hosts.size()},
+        {"first_host", machine.platform.xml_hosts.front()},
+        {"last_host", machine.platform.xml_hosts.back()},
+        {"compute", machine.platform.charged_speed_flops > 0 ? "host-speed" : "calibration"}};
   const sim::NoiseSpec& nz = machine.platform.noise;
   r["machine"]["noise_parameters"] = {{"detour_period_s", nz.detour_period_s},
                                       {"detour_duration_s", nz.detour_duration_s},

@@ -16,6 +16,26 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
   MachineSpec m;
   m.platform = sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform,
                                   sc.run.platform_dir, ov.platform_patch.get());
+  // [run.hosts] and run.compute, also when --platform names another file than the scenario
+  if (!sc.run.hosts.empty()) {
+    if (m.platform.simgrid_xml.empty())
+      throw std::runtime_error(
+          fmt::format("{}: run.hosts: only for a SimGrid XML platform, not {} ({})", sc.path,
+                      m.platform.name, m.platform.file));
+    try {
+      sim::select_xml_hosts(m.platform, sc.run.hosts);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error(fmt::format("{}: run.hosts: {}", sc.path, e.what()));
+    }
+  }
+  if (sc.run.compute == "host-speed") {
+    if (!(m.platform.xml_reference_speed_flops > 0))
+      throw std::runtime_error(fmt::format(
+          "{}: run.compute = \"host-speed\": {} has no sortlast.calibration_host_speed_flops "
+          "property",
+          sc.path, m.platform.file));
+    m.platform.charged_speed_flops = m.platform.xml_reference_speed_flops;
+  }
   const std::string costs = !ov.costs.empty()       ? ov.costs
                             : !sc.run.costs.empty() ? sc.run.costs
                                                     : m.platform.calibration;

@@ -339,6 +339,28 @@ void read_machine(Reader& r, const std::filesystem::path& dir, RunSpec& run) {
     require(r, "processors_per_node", *ppn == 1 || *ppn == 2, "expected 1 or 2");
     run.processors_per_node = *ppn;
   }
+  if (auto c = r.get<std::string>("compute", "\"calibration\" or \"host-speed\"")) {
+    require(r, "compute", *c == "calibration" || *c == "host-speed",
+            "expected \"calibration\" (the calibration's seconds on any host) or \"host-speed\" "
+            "(scaled by each SimGrid XML host's speed)");
+    run.compute = *c;
+  }
+  if (const toml::table* hosts = r.subtable("hosts")) {
+    Reader hr(r.file(), *hosts, "run.hosts");
+    if (const toml::node* names = hr.node("names")) {
+      const toml::array* arr = names->as_array();
+      if (!arr || arr->empty()) hr.fail(names, "names", "expected a list of host names");
+      for (const toml::node& e : *arr) {
+        if (!e.is_string()) hr.fail(&e, "names", "expected a list of host names");
+        run.hosts.names.push_back(*e.value<std::string>());
+      }
+    }
+    if (auto m = hr.get<std::string>("match", "a regular expression")) run.hosts.match = *m;
+    if (run.hosts.names.empty() == run.hosts.match.empty())
+      hr.fail(nullptr, run.hosts.names.empty() ? "names" : "match",
+              "expected either names = [\"host\", ...] or match = \"regex\", not both");
+    hr.reject_unknown();
+  }
   if (const toml::node* ct = r.node("crosstraffic")) {
     if (!ct->is_boolean()) r.fail(ct, "crosstraffic", "expected true or false");
     run.crosstraffic = *ct->value<bool>();
@@ -373,8 +395,24 @@ void check_run_fits(Reader& r, const std::filesystem::path& dir, const SceneSpec
                         std::filesystem::path(run.platform).extension() == ".xml";
     const std::string path_like =
         beside ? (dir / run.platform).lexically_normal().string() : run.platform;
-    const sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir, platform_patch);
+    sim::PlatformSpec spec = sim::load_platform(path_like, run.platform_dir, platform_patch);
     run.platform = path_like;
+    if (!run.hosts.empty()) {
+      if (spec.simgrid_xml.empty())
+        r.fail(r.node("hosts"), "hosts",
+               fmt::format("only for a SimGrid XML platform (run.platform = \"FILE.xml\"), not {}",
+                           spec.name));
+      try {
+        sim::select_xml_hosts(spec, run.hosts);
+      } catch (const std::runtime_error& e) {
+        r.fail(r.node("hosts"), "hosts", e.what());
+      }
+    }
+    if (run.compute == "host-speed" && !(spec.xml_reference_speed_flops > 0))
+      r.fail(r.node("compute"), "compute",
+             fmt::format("\"host-speed\" needs a SimGrid XML platform whose root zone has the "
+                         "property sortlast.calibration_host_speed_flops ({} has none)",
+                         spec.file));
     for (int n : run.n) {
       const int nodes = (n + run.processors_per_node - 1) / run.processors_per_node;
       if (nodes > spec.max_nodes)

@@ -4,6 +4,7 @@
 #include "scene/camera.hpp"
 #include "scene/io/volume_io.hpp"
 #include "scene/transfer_function.hpp"
+#include "sim/model/platform.hpp"
 #include "sim/model/precision.hpp"
 
 #include <array>
@@ -66,6 +67,10 @@ struct RunSpec {
   std::string model = "CM02";           // SimGrid network model: CM02 | LV08 | SMPI
   std::string costs;                    // calibration file (default: the platform's)
   int processors_per_node = 1;
+  sim::HostSelection hosts; // [run.hosts]: a SimGrid XML platform's hosts to use
+  // "calibration": compute takes the calibration's seconds on any host; "host-speed": scaled by
+  // the XML host's speed against the zone property sortlast.calibration_host_speed_flops
+  std::string compute = "calibration";
   bool crosstraffic = true;
   bool noise = false;             // the platform's [noise]: "on" | "off" (default until calibrated)
   int seeds = 1;                  // noise draws per case: results give their mean and spread
