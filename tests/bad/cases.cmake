@@ -153,7 +153,7 @@ foreach(c
     "nifti_garbage|nifti_garbage.nii: not a readable NIfTI-1 or NIfTI-2 file"
     "nifti_4d|nifti_4d.nii: dim[4] = 5: expected one 3-D volume"
     "nifti_float64|nifti_float64.nii: datatype 64 (FLOAT64): expected uint8, uint16, int16 or float32"
-    "nifti_truncated|nifti_truncated.nii: cannot read the voxels (truncated or corrupt)"
+    "nifti_truncated|nifti_truncated.nii: the header needs 240 bytes of voxels, but only 100 bytes follow it"
     "nifti_dims_huge|nifti_dims_huge.nii: dim 16384 x 16384 x 16384 of int16 voxels: reading it needs about"
     "nifti_missing|no-such.nii.gz: cannot open volume file (no such file)"
     "dicom_gap|dicom_gap: slice step 4.0000 mm between IM0711193 and IM0855598, but 2.0000 mm between most slices"

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <fmt/format.h>
+#include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -63,6 +64,33 @@ Spacing nifti_spacing(const std::string& file, const nifti_image& nim) {
                                            file, source, s[0], s[1], s[2]));
   return {float(s[0]), float(s[1]), float(s[2])};
 }
+// The library allocates the whole volume before it reads a byte of it, so a header that claims
+// more voxels than its file holds is refused first: against the data file's size, or, gzipped,
+// against the gzip trailer's length of the uncompressed stream (modulo 4 GiB, so checked only
+// below that).
+void check_data_size(const std::string& file, const nifti_image& nim, std::uint64_t need) {
+  const std::string data = nim.iname ? nim.iname : file;
+  const std::uint64_t offset = nim.iname_offset > 0 ? std::uint64_t(nim.iname_offset) : 0;
+  const std::uint64_t size = detail::regular_file_size(data, "NIfTI data file");
+  std::uint64_t available = size > offset ? size - offset : 0;
+  const bool gz = data.size() > 3 && data.compare(data.size() - 3, 3, ".gz") == 0;
+  if (gz) {
+    if (offset + need >= (1ull << 32)) return; // the trailer cannot tell
+    std::ifstream in(data, std::ios::binary);
+    unsigned char trailer[4] = {0, 0, 0, 0};
+    if (size >= 18) {
+      in.seekg(static_cast<std::streamoff>(size - 4));
+      in.read(reinterpret_cast<char*>(trailer), 4);
+    }
+    const std::uint64_t isize = std::uint64_t(trailer[0]) | std::uint64_t(trailer[1]) << 8 |
+                                std::uint64_t(trailer[2]) << 16 | std::uint64_t(trailer[3]) << 24;
+    available = isize > offset ? isize - offset : 0;
+  }
+  if (available < need)
+    throw std::runtime_error(
+        fmt::format("{}: the header needs {} bytes of voxels, but only {} {} it (truncated?)", file,
+                    need, available, gz ? "uncompressed bytes follow" : "bytes follow"));
+}
 } // namespace
 
 Volume load_nifti(const std::string& file, float value_max) {
@@ -80,6 +108,9 @@ Volume load_nifti(const std::string& file, float value_max) {
   const VoxelType type = nifti_voxel_type(file, nim->datatype);
   const auto dims = detail::checked_dims(file, "dim", {nim->nx, nim->ny, nim->nz}, type);
   const Spacing spacing = nifti_spacing(file, *nim);
+  check_data_size(file, *nim,
+                  detail::bytes_per_voxel(type) * std::uint64_t(dims[0]) * std::uint64_t(dims[1]) *
+                      std::uint64_t(dims[2]));
   if (nifti_image_load(nim.get()) != 0 || nim->data == nullptr)
     throw std::runtime_error(
         fmt::format("{}: cannot read the voxels (truncated or corrupt)", file));
