@@ -106,9 +106,10 @@ TEST_CASE("a DICOM series written by GDCM loads equal to its NRRD in slice order
     testing::Int16Volume flipped = v;
     // write slice k at z = first_z - k * dz with the data of slice 6 - k: sorted by z, the
     // volume is the original
-    for (int k = 0; k < 7; ++k)
-      std::copy(v.values.begin() + (6 - k) * 99, v.values.begin() + (7 - k) * 99,
-                flipped.values.begin() + k * 99);
+    constexpr long kSlice = 99; // 11 x 9 voxels
+    for (long k = 0; k < 7; ++k)
+      std::copy(v.values.begin() + (6 - k) * kSlice, v.values.begin() + (7 - k) * kSlice,
+                flipped.values.begin() + k * kSlice);
     testing::write_dicom_series(dir.file("f"), flipped, o);
     require_equal(load_dicom_series(dir.file("f")), nrrd);
     require_equal(load_volume_file(dir.file("f")), nrrd);

@@ -295,6 +295,7 @@ Volume load_dicom_series(const std::string& directory, float value_max) {
     return slices[a].along_normal < slices[b].along_normal;
   });
   std::vector<Slice> sorted;
+  sorted.reserve(order.size());
   for (std::size_t i : order)
     sorted.push_back(slices[i]);
   slices = std::move(sorted);

@@ -4,9 +4,9 @@
 // encoding, attached or detached data, `spacings` or `space directions`), MetaImage
 // (.mha with LOCAL data, .mhd with a data file; optionally zlib-compressed), NIfTI-1/2 (.nii,
 // .nii.gz, through libnifti2) and DICOM series (a directory of slices, through GDCM). Voxel
-// types uint8, uint16, int16 and float32 (DICOM: the integer ones). Every problem is a one-line std::runtime_error naming the
-// file and what was wrong; sizes are checked (at most 2^31 voxels, byte counts that match)
-// before anything large is allocated.
+// types uint8, uint16, int16 and float32 (DICOM: the integer ones). Every problem is a one-line
+// std::runtime_error naming the file and what was wrong; sizes are checked (at most 2^31 voxels,
+// byte counts that match) before anything large is allocated.
 #include "scene/volume.hpp"
 
 #include <array>
