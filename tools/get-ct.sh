@@ -5,7 +5,30 @@
 # Hounsfield units, and main.plist with its shape, spacing and type) to a gzip NRRD that
 # `volume = "nrrd"` scenes read, e.g. scenarios/cranium-ct.toml with file = "../data/cranium-ct.nrrd".
 #   tools/get-ct.sh [OUT.nrrd]     (default: data/cranium-ct.nrrd)
+# A DICOM example: python3-pydicom ships a real CT series among its test files (five 16 x 16
+# slices, 0.49 mm pixels 2.5 mm apart, files named against the slice order); --dicom installs it
+# and copies the series as it is to DIR, which scenarios/dicom-ct5n.toml reads:
+#   tools/get-ct.sh --dicom [DIR]  (default: data/ct5n-dicom)
 set -euo pipefail
+install_package() {
+  dpkg-query -W -f='${Status}' "$1" 2>/dev/null | grep -q "install ok installed" && return 0
+  local SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  echo "get-ct: installing $1"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -q
+  $SUDO apt-get install -y -q --no-install-recommends "$1"
+}
+if [ "${1:-}" = "--dicom" ]; then
+  dir=${2:-data/ct5n-dicom}
+  series=/usr/lib/python3/dist-packages/pydicom/data/test_files/dicomdirtests/98892001/CT5N
+  install_package python3-pydicom
+  [ -d "$series" ] || { echo "get-ct: $series not found after installing python3-pydicom" >&2; exit 1; }
+  mkdir -p "$dir"
+  cp "$series"/* "$dir"/
+  echo "get-ct: the CT5N series ($(ls "$dir" | wc -l) slices) in $dir: build/sortlast render scenarios/dicom-ct5n.toml --png ct5n.png"
+  exit 0
+fi
 out=${1:-data/cranium-ct.nrrd}
 inv3=/usr/share/doc/invesalius-examples/examples/Cranium.inv3
 

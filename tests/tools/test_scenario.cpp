@@ -115,6 +115,27 @@ TEST_CASE("the real CT scenarios parse", "[scenario]") {
   }
 }
 
+TEST_CASE("NIfTI and DICOM scenes name their file or directory relative to the scenario",
+          "[scenario]") {
+  const TempDir dir("scenario-nifti-dicom");
+  const Scenario nii = load_scenario(dir.write(
+      "n.toml", "[scene]\nvolume = \"nifti\"\n[scene.nifti]\nfile = \"ct/head.nii.gz\"\n"));
+  REQUIRE(nii.scene.volume_file == dir.file("ct/head.nii.gz"));
+  const Scenario dcm = load_scenario(dir.write(
+      "d.toml", "[scene]\nvolume = \"dicom\"\n[scene.dicom]\ndirectory = \"series\"\n"));
+  REQUIRE(dcm.scene.volume_file == dir.file("series"));
+  const Scenario example =
+      load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/dicom-ct5n.toml");
+  REQUIRE(example.scene.volume == "dicom");
+  REQUIRE(example.scene.volume_file.find("data/ct5n-dicom") != std::string::npos);
+  for (const char* name : {"validation-512", "validation-1024"}) {
+    const Scenario v =
+        load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/" + name + ".toml");
+    REQUIRE(v.run.n == std::vector<int>{2});
+    REQUIRE(v.run.methods.size() == 16);
+  }
+}
+
 TEST_CASE("bad scenarios name the file, line and key", "[scenario][bad-input]") {
   const TempDir dir("scenario-bad");
   struct Case {
