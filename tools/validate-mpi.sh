@@ -11,11 +11,13 @@
 #   5. tools/validation_table.py compares them part by part.
 #
 # Usage: tools/validate-mpi.sh NP [HOSTFILE]   (from the source tree, after the release build)
-#   NP        ranks (n of every case; binary swap needs a power of two)
+#   NP        ranks (n of every case; the scenarios' binary-swap methods need a power of two,
+#             the others run at any NP: set SCENARIOS to ones whose methods accept it)
 #   HOSTFILE  an mpirun hostfile for a cluster (default: every rank on this host)
 # Environment: SCENARIOS (default: ci-mpi, validation-512, validation-1024), REPS (3),
 #   OUT (results/validation-np$NP), BUILD (build), MPIRUN_ARGS (extra mpirun options).
-# Takes about 3 minutes at NP = 2 on a 2-core machine.
+# Takes about 90 s at NP = 2 on a 2-core machine. On a cluster, run it on a compute node (inside
+# an allocation): calibrate-host measures the host it runs on, which should be one like the ranks'.
 set -euo pipefail
 np=${1:?usage: tools/validate-mpi.sh NP [HOSTFILE]}
 hostfile=${2:-}
@@ -49,8 +51,12 @@ for scenario in "${scenarios[@]}"; do
   name=$(basename "$scenario" .toml)
   # the scenario at n = NP (everything else as written)
   sed -E "s/^n = \[[^]]*\]/n = [$np]/" "$here/$scenario" > "$out/$name-np$np.toml"
-  echo "== $name: this host's compute costs (calibrate-host)"
-  "$build/sortlast" calibrate-host --scenario "$out/$name-np$np.toml" --n "$np" --reps 5 --out "$out/$name-host.toml"
+  # calibrate-host composites with binary swap: at the largest power of two <= NP, so each
+  # processor's share of the screen is the run's or close to it
+  p2=1; while [ $((p2 * 2)) -le "$np" ]; do p2=$((p2 * 2)); done
+  [ "$p2" -ge 2 ] || p2=2
+  echo "== $name: this host's compute costs (calibrate-host at n = $p2)"
+  "$build/sortlast" calibrate-host --scenario "$out/$name-np$np.toml" --n "$p2" --reps 5 --out "$out/$name-host.toml"
   echo "== $name: predicted (sortlast run, measured network and host costs)"
   "$build/sortlast" run "$out/$name-np$np.toml" --platform "$out/network.toml" \
     --costs "$out/$name-host.toml" --out "$out/$name-predicted.json" > /dev/null
