@@ -121,8 +121,8 @@ TEST_CASE("NIfTI and DICOM scenes name their file or directory relative to the s
   const Scenario nii = load_scenario(dir.write(
       "n.toml", "[scene]\nvolume = \"nifti\"\n[scene.nifti]\nfile = \"ct/head.nii.gz\"\n"));
   REQUIRE(nii.scene.volume_file == dir.file("ct/head.nii.gz"));
-  const Scenario dcm = load_scenario(dir.write(
-      "d.toml", "[scene]\nvolume = \"dicom\"\n[scene.dicom]\ndirectory = \"series\"\n"));
+  const Scenario dcm = load_scenario(
+      dir.write("d.toml", "[scene]\nvolume = \"dicom\"\n[scene.dicom]\ndirectory = \"series\"\n"));
   REQUIRE(dcm.scene.volume_file == dir.file("series"));
   const Scenario example =
       load_scenario(std::string(SORTLAST_SOURCE_DIR) + "/scenarios/dicom-ct5n.toml");
