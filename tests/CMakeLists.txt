@@ -28,6 +28,7 @@ add_executable(sortlast-tests
   sim/test_platform_files.cpp
   sim/test_round_driver.cpp
   sim/test_system_model.cpp
+  tools/test_expectations.cpp
   tools/test_least_squares.cpp
   tools/test_presets.cpp
   tools/test_realdata.cpp

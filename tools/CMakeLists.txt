@@ -33,6 +33,7 @@ add_library(sortlast_study STATIC
   study/case_setup.cpp study/case_result.cpp
   study/chrome_trace.cpp
   study/reference_table.cpp
+  study/expectations.cpp
   study/scenario.cpp
   study/scene.cpp
   study/trace_io.cpp

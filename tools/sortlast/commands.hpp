@@ -10,6 +10,10 @@ namespace sortlast::cli {
 #include "tools/sortlast/command_list.def"
 #undef SORTLAST_COMMAND
 
+// `sortlast check` found an expectation that does not hold: it has printed the lines; main exits 1
+// with nothing more.
+struct CheckFailed {};
+
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();
 // A view index, 0 .. INT_MAX (CLI::NonNegativeNumber would print its range up to DBL_MAX).

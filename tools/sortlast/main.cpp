@@ -42,6 +42,8 @@ int run(int argc, char** argv) {
     // One clear line, exit code 2, for any unknown subcommand, flag or bad value.
     fmt::print(stderr, "sortlast: error: {} (see sortlast --help)\n", e.what());
     return 2;
+  } catch (const sortlast::cli::CheckFailed&) {
+    return 1;
   } catch (const sortlast::app::Interrupted& e) {
     fmt::print(stderr, "sortlast: {}\n", e.what());
     return e.exit_code();

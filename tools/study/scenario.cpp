@@ -496,6 +496,7 @@ Scenario load_scenario(const std::string& path, const toml::table* patch,
   const toml::table* scene = top.subtable("scene");
   const toml::table* run = top.subtable("run");
   const toml::table* output = top.subtable("output");
+  top.node("expect"); // [[expect]], read last: it names methods and cases of the run
   top.reject_unknown(); // first, so a misplaced key is named before anything else
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);
@@ -508,6 +509,11 @@ Scenario load_scenario(const std::string& path, const toml::table* patch,
     for (const Method& m : all_methods())
       sc.run.methods.emplace_back(m.name);
   if (output) sc.run.output = read_output(path, *output);
+  try {
+    sc.expectations = read_expectations(path, root);
+  } catch (const std::runtime_error& e) {
+    throw ScenarioError(e.what());
+  }
   return sc;
 }
 

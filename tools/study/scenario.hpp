@@ -6,6 +6,7 @@
 #include "scene/transfer_function.hpp"
 #include "sim/model/platform.hpp"
 #include "sim/model/precision.hpp"
+#include "tools/study/expectations.hpp"
 
 #include <array>
 #include <cstdint>
@@ -83,6 +84,7 @@ struct Scenario {
   std::string path;
   SceneSpec scene;
   RunSpec run;
+  std::vector<Expectation> expectations; // [[expect]]: what `sortlast check` holds the run to
 };
 
 // Empty when a frame of the scene's screen at n processors fits in memory, else "screen W x H
