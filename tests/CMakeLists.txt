@@ -162,6 +162,15 @@ add_test(NAME cli.volume_formats
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_volume_formats.cmake)
 set_tests_properties(cli.volume_formats PROPERTIES LABELS unit)
 
+# `sortlast check`: the reduced Table 2 held to its ten-plus expectations (label scenario, the
+# project's own use of it), and a deliberate regression that must fail exactly the expected ones
+# with a well-formed JUnit file (tests/support/check_sortlast_check.py).
+add_test(NAME scenario.check_table2_reduced
+         COMMAND sortlast check ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml
+                 --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/check-cache
+                 --junit ${CMAKE_CURRENT_BINARY_DIR}/check-table2.xml)
+set_tests_properties(scenario.check_table2_reduced PROPERTIES LABELS scenario)
+
 # `sortlast timeline --chrome-trace` against the Trace Event Format's schema and the timeline it
 # draws (skipped without python3-jsonschema).
 # Debian's python3 first: tools/setup.sh installs the modules these checks import there
@@ -176,6 +185,13 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:sortlast> ${CMAKE_CURRENT_SOURCE_DIR}/support/trace_event_format.schema.json
                    ${CMAKE_CURRENT_BINARY_DIR}/chrome-trace)
   set_tests_properties(cli.chrome_trace PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+  add_test(NAME cli.check_regression
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/check-cache
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_sortlast_check.py
+                   $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml
+                   ${PROJECT_SOURCE_DIR}/platforms/piii-1ghz.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/check-regression)
+  set_tests_properties(cli.check_regression PROPERTIES LABELS unit)
   # A real CT series (python3-pydicom's test files) read by pydicom as the oracle.
   add_test(NAME cli.dicom_real_series
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_dicom_real_series.py

@@ -385,3 +385,11 @@ foreach(c
   list(GET c 1 text)
   bad_case(scenario.${name} EXIT 1 TEXT "${text}" ARGS run ${s}/${name}.toml --out @OUT@/r.json)
 endforeach()
+
+# --- [[expect]] and sortlast check ---------------------------------------------------------------
+bad_case(scenario.expect_unknown_key EXIT 1 TEXT "expect_unknown_key.toml:8: expect[1].bogus: unknown key"
+         ARGS check ${s}/expect_unknown_key.toml --junit @OUT@/j.xml)
+bad_case(scenario.expect_rank_no_n EXIT 1 TEXT "expect_rank_no_n.toml:6: expect[1].n: missing"
+         ARGS check ${s}/expect_rank_no_n.toml --junit @OUT@/j.xml)
+bad_case(check.no_expectations EXIT 1 TEXT "check_no_expectations.toml: no [[expect]] entries to check"
+         ARGS check ${s}/check_no_expectations.toml --junit @OUT@/j.xml)

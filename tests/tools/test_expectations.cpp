@@ -50,26 +50,26 @@ TEST_CASE("expectations of every kind hold or fail on either side of their bound
   const std::vector<CaseResult> cases = {make_case("BS", 4, 30, 1e-6, 4000),
                                          make_case("BSLBR", 4, 20, 1e-6, 3000),
                                          make_case("BSLMBRC", 4, 10, 2e-5, 1000)};
-  const auto e = parse(dir, "[[expect]]\npart = \"T_all\"\nmax_ms = 31\n"          // 1 holds
+  const auto e = parse(dir, "[[expect]]\npart = \"T_all\"\nmax_ms = 31\n"            // 1 holds
                             "[[expect]]\nmax_ms = 29\n"                              // 2 BS 30
                             "[[expect]]\nmax_ms = 29\ntolerance = 0.05\n"            // 3 29*1.05
                             "[[expect]]\nmethod = \"BSLMBRC\"\nn = 4\nmin_ms = 11\n" // 4 10 < 11
                             "[[expect]]\nrank = [\"BSLMBRC\", \"BSLBR\", \"BS\"]\nn = 4\n" // 5
-                            "[[expect]]\nrank = [\"BS\", \"BSLBR\"]\nn = 4\n"        // 6 wrong
+                            "[[expect]]\nrank = [\"BS\", \"BSLBR\"]\nn = 4\n" // 6 wrong
                             "[[expect]]\nfaster = \"BSLMBRC\"\nthan = \"BS\"\nby_at_least = 3\n"
-                            "n = 4\n"                                                // 7 3.0
+                            "n = 4\n" // 7 3.0
                             "[[expect]]\nfaster = \"BSLMBRC\"\nthan = \"BS\"\nby_at_least = 3.1\n"
-                            "n = 4\n"                                                // 8
-                            "[[expect]]\nimage_error_max = 1e-5\n"                   // 9 2e-5
-                            "[[expect]]\nmethod = \"BS\"\nimage_error_max = 1e-5\n"  // 10
+                            "n = 4\n"                                                 // 8
+                            "[[expect]]\nimage_error_max = 1e-5\n"                    // 9 2e-5
+                            "[[expect]]\nmethod = \"BS\"\nimage_error_max = 1e-5\n"   // 10
                             "[[expect]]\nbytes_sent_max = 3000\nmethod = \"BSLBR\"\n" // 11 3000
-                            "[[expect]]\nbytes_sent_max = 3999\n"                    // 12 BS 4000
-                            "[[expect]]\nmax_ms = 100\nn = 64\n");                   // 13 no case
+                            "[[expect]]\nbytes_sent_max = 3999\n"                     // 12 BS 4000
+                            "[[expect]]\nmax_ms = 100\nn = 64\n");                    // 13 no case
   REQUIRE(e.size() == 13);
   CHECK(e[0].line == 8); // the [[expect]] header, after the 7 lines of the scene
   CHECK(e[6].kind == Expectation::Kind::Faster);
-  const std::vector<bool> expected = {true, false, true, false, true, false, true,
-                                      false, false, true, true, false, false};
+  const std::vector<bool> expected = {true,  false, true, false, true,  false, true,
+                                      false, false, true, true,  false, false};
   CHECK(verdicts(e, cases) == expected);
   const auto outcomes = evaluate_expectations(e, cases);
   CHECK(outcomes[1].measured.find("30 ms (BS n = 4)") != std::string::npos);
@@ -120,11 +120,14 @@ TEST_CASE("bad expectations name the file and line and key", "[expectations][bad
        "s.toml:10: expect[1].part: 'T_total': expected T_cpy"},
       {"[[expect]]\nmax_ms = 1\nmethod = \"BSX\"\n", "s.toml:10: expect[1].method:"},
       {"[[expect]]\nrank = [\"BS\", \"BSLBR\"]\n", "expect[1].n: missing"},
-      {"[[expect]]\nmax_ms = 1\ntolerance = -0.1\n", "s.toml:10: expect[1].tolerance: expected >= 0"},
-      {"expect = 3\n", "s.toml:8: expect: expected [[expect]] tables"},
+      {"[[expect]]\nmax_ms = 1\ntolerance = -0.1\n",
+       "s.toml:10: expect[1].tolerance: expected >= 0"},
   };
   for (const Case& c : cases) {
     INFO(c.text);
     REQUIRE_THROWS_WITH(parse(dir, c.text), Catch::Contains(c.message));
   }
+  // a root key, before the scene's tables
+  REQUIRE_THROWS_WITH(load_scenario(dir.write("r.toml", "expect = 3\n" + kScene)),
+                      Catch::Contains("r.toml:1: expect: expected [[expect]] tables"));
 }

@@ -49,8 +49,8 @@ std::string read_method(sim::TomlReader& r, const char* key) {
 Expectation read_one(sim::TomlReader& r, const std::filesystem::path& dir) {
   Expectation e;
   e.line = int(r.table().source().begin.line);
-  const char* kinds[] = {"max_ms", "min_ms", "rank", "faster", "image_error_max",
-                         "bytes_sent_max", "baseline"};
+  const char* kinds[] = {"max_ms",          "min_ms",         "rank",    "faster",
+                         "image_error_max", "bytes_sent_max", "baseline"};
   std::vector<std::string> present;
   for (const char* k : kinds)
     if (r.table().get(k)) present.emplace_back(k);
@@ -113,8 +113,8 @@ Expectation read_one(sim::TomlReader& r, const std::filesystem::path& dir) {
     e.kind = Expectation::Kind::Baseline;
     e.baseline =
         (dir / *r.get<std::string>("baseline", "a results file")).lexically_normal().string();
-    e.slower_at_most = r.get<double>("slower_at_most", "a relative slowdown, e.g. 0.05")
-                           .value_or(0.0);
+    e.slower_at_most =
+        r.get<double>("slower_at_most", "a relative slowdown, e.g. 0.05").value_or(0.0);
     if (!(e.slower_at_most >= 0))
       r.fail(r.node("slower_at_most"), "slower_at_most", "expected a relative slowdown >= 0");
     if (const toml::node* ps = r.node("parts")) {
@@ -146,11 +146,12 @@ Expectation read_one(sim::TomlReader& r, const std::filesystem::path& dir) {
                            e.max ? fmt::format(" <= {} ms", *e.max) : "");
       break;
     case Expectation::Kind::Rank:
-      e.name = fmt::format("{} rank at n = {}: {}", part_name(e.part), *e.n, fmt::join(e.rank, " < "));
+      e.name =
+          fmt::format("{} rank at n = {}: {}", part_name(e.part), *e.n, fmt::join(e.rank, " < "));
       break;
     case Expectation::Kind::Faster:
-      e.name = fmt::format("{} at least {}x faster than {} at n = {} ({})", e.faster,
-                           e.by_at_least, e.than, *e.n, part_name(e.part));
+      e.name = fmt::format("{} at least {}x faster than {} at n = {} ({})", e.faster, e.by_at_least,
+                           e.than, *e.n, part_name(e.part));
       break;
     case Expectation::Kind::Image:
       e.name = fmt::format("image error{} <= {:g}", where, *e.max);
@@ -216,7 +217,7 @@ ExpectationOutcome evaluate_one(const Expectation& e, const std::vector<CaseResu
     double worst_hi = -1, worst_lo = 1e300;
     std::string hi_case, lo_case;
     each_case([&](const CaseResult& c) {
-      const double v = ms ? c.breakdown_ms[e.part]
+      const double v = ms                                   ? c.breakdown_ms[e.part]
                        : e.kind == Expectation::Kind::Image ? c.image_max_abs_error
                                                             : bytes_sent(c);
       if (v > worst_hi) worst_hi = v, hi_case = label(c);
@@ -226,14 +227,16 @@ ExpectationOutcome evaluate_one(const Expectation& e, const std::vector<CaseResu
     std::vector<std::string> measured, bound;
     if (e.max) {
       measured.push_back(fmt::format("{:.6g}{} ({})", worst_hi, unit, hi_case));
-      bound.push_back(fmt::format("<= {:g}{}{}", *e.max, unit,
-                                  e.tolerance > 0 ? fmt::format(" (+{:g} %)", 100 * e.tolerance) : ""));
+      bound.push_back(
+          fmt::format("<= {:g}{}{}", *e.max, unit,
+                      e.tolerance > 0 ? fmt::format(" (+{:g} %)", 100 * e.tolerance) : ""));
       if (worst_hi > *e.max * slack) o.passed = false;
     }
     if (e.min) {
       measured.push_back(fmt::format("{:.6g}{} ({})", worst_lo, unit, lo_case));
-      bound.push_back(fmt::format(">= {:g}{}{}", *e.min, unit,
-                                  e.tolerance > 0 ? fmt::format(" (-{:g} %)", 100 * e.tolerance) : ""));
+      bound.push_back(
+          fmt::format(">= {:g}{}{}", *e.min, unit,
+                      e.tolerance > 0 ? fmt::format(" (-{:g} %)", 100 * e.tolerance) : ""));
       if (worst_lo < *e.min / slack) o.passed = false;
     }
     o.measured = fmt::format("{}", fmt::join(measured, ", "));
@@ -256,7 +259,9 @@ ExpectationOutcome evaluate_one(const Expectation& e, const std::vector<CaseResu
       previous = v;
     }
     o.measured = fmt::format("{}", fmt::join(values, ", "));
-    o.bound = "fastest first" + (e.tolerance > 0 ? fmt::format(" (ties within {:g} %)", 100 * e.tolerance) : std::string());
+    o.bound =
+        "fastest first" +
+        (e.tolerance > 0 ? fmt::format(" (ties within {:g} %)", 100 * e.tolerance) : std::string());
     break;
   }
   case Expectation::Kind::Faster: {
@@ -321,8 +326,7 @@ std::vector<Expectation> read_expectations(const std::string& file, const toml::
   if (!n) return out;
   sim::TomlReader top(file, root, "");
   const toml::array* a = n->as_array();
-  if (!a || !a->is_array_of_tables())
-    top.fail(n, "expect", "expected [[expect]] tables");
+  if (!a || !a->is_array_of_tables()) top.fail(n, "expect", "expected [[expect]] tables");
   const auto dir = std::filesystem::path(file).parent_path();
   for (std::size_t k = 0; k < a->size(); ++k) {
     sim::TomlReader r = top.nested(*(*a)[k].as_table(), fmt::format("expect[{}]", k + 1));

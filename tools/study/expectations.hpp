@@ -26,9 +26,9 @@ struct Expectation {
   enum class Kind { Bound, Rank, Faster, Image, Bytes, Baseline };
   Kind kind = Kind::Bound;
   std::string name;
-  int line = 0;                    // in the scenario file
-  std::size_t part = kAllPart;     // breakdown part (bound, rank, faster, baseline: one or all)
-  std::vector<std::size_t> parts;  // baseline: the parts compared (default: all six)
+  int line = 0;                   // in the scenario file
+  std::size_t part = kAllPart;    // breakdown part (bound, rank, faster, baseline: one or all)
+  std::vector<std::size_t> parts; // baseline: the parts compared (default: all six)
   std::optional<std::string> method;
   std::optional<int> n;
   std::optional<double> max, min; // bound (ms), image, bytes
@@ -56,8 +56,8 @@ struct ExpectationOutcome {
 // Evaluates every expectation on the cases of one run. `baseline_cases` reads a baseline file
 // (a `sortlast run` results file) when an expectation names one; an expectation whose cases are
 // absent from the results (a method or n the scenario does not run) fails, saying so.
-std::vector<ExpectationOutcome> evaluate_expectations(
-    const std::vector<Expectation>& expectations, const std::vector<CaseResult>& cases);
+std::vector<ExpectationOutcome> evaluate_expectations(const std::vector<Expectation>& expectations,
+                                                      const std::vector<CaseResult>& cases);
 
 // The cases of a results file, for a baseline (throws std::runtime_error naming the file).
 std::vector<CaseResult> read_results_cases(const std::string& file);

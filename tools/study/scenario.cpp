@@ -496,7 +496,7 @@ Scenario load_scenario(const std::string& path, const toml::table* patch,
   const toml::table* scene = top.subtable("scene");
   const toml::table* run = top.subtable("run");
   const toml::table* output = top.subtable("output");
-  top.node("expect"); // [[expect]], read last: it names methods and cases of the run
+  top.node("expect");   // [[expect]], read last: it names methods and cases of the run
   top.reject_unknown(); // first, so a misplaced key is named before anything else
   if (!scene) top.fail(nullptr, "scene", "missing table [scene]");
   sc.scene = read_scene(path, *scene);

@@ -13,6 +13,7 @@
 #include <boost/property_tree/xml_parser.hpp>
 #include <filesystem>
 #include <fmt/format.h>
+#include <set>
 
 namespace sortlast::cli {
 
@@ -67,7 +68,8 @@ nlohmann::json report(const std::string& scenario,
                       const std::vector<app::ExpectationOutcome>& outcomes) {
   nlohmann::json j;
   j["scenario"] = scenario;
-  j["passed"] = std::all_of(outcomes.begin(), outcomes.end(), [](const auto& o) { return o.passed; });
+  j["passed"] =
+      std::all_of(outcomes.begin(), outcomes.end(), [](const auto& o) { return o.passed; });
   j["expectations"] = nlohmann::json::array();
   for (const auto& o : outcomes)
     j["expectations"].push_back({{"name", o.name},
@@ -96,12 +98,12 @@ void register_check(CLI::App& app) {
       throw std::runtime_error(fmt::format("{}: no [[expect]] entries to check", o->scenario));
     o->run.quiet = true;
     const app::ScenarioResults results = app::run_scenario(sc, o->run);
+    std::set<std::string> rewritten; // two entries may name one file
     if (o->update_baseline)
       for (const app::Expectation& e : sc.expectations)
-        if (e.kind == app::Expectation::Kind::Baseline) {
-          app::write_atomically(e.baseline, [&](std::ostream& os) {
-            os << to_json(results).dump(2) << '\n';
-          });
+        if (e.kind == app::Expectation::Kind::Baseline && rewritten.insert(e.baseline).second) {
+          app::write_atomically(e.baseline,
+                                [&](std::ostream& os) { os << to_json(results).dump(2) << '\n'; });
           fmt::print("baseline {} rewritten from this run\n", e.baseline);
         }
     const auto outcomes = app::evaluate_expectations(sc.expectations, results.cases);
@@ -116,9 +118,8 @@ void register_check(CLI::App& app) {
                outcomes.size(), o->scenario, results.wall_s);
     if (!o->junit.empty()) write_junit(o->junit, o->scenario, outcomes, results.wall_s);
     if (!o->json.empty())
-      app::write_atomically(o->json, [&](std::ostream& os) {
-        os << report(o->scenario, outcomes).dump(2) << '\n';
-      });
+      app::write_atomically(
+          o->json, [&](std::ostream& os) { os << report(o->scenario, outcomes).dump(2) << '\n'; });
     if (failed > 0) throw CheckFailed{};
   });
 }
