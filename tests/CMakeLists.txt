@@ -170,6 +170,10 @@ add_test(NAME scenario.check_table2_reduced
                  --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/check-cache
                  --junit ${CMAKE_CURRENT_BINARY_DIR}/check-table2.xml)
 set_tests_properties(scenario.check_table2_reduced PROPERTIES LABELS scenario)
+add_test(NAME scenario.check_schedules
+         COMMAND sortlast check ${PROJECT_SOURCE_DIR}/scenarios/ci-check-schedules.toml
+                 --cache-dir ${CMAKE_CURRENT_BINARY_DIR}/check-cache)
+set_tests_properties(scenario.check_schedules PROPERTIES LABELS scenario)
 
 # `sortlast timeline --chrome-trace` against the Trace Event Format's schema and the timeline it
 # draws (skipped without python3-jsonschema).

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """`sortlast check` end to end: a scenario with ten expectations of every kind holds on the
-shipped machine, and a deliberate regression (the over operator three times as costly, a cost
+shipped machine; with noise on, two checks report the same to the byte; and a deliberate regression (the over operator three times as costly, a cost
 constant edited in a copy of the calibration) fails exactly the expectations that depend on
 compositing time, with exit 1, and a JUnit file whose structure a CI system reads.
 
@@ -56,6 +56,22 @@ def main():
     with open(report) as f:
         doc = json.load(f)
     assert doc["passed"] is True and len(doc["expectations"]) == len(names)
+
+    # deterministic with noise on: two checks of three seeded noise draws report the same
+    reports = []
+    for k in (1, 2):
+        run, _, report = check(sortlast, scenario, out, f"noise-{k}", ["--noise", "on", "--seeds", "3"])
+        if run.returncode not in (0, 1):
+            print(f"check with noise exited {run.returncode}")
+            return 1
+        with open(report) as f:
+            reports.append(f.read())
+    if reports[0] != reports[1]:
+        print("two checks with noise on gave different reports")
+        return 1
+    if reports[0] == open(os.path.join(out, "good.json")).read():
+        print("noise on changed nothing: the determinism check would show nothing")
+        return 1
 
     # the regression: over_per_pixel three times the calibration's
     with open(calibration) as f:

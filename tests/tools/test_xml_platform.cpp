@@ -45,6 +45,21 @@ double largest_difference(const nlohmann::json& a, const nlohmann::json& b) {
 const char* const kDoctype = "<?xml version='1.0'?>\n"
                              "<!DOCTYPE platform SYSTEM \"https://simgrid.org/simgrid.dtd\">\n";
 
+// A small blobs scene, BS and BSLMBRC at n = 8 on 2 views, with `run_extra` in its [run] table:
+// run, and its results.
+nlohmann::json blobs_frame(const TempDir& dir, const std::string& name,
+                           const std::string& run_extra) {
+  const std::string toml =
+      dir.write(name + ".toml",
+                fmt::format("[scene]\nvolume = \"blobs\"\nsize = [48, 48, 48]\nscreen = [96, 96]\n"
+                            "views = 2\n[run]\nn = [8]\nmethods = [\"BS\", \"BSLMBRC\"]\n{}",
+                            run_extra));
+  const std::string out = dir.file(name + ".json");
+  REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", toml, out, dir.file("cache")),
+              out + ".log") == 0);
+  return doc_of(out);
+}
+
 // A one-cluster XML platform of `hosts` hosts with the Pentium III calibration.
 std::string cluster_file(int hosts) {
   return fmt::format("{}<platform version=\"4.1\"><zone id=\"z\" routing=\"Full\"><prop "
@@ -130,16 +145,7 @@ TEST_CASE("run.hosts places processors on the hosts it names or matches", "[sim]
   const TempDir dir("xml-hosts");
   const std::string cabinets = SORTLAST_SOURCE_DIR "/platforms/xml/two-cabinets.xml";
   auto frame = [&](const std::string& name, const std::string& hosts) {
-    const std::string toml = dir.write(
-        name + ".toml",
-        fmt::format("[scene]\nvolume = \"blobs\"\nsize = [48, 48, 48]\nscreen = [96, 96]\n"
-                    "views = 2\n[run]\nn = [8]\nmethods = [\"BS\", \"BSLMBRC\"]\n"
-                    "platform = \"{}\"\n{}",
-                    cabinets, hosts));
-    const std::string out = dir.file(name + ".json");
-    REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", toml, out, dir.file("cache")),
-                out + ".log") == 0);
-    return doc_of(out);
+    return blobs_frame(dir, name, fmt::format("platform = \"{}\"\n{}", cabinets, hosts));
   };
   const nlohmann::json plain = frame("plain", "");
   // the default order, spelled out: the same machine
@@ -180,16 +186,8 @@ TEST_CASE("run.compute = host-speed charges compute at each XML host's speed",
                   "</platform>\n",
                   kDoctype, SORTLAST_SOURCE_DIR));
   auto frame = [&](const std::string& compute) {
-    const std::string toml = dir.write(
-        compute + ".toml",
-        fmt::format("[scene]\nvolume = \"blobs\"\nsize = [48, 48, 48]\nscreen = [96, 96]\n"
-                    "views = 2\n[run]\nn = [8]\nmethods = [\"BS\", \"BSLMBRC\"]\n"
-                    "platform = \"{}\"\ncompute = \"{}\"\n",
-                    xml, compute));
-    const std::string out = dir.file(compute + ".json");
-    REQUIRE(run(fmt::format("run {} --out {} --cache-dir {}", toml, out, dir.file("cache")),
-                out + ".log") == 0);
-    return doc_of(out);
+    return blobs_frame(dir, compute,
+                       fmt::format("platform = \"{}\"\ncompute = \"{}\"\n", xml, compute));
   };
   const nlohmann::json calib = frame("calibration"), fast = frame("host-speed");
   CHECK(calib["machine"]["simgrid_xml"]["compute"] == "calibration");
