@@ -59,7 +59,8 @@ void add_absorb(Row& r, const WorkCounters& c) {
 
 // Non-negative least squares on relative errors: each row is divided by its measured time, so
 // a small case counts as much as a large one, and the columns by their norms (conditioning).
-std::vector<double> fit(const std::vector<Row>& rows, std::size_t unknowns) {
+std::vector<double> fit(const std::vector<Row>& rows, const std::vector<std::string>& names) {
+  const std::size_t unknowns = names.size();
   Eigen::MatrixXd A(Eigen::Index(rows.size()), Eigen::Index(unknowns));
   Eigen::VectorXd b(Eigen::Index(rows.size()));
   for (std::size_t i = 0; i < rows.size(); ++i) {
@@ -73,7 +74,7 @@ std::vector<double> fit(const std::vector<Row>& rows, std::size_t unknowns) {
     if (norms(j) == 0)
       throw std::runtime_error(
           fmt::format("calibrate-host: no case exercises '{}' (the scene may be blank)",
-                      (unknowns == kPackNames.size() ? kPackNames : kAbsorbNames)[std::size_t(j)]));
+                      names[std::size_t(j)]));
     A.col(j) /= norms(j);
   }
   const Eigen::VectorXd y = nnls(A, b);
@@ -185,8 +186,8 @@ HostCalibration calibrate_host(const HostCalibrationOptions& o) {
         pack_rows.push_back(std::move(p));
         absorb_rows.push_back(std::move(a));
       }
-    const auto xp = fit(pack_rows, kPackNames.size());
-    const auto xa = fit(absorb_rows, kAbsorbNames.size());
+    const auto xp = fit(pack_rows, kPackNames);
+    const auto xa = fit(absorb_rows, kAbsorbNames);
     for (std::size_t j = 0; j < xp.size(); ++j)
       samples[kPackNames[j]].push_back(xp[j]);
     for (std::size_t j = 0; j < xa.size(); ++j)
