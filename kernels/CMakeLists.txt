@@ -17,6 +17,7 @@ add_library(sortlast_compositing STATIC
   compositing/inprocess.cpp
   compositing/memory_estimate.cpp
   compositing/method.cpp
+  compositing/near_names.cpp
   compositing/reference.cpp
   compositing/region.cpp
   compositing/schedule.cpp

@@ -1,8 +1,12 @@
 #include "compositing/method.hpp"
 
+#include "compositing/near_names.hpp"
+
 #include <algorithm>
 #include <fmt/format.h>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace sortlast {
 
@@ -61,18 +65,32 @@ std::string codec_names() {
 }
 } // namespace
 
+namespace {
+// "did you mean BSLMBRC? " for an alias within two edits of `name`, else "".
+std::string suggestion(std::string_view name) {
+  std::vector<std::string> aliases;
+  for (const Method& m : method_aliases())
+    aliases.push_back(m.name);
+  const std::string nearest = nearest_name(name, aliases);
+  return nearest.empty() ? std::string() : fmt::format("did you mean {}? ", nearest);
+}
+} // namespace
+
 Method method_by_name(std::string_view name) {
   for (const Method& m : method_aliases())
     if (m.name == name) return m;
+  // the study's aliases in any case ("bslmbrc"): no two of them differ only in case
+  for (const Method& m : method_aliases())
+    if (equal_ignoring_case(m.name, name)) return m;
   // <schedule>-<rect>-<codec>: the schedule part may itself hold '-' (bswap-block)
   const auto expected = [&] {
     std::string aliases;
     for (const Method& m : method_aliases())
       aliases += (aliases.empty() ? "" : ", ") + m.name;
     return std::invalid_argument(fmt::format(
-        "unknown method '{}': expected one of {} or <schedule>-<rect>-<codec> with rect none, BR "
-        "or MBR and codec {} (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
-        name, aliases, codec_names()));
+        "unknown method '{}': {}expected one of {} or <schedule>-<rect>-<codec> with rect none, "
+        "BR or MBR and codec {} (e.g. bswap-interleaved-MBR-RLE, radixk8x8-BR-raw)",
+        name, suggestion(name), aliases, codec_names()));
   };
   const std::size_t c = name.rfind('-');
   if (c == std::string_view::npos || c == 0) throw expected();

@@ -1,5 +1,7 @@
 #include "sim/model/platform.hpp"
 
+#include "compositing/near_names.hpp"
+
 #include "sim/model/toml_file.hpp"
 #include "sim/model/topologies/topology_keys.hpp"
 
@@ -155,13 +157,21 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
     return xml_platform_spec(name_or_path, probe_xml_platform(name_or_path));
   }
   if (!std::filesystem::exists(file)) {
-    std::string known;
+    std::vector<std::string> known;
     if (std::filesystem::is_directory(platform_dir))
       for (const auto& e : std::filesystem::directory_iterator(platform_dir))
         if (e.path().extension() == ".toml" && has_platform_table(e.path().string()))
-          known += (known.empty() ? "" : ", ") + e.path().stem().string();
-    throw std::runtime_error(fmt::format("platform '{}': no file {} (platforms in {}: {})",
-                                         name_or_path, file, platform_dir, known));
+          known.push_back(e.path().stem().string());
+    std::sort(known.begin(), known.end());
+    // a name in another case ("10GbE", "Myrinet2000") is that platform
+    if (!is_path)
+      for (const std::string& k : known)
+        if (equal_ignoring_case(k, name_or_path)) return load_platform(k, platform_dir, patch);
+    const std::string nearest = is_path ? std::string() : nearest_name(name_or_path, known);
+    throw std::runtime_error(
+        fmt::format("platform '{}': {}no file {} (platforms in {}: {})", name_or_path,
+                    nearest.empty() ? "" : fmt::format("did you mean {}? ", nearest), file,
+                    platform_dir, fmt::join(known, ", ")));
   }
   toml::table root = parse_toml_file(file, "platform file");
   if (patch) merge_toml(root, *patch);

@@ -393,3 +393,11 @@ bad_case(scenario.expect_rank_no_n EXIT 1 TEXT "expect_rank_no_n.toml:6: expect[
          ARGS check ${s}/expect_rank_no_n.toml --junit @OUT@/j.xml)
 bad_case(check.no_expectations EXIT 1 TEXT "check_no_expectations.toml: no [[expect]] entries to check"
          ARGS check ${s}/check_no_expectations.toml --junit @OUT@/j.xml)
+
+# --- near misses get a suggestion; another case is the same name -------------------------------
+bad_case(scenario.method_near_miss EXIT 1
+         TEXT "method_near_miss.toml:8: run.methods: unknown method 'BSLMRBC': did you mean BSLMBRC? expected"
+         ARGS run ${s}/method_near_miss.toml --out @OUT@/r.json)
+bad_case(platform.flag_near_miss EXIT 1
+         TEXT "platform 'myrinet200': did you mean myrinet2000? no file"
+         ARGS run @BAD@/costs/scenario.toml --platform myrinet200 --out @OUT@/r.json)

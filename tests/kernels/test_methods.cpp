@@ -195,3 +195,15 @@ TEST_CASE("the serial reference from sparse subimages equals the dense one bit f
     CHECK_FALSE(composite_reference(sparse, reverse).pixels() == dense.pixels());
   }
 }
+
+TEST_CASE("method names: the study's aliases in any case, and a suggestion for a near miss",
+          "[methods][bad-input]") {
+  CHECK(method_by_name("bslmbrc").name == "BSLMBRC");
+  CHECK(method_by_name("BsLbR-Zlib").name == "BSLBR-zlib");
+  CHECK(method_by_name("bslmbrc").rect == method_by_name("BSLMBRC").rect);
+  REQUIRE_THROWS_WITH(method_by_name("BSLMRBC"),
+                      Catch::Contains("unknown method 'BSLMRBC': did you mean BSLMBRC? expected"));
+  REQUIRE_THROWS_WITH(method_by_name("BSBR"),
+                      Catch::Contains("unknown method 'BSBR': expected")); // BS and BSLBR tie
+  REQUIRE_THROWS_WITH(method_by_name("teapot"), !Catch::Contains("did you mean"));
+}

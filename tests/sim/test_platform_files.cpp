@@ -57,6 +57,10 @@ TEST_CASE("every shipped platform file loads, with its calibration", "[platform]
   REQUIRE(big.topology.kind == "fat-tree");
   REQUIRE(big.max_nodes == 1024); // 32 leaf switches of 32 nodes
   REQUIRE(ft.topology.oversubscription(1) == 4.0);
+  // a name in another case is that platform ("10GbE", as the README writes it)
+  CHECK(load_platform("10GbE", kPlatforms).name == "10gbe");
+  CHECK(load_platform("Myrinet2000", kPlatforms).bandwidth_Bps ==
+        load_platform("myrinet2000", kPlatforms).bandwidth_Bps);
   // the listing of a missing platform names the presets too (not the calibrations)
   REQUIRE_THROWS_WITH(load_platform("nosuch", kPlatforms),
                       Contains("infiniband-hdr") && !Contains("piii-1ghz"));

@@ -315,7 +315,8 @@ void read_methods(Reader& r, RunSpec& run) {
         } catch (const std::invalid_argument& err) {
           r.fail(&e, "methods", fmt::format("n = {}: {}", v, err.what()));
         }
-      run.methods.push_back(*e.value<std::string>());
+      // the canonical spelling ("bslmbrc" is BSLMBRC): results and cache keys name it alike
+      run.methods.push_back(method_by_name(*e.value<std::string>()).name);
     }
   }
 }
