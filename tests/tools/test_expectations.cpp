@@ -81,7 +81,7 @@ TEST_CASE("a baseline expectation compares every part with a saved results file"
           "[expectations]") {
   const TempDir dir("expect-baseline");
   std::ofstream(dir.file("base.json"))
-      << R"({"cases": [{"method": "BS", "n": 4, "breakdown_ms": {"cpy": 1, "syn": 1, "com": 10,)"
+      << R"({"scenario": "s.toml", "cases": [{"method": "BS", "n": 4, "breakdown_ms": {"cpy": 1, "syn": 1, "com": 10,)"
          R"( "cal": 1, "fin": 1, "all": 14}}]})";
   const auto e = parse(dir, "[[expect]]\nbaseline = \"base.json\"\nslower_at_most = 0.05\n"
                             "[[expect]]\nbaseline = \"base.json\"\nslower_at_most = 0.05\n"
@@ -102,7 +102,16 @@ TEST_CASE("a baseline expectation compares every part with a saved results file"
   const auto missing = parse(dir, "[[expect]]\nbaseline = \"none.json\"\n");
   const auto o = evaluate_expectations(missing, {same});
   CHECK_FALSE(o[0].passed);
-  CHECK(o[0].detail.find("none.json: cannot open") != std::string::npos);
+  CHECK(o[0].detail.find("none.json: no such results file") != std::string::npos);
+  // a case whose n would wrap to 8 as an int is refused, not matched
+  std::ofstream(dir.file("wrap.json"))
+      << R"({"scenario": "s.toml", "cases": [{"method": "BS", "n": 4294967304, "breakdown_ms":)"
+         R"( {"cpy": 1, "syn": 1, "com": 1, "cal": 1, "fin": 1, "all": 5}}]})";
+  const auto wrap =
+      evaluate_expectations(parse(dir, "[[expect]]\nbaseline = \"wrap.json\"\n"), {same});
+  CHECK_FALSE(wrap[0].passed);
+  CHECK(wrap[0].detail.find("cases[0].n: 4294967304 is not a processor count") !=
+        std::string::npos);
 }
 
 TEST_CASE("bad expectations name the file and line and key", "[expectations][bad-input]") {

@@ -2,6 +2,7 @@
 
 #include "compositing/method.hpp"
 #include "sim/model/toml_file.hpp"
+#include "tools/study/reference_table.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -345,25 +346,33 @@ std::vector<ExpectationOutcome> evaluate_expectations(const std::vector<Expectat
 }
 
 std::vector<CaseResult> read_results_cases(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error(fmt::format("{}: cannot open the baseline results file", file));
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(in);
-    std::vector<CaseResult> cases;
-    for (const auto& c : doc.at("cases")) {
-      CaseResult r;
-      r.method = c.at("method").get<std::string>();
-      r.n = c.at("n").get<int>();
-      for (std::size_t p = 0; p < kBreakdownPartCount; ++p)
-        r.breakdown_ms[p] = c.at("breakdown_ms").at(kBreakdownParts[p]).get<double>();
-      cases.push_back(std::move(r));
+  const nlohmann::json doc = load_results_json(file);
+  std::vector<CaseResult> cases;
+  for (std::size_t i = 0; i < doc["cases"].size(); ++i) {
+    const nlohmann::json& c = doc["cases"][i];
+    const std::string key = fmt::format("{}: cases[{}]", file, i);
+    if (!c.is_object() || !c.contains("method") || !c["method"].is_string() || !c.contains("n") ||
+        !c["n"].is_number_integer() || !c.contains("breakdown_ms") ||
+        !c["breakdown_ms"].is_object())
+      throw std::runtime_error(key + ": expected method, n and breakdown_ms");
+    // as reference_from_results: 64 bits and range-checked, so 2^32 + 8 is not read as 8
+    const long long n = c["n"].get<long long>();
+    if (n < 1 || n > 4096)
+      throw std::runtime_error(
+          fmt::format("{}.n: {} is not a processor count in [1, 4096]", key, n));
+    CaseResult r;
+    r.method = c["method"].get<std::string>();
+    r.n = static_cast<int>(n);
+    for (std::size_t p = 0; p < kBreakdownPartCount; ++p) {
+      const nlohmann::json& v = c["breakdown_ms"].value(kBreakdownParts[p], nlohmann::json());
+      if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0)
+        throw std::runtime_error(fmt::format(
+            "{}.breakdown_ms.{}: expected a finite number >= 0 (ms)", key, kBreakdownParts[p]));
+      r.breakdown_ms[p] = v.get<double>();
     }
-    return cases;
-  } catch (const nlohmann::json::exception& e) {
-    throw std::runtime_error(
-        fmt::format("{}: not a results file (`sortlast run --out`): {}", file, e.what()));
+    cases.push_back(std::move(r));
   }
+  return cases;
 }
 
 } // namespace sortlast::app

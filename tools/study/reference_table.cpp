@@ -100,7 +100,7 @@ void check_reference_scenario(const ReferenceTable& ref, const std::vector<int>&
         fmt::join(scenario_n, ", ")));
 }
 
-ReferenceTable reference_from_results(const std::string& file) {
+nlohmann::json load_results_json(const std::string& file) {
   if (!std::filesystem::exists(file))
     throw std::runtime_error(fmt::format("{}: no such results file", file));
   if (std::filesystem::is_directory(file))
@@ -116,19 +116,25 @@ ReferenceTable reference_from_results(const std::string& file) {
   } catch (const nlohmann::json::exception& e) {
     throw std::runtime_error(fmt::format("{}: not JSON: {}", file, e.what()));
   }
+  if (!j.is_object() || !j.contains("scenario") || !j["scenario"].is_string())
+    throw std::runtime_error(fmt::format(
+        "{}: scenario: missing (a results file of sortlast run or sortlast-mpi)", file));
+  if (!j.contains("cases") || !j["cases"].is_array() || j["cases"].empty())
+    throw std::runtime_error(fmt::format("{}: cases: missing or empty", file));
+  return j;
+}
+
+ReferenceTable reference_from_results(const std::string& file) {
+  const nlohmann::json j = load_results_json(file);
   auto fail = [&](const std::string& key, const std::string& what) {
     return std::runtime_error(fmt::format("{}: {}: {}", file, key, what));
   };
-  if (!j.is_object() || !j.contains("scenario") || !j["scenario"].is_string())
-    throw fail("scenario", "missing (a results file of sortlast run or sortlast-mpi)");
   ReferenceTable t;
   t.file = file;
   const std::filesystem::path sc = j["scenario"].get<std::string>();
   t.scenario = sc.string();
   if (!std::filesystem::exists(sc) && sc.is_relative())
     t.scenario = (std::filesystem::path(file).parent_path() / sc).lexically_normal().string();
-  if (!j.contains("cases") || !j["cases"].is_array() || j["cases"].empty())
-    throw fail("cases", "missing or empty");
   for (std::size_t i = 0; i < j["cases"].size(); ++i) {
     const nlohmann::json& c = j["cases"][i];
     const std::string key = fmt::format("cases[{}]", i);

@@ -2,6 +2,7 @@
 // A published breakdown table (e.g. the study's Table 2) kept as data in the repository.
 #include <cstdint>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -40,5 +41,9 @@ void check_reference_scenario(const ReferenceTable& ref, const std::vector<int>&
 // against the results file's directory. Cases of byte-codec methods go to `skipped`. Throws
 // std::runtime_error naming the file and key.
 ReferenceTable reference_from_results(const std::string& file);
+// A results file of `sortlast run` or sortlast-mpi, read and checked as far as both readers of
+// it need: a JSON object with "scenario" and a non-empty "cases" array (std::runtime_error
+// "FILE: ..." otherwise). reference_from_results and the baseline expectations read through it.
+nlohmann::json load_results_json(const std::string& file);
 
 } // namespace sortlast::app
