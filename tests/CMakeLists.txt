@@ -196,6 +196,13 @@ if(Python3_Interpreter_FOUND)
                    ${PROJECT_SOURCE_DIR}/platforms/piii-1ghz.toml
                    ${CMAKE_CURRENT_BINARY_DIR}/check-regression)
   set_tests_properties(cli.check_regression PROPERTIES LABELS unit)
+  # The machine line of every run and the network values rule (fitted, datasheet, what-if).
+  add_test(NAME cli.machine_lines
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/machine-cache
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_machine_lines.py
+                   $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml
+                   ${PROJECT_SOURCE_DIR}/platforms ${CMAKE_CURRENT_BINARY_DIR}/machine-lines)
+  set_tests_properties(cli.machine_lines PROPERTIES LABELS unit)
   # A real CT series (python3-pydicom's test files) read by pydicom as the oracle.
   add_test(NAME cli.dicom_real_series
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_dicom_real_series.py

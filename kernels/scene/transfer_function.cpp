@@ -1,5 +1,7 @@
 #include "scene/transfer_function.hpp"
 
+#include "compositing/near_names.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
@@ -143,8 +145,10 @@ TransferFunction transfer_function_preset(const std::string& name) {
   std::string valid;
   for (const std::string& n : transfer_function_preset_names())
     valid += (valid.empty() ? "" : ", ") + n;
+  const std::string nearest = nearest_name(name, transfer_function_preset_names());
   throw std::invalid_argument(
-      fmt::format("unknown transfer function preset '{}': expected one of {}", name, valid));
+      fmt::format("unknown transfer function preset '{}': {}expected one of {}", name,
+                  nearest.empty() ? "" : fmt::format("did you mean {}? ", nearest), valid));
 }
 
 namespace {

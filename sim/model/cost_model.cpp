@@ -75,6 +75,8 @@ void read_costs(const TomlReader& top, Calibration& c) {
 // [calibration]: how the file was made (the command, the sources, the rows it was fitted to).
 void read_provenance(const toml::table& meta, Calibration& c) {
   c.command = meta["command"].value_or(std::string());
+  c.compute_host = meta["compute_host"].value_or(std::string());
+  c.platform = meta["platform"].value_or(std::string());
   c.codec_costs_source = meta["codec_costs_source"].value_or(std::string());
   c.bounds_source = meta["bounds_source"].value_or(std::string());
   if (const toml::array* lines = meta["at_bound"].as_array())
@@ -141,12 +143,15 @@ Calibration load_calibration(const std::string& file) {
       if (!v.is_string()) top.fail(&v, "host." + std::string(k.str()), "expected a string");
       c.host[std::string(k.str())] = *v.value<std::string>();
     }
+  if (c.compute_host.empty() && c.host.count("cpu"))
+    c.compute_host = c.host.at("cpu") + ", measured by calibrate-host";
   if (const toml::table* bounds = root["bounds"].as_table())
     read_bounds(top.nested(*bounds, "bounds"), c);
   if (const toml::table* loo = root["leave_one_out"].as_table())
     read_leave_one_out(top.nested(*loo, "leave_one_out"), c);
   if (const toml::table* net = root["network_override"].as_table())
     c.network = read_network_override(top, *net);
+  if (c.platform.empty() && c.network) c.platform = c.network->platform;
   return c;
 }
 

@@ -64,6 +64,12 @@ struct Calibration {
   std::optional<NetworkOverride> network;
   std::vector<std::string> rows; // reference rows the values were fitted to (empty: not fitted)
   std::string command;           // the command that produced the file
+  // [calibration].compute_host: the CPU whose costs these are ("Pentium III 1 GHz (the study's
+  // CPU)"); a calibrate-host file's [host].cpu when absent. Empty: not said.
+  std::string compute_host;
+  // [calibration].platform: the platform the costs were fitted on (empty: not said); a
+  // [network_override] is for that platform too.
+  std::string platform;
   // [host]: the machine `calibrate-host` measured (cpu, memory, compiler, date; empty: none)
   std::map<std::string, std::string> host;
   // [calibration].codec_costs_source: how the byte codecs' costs were obtained (measured rates,

@@ -1,5 +1,7 @@
 #include "sim/model/toml_file.hpp"
 
+#include "compositing/near_names.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -62,16 +64,24 @@ double TomlReader::non_negative(const std::string& key) {
   return *n->value<double>();
 }
 
+namespace {
+// "unknown key", and the known key it is nearest to when one is within two edits
+std::string unknown_key(const std::string& key, const std::vector<std::string>& known) {
+  const std::string nearest = nearest_name(key, known);
+  return nearest.empty() ? std::string("unknown key")
+                         : fmt::format("unknown key: did you mean {}?", nearest);
+}
+} // namespace
+
 void TomlReader::reject_unknown() const {
-  for (auto&& [k, v] : table_)
-    if (!seen_.count(std::string(k.str())))
-      fail_at(v.source().begin.line, std::string(k.str()), "unknown key");
+  reject_unknown(std::vector<std::string>(seen_.begin(), seen_.end()));
 }
 
 void TomlReader::reject_unknown(const std::vector<std::string>& known) const {
   for (auto&& [k, v] : table_)
     if (std::find(known.begin(), known.end(), std::string(k.str())) == known.end())
-      fail_at(v.source().begin.line, std::string(k.str()), "unknown key");
+      fail_at(v.source().begin.line, std::string(k.str()),
+              unknown_key(std::string(k.str()), known));
 }
 
 } // namespace sortlast::sim

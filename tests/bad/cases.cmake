@@ -401,3 +401,23 @@ bad_case(scenario.method_near_miss EXIT 1
 bad_case(platform.flag_near_miss EXIT 1
          TEXT "platform 'myrinet200': did you mean myrinet2000? no file"
          ARGS run @BAD@/costs/scenario.toml --platform myrinet200 --out @OUT@/r.json)
+bad_case(scenario.key_near_miss EXIT 1
+         TEXT "key_near_miss.toml:7: run.procesors_per_node: unknown key: did you mean processors_per_node?"
+         ARGS run ${s}/key_near_miss.toml --out @OUT@/r.json)
+bad_case(platform.key_near_miss EXIT 1
+         TEXT "key_near_miss.plat.toml:13: network.latency: unknown key: did you mean latency_s?"
+         ARGS run @BAD@/platform/key_near_miss.toml --out @OUT@/r.json)
+bad_case(scenario.tf_preset_near_miss EXIT 1
+         TEXT "tf_preset_near_miss.toml:4: scene.transfer_function: unknown transfer function preset 'ct-bones': did you mean ct-bone? expected one of"
+         ARGS run ${s}/tf_preset_near_miss.toml --out @OUT@/r.json)
+bad_case(scenario.volume_near_miss EXIT 1
+         TEXT "volume_near_miss.toml:2: scene.volume: 'nifty' is not belly, skull, belly-v2, skull-v2, belly-v3, skull-v3, cube, blobs, torus, slab, dense, raw, nrrd, metaimage, nifti or dicom: did you mean nifti?"
+         ARGS run ${s}/volume_near_miss.toml --out @OUT@/r.json)
+bad_case(scenario.network_values_unknown EXIT 1
+         TEXT "network_values_unknown.toml:7: run.network_values: expected \"auto\""
+         ARGS run ${s}/network_values_unknown.toml --out @OUT@/r.json)
+bad_case(cli.network_values_unknown EXIT 2 TEXT "--network-values: measured not in {fitted,datasheet}"
+         ARGS run ${s}/network_values_unknown.toml --network-values measured --out @OUT@/r.json)
+bad_case(scenario.methods_n_refused EXIT 1
+         TEXT "methods_n_refused.toml:6: run.methods: n = 48: binary swap needs n = 2^s processors (s >= 0), got n = 48; at n = 48 these schedules run: 23swap, directsend, tree, radixk8x6"
+         ARGS run ${s}/methods_n_refused.toml --out @OUT@/r.json)

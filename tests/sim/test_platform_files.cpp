@@ -155,8 +155,12 @@ TEST_CASE("the TOML reader names the file and line and key of every problem", "[
   // what was not asked for is unknown: "sub" here
   REQUIRE(failure_of([&] { r.reject_unknown(); }) == "f.toml:3: run.sub: unknown key");
   const TomlReader sub = r.nested(*r.subtable("sub"), "run.sub");
-  REQUIRE(failure_of([&] { sub.reject_unknown(std::vector<std::string>{"j"}); }) ==
+  REQUIRE(failure_of([&] { sub.reject_unknown(std::vector<std::string>{"latency_s"}); }) ==
           "f.toml:4: run.sub.k: unknown key");
+  // a key within two edits of a known one is suggested; "k" is one from "j"
+  REQUIRE(failure_of([&] {
+            sub.reject_unknown(std::vector<std::string>{"j", "latency_s"});
+          }) == "f.toml:4: run.sub.k: unknown key: did you mean j?");
   // a key patched in by a sweep has no line in this file: the message says none
   toml::table patched;
   patched.insert("zz", 1);

@@ -311,6 +311,8 @@ nlohmann::json to_json(const AccuracyReport& a) {
   out["code_version"] = code_version();
   out["platform"] = a.platform;
   out["calibration_file"] = a.calibration_file;
+  out["machine"] = a.machine;
+  out["machine_warnings"] = a.warnings;
   if (!a.reference.empty()) out["reference"] = a.reference;
   out["models"] = nlohmann::json::array();
   for (const LadderRow& r : a.models) {
@@ -351,7 +353,9 @@ AccuracyReport run_accuracy(const Scenario& sc, const AccuracyOptions& o) {
                         machine.calibration.file,
                         o.reference ? o.reference->file : std::string(),
                         {},
-                        {}};
+                        {},
+                        machine_line(machine),
+                        machine.warnings};
   for (const LadderModel* model : models) {
     StopOnSignal::throw_if_received();
     LadderRow row;

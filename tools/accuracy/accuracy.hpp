@@ -85,6 +85,8 @@ struct AccuracyReport {
   std::string reference; // the reference table's file (empty: errors against the best rung)
   std::vector<LadderRow> models;
   std::vector<Fig11Point> fig11;
+  std::string machine;               // machine_line: what was simulated
+  std::vector<std::string> warnings; // the machine's (case_setup.hpp)
 };
 // {"scenario", "code_version", "platform", "calibration_file", "reference", "models": [{"model",
 //  "cases", "status", "wall_s", "mean_abs_error", ...}], "fig11": [...]}.

@@ -566,6 +566,8 @@ toml::table calibration_meta(const FitResult& fit, const FitOptions& o,
     rows.push_back(r);
   meta.insert("rows", rows);
   meta.insert("priors", o.priors);
+  if (!o.compute_host.empty()) meta.insert("compute_host", o.compute_host);
+  if (!o.platform.empty()) meta.insert("platform", o.platform);
   meta.insert("code_version", std::string(code_version()));
   toml::array fitted, fixed;
   for (const auto& p : fit.parameters)

@@ -57,6 +57,8 @@ struct FitOptions {
   int jobs = 2; // cases recorded in parallel when the cache lacks their traces
   // what the cells come from, for the calibration file's header
   std::string target_description = "the reference table's rows (one Pentium III 1 GHz CPU)";
+  // the calibration file's [calibration] compute_host and platform (what the costs are of)
+  std::string compute_host, platform;
 };
 
 struct FitResult {

@@ -64,6 +64,8 @@ run_cases_per_process(const Scenario& sc, const RunOptions& o, const MachineSpec
     if (!o.overrides.platform.empty())
       c.args.insert(c.args.end(), {"--platform", o.overrides.platform});
     if (!o.overrides.costs.empty()) c.args.insert(c.args.end(), {"--costs", o.overrides.costs});
+    if (!o.overrides.network_values.empty())
+      c.args.insert(c.args.end(), {"--network-values", o.overrides.network_values});
     if (!o.overrides.noise.empty()) c.args.insert(c.args.end(), {"--noise", o.overrides.noise});
     if (o.overrides.seeds > 0)
       c.args.insert(c.args.end(), {"--seeds", std::to_string(o.overrides.seeds)});
@@ -199,6 +201,14 @@ nlohmann::json machine_document(const ScenarioResults& results) {
                   {"platform_file", machine.platform.file},
                   {"bandwidth_Bps", machine.platform.bandwidth_Bps},
                   {"latency_s", machine.platform.latency_s},
+                  {"network_values", machine.network_values},
+                  {"bandwidth_source", machine.bandwidth_source},
+                  {"latency_source", machine.latency_source},
+                  {"datasheet_bandwidth_Bps", machine.datasheet_bandwidth_Bps},
+                  {"datasheet_latency_s", machine.datasheet_latency_s},
+                  {"compute_host", machine.calibration.compute_host},
+                  {"warnings", machine.warnings},
+                  {"summary", machine_line(machine)},
                   {"backbone", machine.platform.backbone},
                   {"model", machine.model},
                   {"crosstraffic", results.crosstraffic},

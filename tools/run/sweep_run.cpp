@@ -377,6 +377,13 @@ private:
     docs_[i].clear();
     docs_[i].shrink_to_fit();
     nlohmann::json record{{"point", p.index}, {"values", p.values}};
+    record["machine"] = {{"platform", p.machine.platform.name},
+                         {"bandwidth_Bps", p.machine.platform.bandwidth_Bps},
+                         {"bandwidth_source", p.machine.bandwidth_source},
+                         {"latency_s", p.machine.platform.latency_s},
+                         {"latency_source", p.machine.latency_source},
+                         {"network_values", p.machine.network_values},
+                         {"model", p.machine.model}};
     record["cases"] = nlohmann::json::array();
     for (int n : p.scenario.run.n)
       for (const std::string& m : p.scenario.run.methods)

@@ -4,6 +4,7 @@
 #include "tools/run/scenario_run.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,7 +18,15 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
     listed += (i == 0 ? "" : i + 1 == models.size() ? " or " : ", ") + models[i];
   cmd->add_option("--model", o.model, "network model: " + listed + " (overrides the scenario)")
       ->check(CLI::IsMember(models));
-  cmd->add_option("--platform", o.platform, "platform name under platforms/ or a .toml path");
+  cmd->add_option("--platform", o.platform,
+                  "platform name under platforms/ or a .toml path: a what-if, at the platform's "
+                  "datasheet network unless --network-values fitted");
+  cmd->add_option("--network-values", o.network_values,
+                  "the network's latency and bandwidth: fitted (the calibration's, on the "
+                  "platform it was fitted on) or datasheet (the platform file's); default: the "
+                  "scenario's run.network_values, \"auto\": fitted on the scenario's own "
+                  "platform, datasheet under --platform")
+      ->check(CLI::IsMember({"fitted", "datasheet"}));
   // no CLI::ExistingFile: a missing file is a bad file (exit 1, named by the reader), not misuse
   cmd->add_option("--costs", o.costs, "calibration file (per-operation costs)");
   cmd->add_option("--noise", o.noise,
@@ -30,6 +39,16 @@ inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
                   "the engine, live and replayed: activities (SimGrid activities, no actor; the "
                   "default) or actors (one SimGrid actor per processor, the reference)")
       ->check(CLI::IsMember({"actors", "activities"}));
+}
+
+// What was simulated, before the results: the machine line on stdout, its warnings on stderr.
+inline void print_machine(const std::string& line, const std::vector<std::string>& warnings) {
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "{}\n", w);
+  fmt::print("{}\n", line);
+}
+inline void print_machine(const app::MachineSpec& machine) {
+  print_machine(app::machine_line(machine), machine.warnings);
 }
 
 inline void add_run_options(CLI::App* cmd, app::RunOptions& o) {

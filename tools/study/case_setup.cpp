@@ -12,6 +12,105 @@
 
 namespace sortlast::app {
 
+namespace {
+std::string megabytes(double Bps) {
+  return fmt::format("{:.1f} MB/s", Bps / 1e6);
+}
+std::string microseconds(double s) {
+  return fmt::format("{:.2f} us", s * 1e6);
+}
+
+// The network values rule. A calibration's fitted network (its [network_override]) exists for
+// one platform, the one it was fitted on; every other platform has only its datasheet values.
+// A what-if that compares platforms must therefore take the datasheet values everywhere, the
+// fitted platform included, or it compares a fitted Myrinet with a datasheet Ethernet. So:
+// - "auto" (the default): the scenario's own platform takes the fitted network (reproducing
+//   the calibration); a run made a what-if by --platform, or a sweep with a platform axis,
+//   takes every platform's datasheet values;
+// - "fitted": the fitted network wherever the calibration has one for the platform;
+// - "datasheet": the platform file's values always.
+// A sweep point's network.latency_s or network.bandwidth_Bps wins over both.
+void apply_network_values(const Scenario& sc, const RunOverrides& ov, MachineSpec& m) {
+  m.datasheet_bandwidth_Bps = m.platform.bandwidth_Bps;
+  m.datasheet_latency_s = m.platform.latency_s;
+  const std::string asked = !ov.network_values.empty() ? ov.network_values : sc.run.network_values;
+  const bool whatif = !ov.platform.empty();
+  m.network_values = asked == "auto" ? (whatif ? "datasheet" : "fitted") : asked;
+  const std::string datasheet = fmt::format("datasheet, {}", m.platform.file);
+  m.bandwidth_source = m.latency_source = datasheet;
+  const toml::table* patch =
+      ov.platform_patch ? ov.platform_patch->get_as<toml::table>("network") : nullptr;
+  const bool latency_patched = patch && patch->contains("latency_s");
+  const bool bandwidth_patched = patch && patch->contains("bandwidth_Bps");
+  const std::optional<sim::NetworkOverride>& fit = m.calibration.network;
+  const bool fit_here = fit && fit->platform == m.platform.name;
+  if (fit_here && m.network_values == "fitted") {
+    const std::string fitted = fmt::format("fitted, {}", m.calibration.file);
+    m.platform.latency_s = fit->latency_s;
+    m.platform.bandwidth_Bps = fit->bandwidth_Bps;
+    m.latency_source = m.bandwidth_source = fitted;
+  } else if (fit_here && !(latency_patched && bandwidth_patched)) {
+    m.warnings.push_back(fmt::format(
+        "warning: {}'s fitted network for {} ({}, {}) is not used: {} takes its datasheet "
+        "values ({}, {}){}",
+        m.calibration.file, fit->platform, megabytes(fit->bandwidth_Bps),
+        microseconds(fit->latency_s), m.platform.name, megabytes(m.platform.bandwidth_Bps),
+        microseconds(m.platform.latency_s),
+        asked == "auto" ? " so that platforms compare like with like (--network-values fitted "
+                          "to use it)"
+                        : ""));
+  }
+  const std::string fitted_on = !m.calibration.platform.empty() ? m.calibration.platform
+                                : fit                           ? fit->platform
+                                                                : std::string();
+  if (!fitted_on.empty() && fitted_on != m.platform.name)
+    m.warnings.push_back(fmt::format(
+        "warning: {} was fitted on {}, applied to {}: its compute costs, of {}, carry over{}",
+        m.calibration.file, fitted_on, m.platform.name,
+        m.calibration.compute_host.empty() ? "its CPU" : m.calibration.compute_host,
+        fit ? fmt::format(", its fitted network does not ({} runs at its datasheet values)",
+                          m.platform.name)
+            : ""));
+  // a sweep point's values (already in the loaded platform) win over the fitted ones
+  if (latency_patched) {
+    m.platform.latency_s = m.datasheet_latency_s;
+    m.latency_source = "sweep point";
+  }
+  if (bandwidth_patched) {
+    m.platform.bandwidth_Bps = m.datasheet_bandwidth_Bps;
+    m.bandwidth_source = "sweep point";
+  }
+}
+} // namespace
+
+std::string machine_line(const MachineSpec& m) {
+  const sim::PlatformSpec& p = m.platform;
+  auto value = [](const std::string& v, const std::string& source, const std::string& datasheet) {
+    if (source == "sweep point") return std::string("swept (each point's)");
+    return source.rfind("fitted", 0) == 0
+               ? fmt::format("{} ({}; datasheet {})", v, source, datasheet)
+               : fmt::format("{} ({})", v, source);
+  };
+  std::string topology =
+      p.topology.star() ? fmt::format("star, {} backbone", p.backbone) : p.topology.kind;
+  if (!p.simgrid_xml.empty())
+    topology = fmt::format("SimGrid XML {}, {} hosts", p.simgrid_xml, p.xml_hosts.size());
+  const std::string host =
+      m.calibration.compute_host.empty() ? std::string() : ", " + m.calibration.compute_host;
+  const std::string protocol =
+      p.mpi.ideal ? std::string("ideal")
+                  : fmt::format("{} per message, eager up to {} B", microseconds(p.mpi.overhead_s),
+                                p.mpi.eager_threshold_bytes);
+  return fmt::format(
+      "machine: {} ({}), {}; bandwidth {}, latency {}; costs {}{}; model {}; "
+      "MPI protocol {}; noise {}",
+      p.name, p.file, topology,
+      value(megabytes(p.bandwidth_Bps), m.bandwidth_source, megabytes(m.datasheet_bandwidth_Bps)),
+      value(microseconds(p.latency_s), m.latency_source, microseconds(m.datasheet_latency_s)),
+      m.calibration.file, host, m.model, protocol,
+      m.noise ? fmt::format("on ({} seeds)", m.seeds) : std::string("off"));
+}
+
 MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
   MachineSpec m;
   m.platform = sim::load_platform(ov.platform.empty() ? sc.run.platform : ov.platform,
@@ -45,13 +144,7 @@ MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {
         m.platform.simgrid_xml.empty() ? "platform.calibration"
                                        : "the platform's property sortlast.calibration"));
   m.calibration = sim::load_calibration(costs);
-  if (m.calibration.network && m.calibration.network->platform == m.platform.name) {
-    auto patched = [&](const char* key) {
-      return ov.platform_patch && (*ov.platform_patch)["network"][key].node() != nullptr;
-    };
-    if (!patched("latency_s")) m.platform.latency_s = m.calibration.network->latency_s;
-    if (!patched("bandwidth_Bps")) m.platform.bandwidth_Bps = m.calibration.network->bandwidth_Bps;
-  }
+  apply_network_values(sc, ov, m);
   for (const auto& [name, value] : ov.cost_values)
     sim::cost_parameter(m.calibration.costs, name) = value;
   m.model = sim::check_network_model(ov.model.empty() ? sc.run.model : ov.model);

@@ -37,6 +37,10 @@ struct RunOverrides {
   std::string paje;     // non-empty: write SimGrid's Paje trace of the case there
   // the engine: empty for activities (actors when a Paje trace is asked), "actors", "activities"
   std::string replay;
+  // where the network's latency and bandwidth come from: empty for the scenario's
+  // run.network_values; "fitted" (the calibration's fitted network, on the platform it was
+  // fitted on) or "datasheet" (the platform file's). See network_values_rule in case_setup.cpp.
+  std::string network_values;
   // A sweep point's machine values (sweep_file.hpp; forked cases only, never passed to a
   // `sortlast case` process): keys of the platform file's tables, and cost constants by name.
   // They win over the calibration's network override.
@@ -53,7 +57,17 @@ struct MachineSpec {
   int seeds = 1;    // noise draws per case (1 when noise is off: every draw would be the same)
   std::string paje; // SimGrid's Paje trace file (empty: none)
   sim::ReplayEngine replay = sim::ReplayEngine::Activities; // the engine, live and replayed
+  // Where the effective network values come from, for the machine line and the results:
+  // "datasheet (FILE)", "fitted (CALIBRATION)" or "sweep point".
+  std::string network_values; // the rule applied: "fitted" or "datasheet"
+  std::string bandwidth_source, latency_source;
+  double datasheet_bandwidth_Bps = 0, datasheet_latency_s = 0; // the platform file's values
+  // One line each: a calibration fitted on another platform, a fitted network not used.
+  std::vector<std::string> warnings;
 };
+// The machine in one line: platform, topology, effective network and its sources, the cost
+// file and its compute host, model, protocol and noise ("machine: myrinet2000 ...").
+std::string machine_line(const MachineSpec& machine);
 MachineSpec resolve_machine(const Scenario& scenario, const RunOverrides& overrides);
 // Throws std::invalid_argument (one line naming the platform and its file) when n processors,
 // processors_per_node a node, need more nodes or cores than the machine has: checked before

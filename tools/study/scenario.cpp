@@ -3,6 +3,7 @@
 #include "compositing/image.hpp"
 #include "compositing/memory_estimate.hpp"
 #include "compositing/method.hpp"
+#include "compositing/near_names.hpp"
 #include "compositing/schedules/registry.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "sim/model/platform.hpp"
@@ -88,10 +89,16 @@ bool read_volume(Reader& r, SceneSpec& s) {
   const bool phantom = std::find(names.begin(), names.end(), s.volume) != names.end();
   if (!phantom && s.volume != "raw" && !volume_file_kind(s.volume)) {
     std::string valid;
+    std::vector<std::string> known = names;
     for (const auto& n : names)
       valid += n + ", ";
+    for (const VolumeFileKind& kind : kVolumeFileKinds)
+      known.emplace_back(kind.name);
+    known.emplace_back("raw");
+    const std::string nearest = nearest_name(s.volume, known);
     r.fail(r.node("volume"), "volume",
-           fmt::format("'{}' is not {}raw, nrrd, metaimage, nifti or dicom", s.volume, valid));
+           fmt::format("'{}' is not {}raw, nrrd, metaimage, nifti or dicom{}", s.volume, valid,
+                       nearest.empty() ? "" : fmt::format(": did you mean {}?", nearest)));
   }
   if (phantom) s.size = phantom_default_dims(s.volume);
   if (auto size = r.get_list<int>("size", "[nx, ny, nz] of positive integers", 3); !size.empty()) {
@@ -295,6 +302,15 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   return s;
 }
 
+// "; at n = 48 these schedules run: 23swap, ..." for a message refusing n ("" when none does)
+std::string schedules_that_run(int n) {
+  const std::vector<std::string> names = schedules_for_n(n);
+  return names.empty() ? std::string()
+                       : fmt::format("; at n = {} these schedules run: {} (a method is "
+                                     "SCHEDULE-RECT-CODEC, e.g. {}-MBR-RLE)",
+                                     n, fmt::join(names, ", "), names.front());
+}
+
 // [run] methods: every name known, and every one's schedule allowing every n.
 void read_methods(Reader& r, RunSpec& run) {
   if (const toml::node* m = r.node("methods")) {
@@ -313,7 +329,7 @@ void read_methods(Reader& r, RunSpec& run) {
           make_schedule(method_by_name(*e.value<std::string>()).schedule,
                         {64, 64, v, rank_order()});
         } catch (const std::invalid_argument& err) {
-          r.fail(&e, "methods", fmt::format("n = {}: {}", v, err.what()));
+          r.fail(&e, "methods", fmt::format("n = {}: {}{}", v, err.what(), schedules_that_run(v)));
         }
       // the canonical spelling ("bslmbrc" is BSLMBRC): results and cache keys name it alike
       run.methods.push_back(method_by_name(*e.value<std::string>()).name);
@@ -345,6 +361,13 @@ void read_machine(Reader& r, const std::filesystem::path& dir, RunSpec& run) {
             "expected \"calibration\" (the calibration's seconds on any host) or \"host-speed\" "
             "(scaled by each SimGrid XML host's speed)");
     run.compute = *c;
+  }
+  if (auto v = r.get<std::string>("network_values", "\"auto\", \"fitted\" or \"datasheet\"")) {
+    require(r, "network_values", *v == "auto" || *v == "fitted" || *v == "datasheet",
+            "expected \"auto\" (fitted on the scenario's own platform, datasheet under "
+            "--platform), \"fitted\" (the calibration's fitted network where it has one) or "
+            "\"datasheet\" (the platform file's values)");
+    run.network_values = *v;
   }
   if (const toml::table* hosts = r.subtable("hosts")) {
     Reader hr(r.file(), *hosts, "run.hosts");
@@ -445,8 +468,8 @@ RunSpec read_run(const std::string& file, const toml::table& t, const SceneSpec&
       if (!is_power_of_two(v))
         r.fail(r.node("n"), "n",
                fmt::format("{} is not a power of two (the default methods are binary swap; name "
-                           "methods such as 23swap-MBR-RLE for other n)",
-                           v));
+                           "methods such as 23swap-MBR-RLE for other n){}",
+                           v, schedules_that_run(v)));
   read_machine(r, dir, run);
   r.reject_unknown();
   check_run_fits(r, dir, scene, platform_patch, run);

@@ -72,6 +72,10 @@ struct RunSpec {
   // "calibration": compute takes the calibration's seconds on any host; "host-speed": scaled by
   // the XML host's speed against the zone property sortlast.calibration_host_speed_flops
   std::string compute = "calibration";
+  // Where the network's latency and bandwidth come from: "auto" (the calibration's fitted
+  // network on the scenario's own platform, the platform file's datasheet values when
+  // --platform or a sweep's platform axis makes the run a what-if), "fitted" or "datasheet".
+  std::string network_values = "auto";
   bool crosstraffic = true;
   bool noise = false;             // the platform's [noise]: "on" | "off" (default until calibrated)
   int seeds = 1;                  // noise draws per case: results give their mean and spread

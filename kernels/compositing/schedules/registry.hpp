@@ -24,6 +24,9 @@ const std::vector<ScheduleInfo>& schedule_list();
 
 // Throws std::invalid_argument naming the valid schedules for an unknown name.
 std::unique_ptr<Schedule> make_schedule(std::string_view name, const ScheduleRequest& request);
+// The schedules that run n processors, as names a method takes ("23swap, directsend, tree,
+// radixk4x4x3" for 48): for a message that refuses an n. Each is checked by make_schedule.
+std::vector<std::string> schedules_for_n(int n);
 // The tree a schedule composites over for n processors (the decomposition must follow it).
 CompositingTree schedule_tree(std::string_view name, int n);
 

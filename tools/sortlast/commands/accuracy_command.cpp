@@ -53,6 +53,7 @@ void register_accuracy(CLI::App& app) {
     if (!o->out.empty())
       app::write_atomically(o->out,
                             [&](std::ostream& os) { os << to_json(report).dump(2) << '\n'; });
+    print_machine(report.machine, report.warnings);
     fmt::print("{}", app::format_accuracy(report));
   });
 }

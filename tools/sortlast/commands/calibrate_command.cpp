@@ -91,6 +91,9 @@ void run_calibrate(const CalibrateOptions& o, const std::string& command) {
       o.from.empty()
           ? fmt::format("the rows of {} (one Pentium III 1 GHz CPU, the study's)", o.reference)
           : fmt::format("the measured breakdowns of {} (the machine it was run on)", o.from);
+  fit.compute_host = o.from.empty() ? "Pentium III 1 GHz, the study's CPU"
+                                    : fmt::format("the machine {} was measured on", o.from);
+  fit.platform = platform.name;
   if (fit.priors.empty()) {
     if (platform.calibration.empty())
       throw std::runtime_error(

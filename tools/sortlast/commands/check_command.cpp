@@ -107,6 +107,7 @@ void register_check(CLI::App& app) {
           fmt::print("baseline {} rewritten from this run\n", e.baseline);
         }
     const auto outcomes = app::evaluate_expectations(sc.expectations, results.cases);
+    print_machine(results.machine);
     int failed = 0;
     for (const auto& r : outcomes) {
       failed += r.passed ? 0 : 1;

@@ -17,6 +17,27 @@
 
 namespace sortlast::cli {
 
+namespace {
+// What a run on the platform as a scenario's own takes instead of the datasheet values, and the
+// compute host of its costs (case_setup.cpp's network values rule); "" when nothing is known.
+std::string effective_network(const sim::PlatformSpec& p) {
+  if (p.calibration.empty()) return "";
+  sim::Calibration c;
+  try {
+    c = sim::load_calibration(p.calibration);
+  } catch (const std::exception&) {
+    return fmt::format("; costs {} unreadable", p.calibration);
+  }
+  std::string costs =
+      fmt::format("; costs {}{}", std::filesystem::path(p.calibration).filename().string(),
+                  c.compute_host.empty() ? "" : " (" + c.compute_host + ")");
+  if (!c.network || c.network->platform != p.name) return costs;
+  return fmt::format("; fitted {:.1f} MB/s {:.1f} us (its own scenarios; datasheet under "
+                     "--platform){}",
+                     c.network->bandwidth_Bps / 1e6, c.network->latency_s * 1e6, costs);
+}
+} // namespace
+
 void register_list(CLI::App& app) {
   auto platform_dir = std::make_shared<std::string>(app::source_tree_path("platforms"));
   CLI::App* cmd = app.add_subcommand(
@@ -46,8 +67,9 @@ void register_list(CLI::App& app) {
     for (const auto& f : files) {
       try { // calibration files sit beside the platforms: list only what loads as a platform
         const sim::PlatformSpec p = sim::load_platform(f.string(), *platform_dir);
-        fmt::print("  {:<22} {:>9.1f} MB/s {:>7.1f} us, up to {} nodes\n", f.stem().string(),
-                   p.bandwidth_Bps / 1e6, p.latency_s * 1e6, p.max_nodes);
+        fmt::print("  {:<22} datasheet {:>7.1f} MB/s {:>6.1f} us, up to {} nodes{}\n",
+                   f.stem().string(), p.bandwidth_Bps / 1e6, p.latency_s * 1e6, p.max_nodes,
+                   effective_network(p));
       } catch (const std::exception&) {
       }
     }

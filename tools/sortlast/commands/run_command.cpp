@@ -39,6 +39,7 @@ void register_run(CLI::App& app) {
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
     if (!out.empty())
       app::write_atomically(out, [&](std::ostream& os) { os << to_json(results).dump(2) << '\n'; });
+    print_machine(results.machine);
     print_summary(results);
     fmt::print("wall {:.1f} s{}\n", results.wall_s, out.empty() ? "" : ", results in " + out);
   });

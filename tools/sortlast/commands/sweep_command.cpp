@@ -5,6 +5,7 @@
 #include "tools/run/process_pool.hpp"
 #include "tools/run/sweep_run.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace sortlast::cli {
@@ -27,6 +28,26 @@ CLI::Validator shard_spec() {
       },
       "K/N");
 }
+// The sweep's machines, one line each (a swept value shows as "swept"), at most kShown of them,
+// and each distinct warning once.
+void print_sweep_machines(const app::SweepFile& sw) {
+  constexpr std::size_t kShown = 8;
+  std::vector<std::string> lines, warnings;
+  for (const app::SweepPoint& pt : sw.points) {
+    const std::string line = app::machine_line(pt.machine);
+    if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
+    for (const std::string& w : pt.machine.warnings)
+      if (std::find(warnings.begin(), warnings.end(), w) == warnings.end()) warnings.push_back(w);
+  }
+  for (const std::string& w : warnings)
+    fmt::print(stderr, "{}\n", w);
+  for (std::size_t i = 0; i < std::min(lines.size(), kShown); ++i)
+    fmt::print("{}\n", lines[i]);
+  if (lines.size() > kShown)
+    fmt::print("... and {} more machines (each point's in its record's \"machine\")\n",
+               lines.size() - kShown);
+}
+
 } // namespace
 
 void register_sweep(CLI::App& app) {
@@ -61,6 +82,7 @@ void register_sweep(CLI::App& app) {
                   : std::filesystem::path(o->sweep).stem().string() +
                         (run.shards > 1 ? fmt::format("-{}of{}", run.shard, run.shards) : "") +
                         ".jsonl";
+    print_sweep_machines(sw);
     const app::SweepSummary s = app::run_sweep(sw, run);
     fmt::print("{} points run{} ({} cases), wall {:.1f} s ({:.1f} s replaying: {:.2f} ms per "
                "case), results in {}\n",

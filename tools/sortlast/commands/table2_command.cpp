@@ -47,6 +47,7 @@ void register_table2(CLI::App& app) {
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
     if (!out.empty())
       app::write_atomically(out, [&](std::ostream& os) { os << file.dump(2) << '\n'; });
+    print_machine(results.machine);
     fmt::print("{}", app::format_comparison(results, comparison, ref));
     fmt::print("wall {:.1f} s{}\n", results.wall_s, out.empty() ? "" : ", results in " + out);
   });
