@@ -34,6 +34,8 @@ add_executable(sortlast-tests
   tools/test_realdata.cpp
   tools/test_scenario.cpp
   tools/test_scene.cpp
+  tools/test_sweep_summary.cpp
+  tools/test_atomic_file.cpp
 )
 # zlib: test inputs; zlib and LZ4: the codec tests' sizes, from the libraries directly
 # GDCM and libnifti2: the volume readers' test inputs, written by each format's own library
@@ -203,6 +205,12 @@ if(Python3_Interpreter_FOUND)
                    $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml
                    ${PROJECT_SOURCE_DIR}/platforms ${CMAKE_CURRENT_BINARY_DIR}/machine-lines)
   set_tests_properties(cli.machine_lines PROPERTIES LABELS unit)
+  # --volume and --transfer-function against scenarios that name the same volume and preset
+  add_test(NAME cli.scene_overrides
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/overrides-cache
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_scene_overrides.py
+                   $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scene-overrides)
+  set_tests_properties(cli.scene_overrides PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
   # A real CT series (python3-pydicom's test files) read by pydicom as the oracle.
   add_test(NAME cli.dicom_real_series
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_dicom_real_series.py

@@ -50,6 +50,7 @@ add_library(sortlast_run STATIC
   run/scenario_run.cpp
   run/sweep_file.cpp
   run/sweep_run.cpp
+  run/sweep_summary.cpp
   run/xml_probe.cpp
 )
 target_link_libraries(sortlast_run PUBLIC sortlast_study sortlast_sim sortlast_analytic)
@@ -72,7 +73,8 @@ target_link_libraries(sortlast_app INTERFACE sortlast_calibrate sortlast_accurac
 
 # The contract: the program is build/sortlast.
 file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sortlast/commands/*.cpp)
-add_executable(sortlast sortlast/main.cpp sortlast/validators.cpp ${command_sources})
+add_executable(sortlast sortlast/main.cpp sortlast/validators.cpp sortlast/python_plot.cpp
+               ${command_sources})
 target_compile_definitions(sortlast PRIVATE SORTLAST_VERSION="${PROJECT_VERSION}")
 target_link_libraries(sortlast PRIVATE sortlast_app CLI11::CLI11 fmt::fmt)
 set_target_properties(sortlast PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -10,8 +10,6 @@ cd "$(dirname "$0")/.."
 tools/setup.sh
 cmake --preset release  # CMakePresets.json: Release into build/
 cmake --build --preset release -j"${JOBS:-2}" --target sortlast  # the program only (tools/test.sh builds the tests)
-build/sortlast table2 --jobs "${JOBS:-2}"
-# the Table 2 figures, drawn by Debian's interpreter (python3-matplotlib), whatever python3 is first
-/usr/bin/python3 tools/plot.py table2 results/table2.json --png results/table2.png
-/usr/bin/python3 tools/plot.py fig9 results/table2.json --png results/fig9-table2.png
+# --png: the Table 2 figures, drawn by a Python with matplotlib (Debian's python3-matplotlib)
+build/sortlast table2 --jobs "${JOBS:-2}" --png results
 echo "figures: $(pwd)/results/table2.png (our breakdown beside the paper's), $(pwd)/results/fig9-table2.png"

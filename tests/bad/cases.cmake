@@ -421,3 +421,25 @@ bad_case(cli.network_values_unknown EXIT 2 TEXT "--network-values: measured not 
 bad_case(scenario.methods_n_refused EXIT 1
          TEXT "methods_n_refused.toml:6: run.methods: n = 48: binary swap needs n = 2^s processors (s >= 0), got n = 48; at n = 48 these schedules run: 23swap, directsend, tree, radixk8x6"
          ARGS run ${s}/methods_n_refused.toml --out @OUT@/r.json)
+
+# --- sortlast summarize: a sweep's results, nothing else -------------------------------------
+bad_case(summarize.results_not_sweep EXIT 1 TEXT "cases_empty.json:1: not a sweep's results"
+         ARGS summarize @BAD@/results/cases_empty.json)
+bad_case(summarize.missing EXIT 1 TEXT "no-such.jsonl: cannot read the sweep results"
+         ARGS summarize @BAD@/sweep/no-such.jsonl)
+bad_case(summarize.pair_unknown EXIT 1 TEXT "--pair BS,BSLMRBC: the sweep has no method BS (it has )"
+         ARGS summarize @BAD@/sweep/merge_a.jsonl --pair BS,BSLMRBC)
+
+# --- --volume and --transfer-function: the scenario on another volume or preset -------------
+bad_case(cli.volume_missing EXIT 1 TEXT "--volume @BAD@/no-such.nii.gz: no such file"
+         ARGS run ${s}/../../../scenarios/ci-check-table2.toml --volume @BAD@/no-such.nii.gz --out @OUT@/r.json)
+bad_case(cli.volume_kind EXIT 1 TEXT "--volume skul: expected a phantom"
+         ARGS render ${s}/../../../scenarios/ci-check-table2.toml --volume skul --png @OUT@/r.png)
+bad_case(cli.volume_near_miss EXIT 1 TEXT "or a DICOM series' directory (a raw volume needs a scenario's [scene.raw]): did you mean skull?"
+         ARGS timeline ${s}/../../../scenarios/ci-check-table2.toml --volume skul --n 8)
+bad_case(cli.transfer_function_near_miss EXIT 1
+         TEXT "--transfer-function ct-bones: unknown transfer function preset 'ct-bones': did you mean ct-bone?"
+         ARGS table2 --transfer-function ct-bones --out @OUT@/r.json)
+bad_case(scenario.volume_file_missing_hint EXIT 1
+         TEXT "no-such-volume.nrrd: cannot open volume file (no such file): tools/get-ct.sh makes a real head CT"
+         ARGS run @BAD@/volume/nrrd_missing.toml --out @OUT@/r.json)

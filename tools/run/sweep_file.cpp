@@ -454,9 +454,8 @@ SweepPoint expand_point(const RawPoint& p, std::size_t i, const std::string& pat
     pt.scenario = it->second;
     // a sweep over platforms is a what-if: under the "auto" rule every platform takes its
     // datasheet network, so its points compare like with like (case_setup.cpp)
-    if (std::find(sw.keys.begin(), sw.keys.end(), "platform") != sw.keys.end() &&
-        pt.scenario.run.network_values == "auto")
-      pt.overrides.network_values = "datasheet";
+    pt.overrides.platform_whatif =
+        std::find(sw.keys.begin(), sw.keys.end(), "platform") != sw.keys.end();
     pt.machine = resolve_machine(pt.scenario, pt.overrides); // the machine's values, checked
     for (int n : pt.scenario.run.n)
       check_fits(pt.machine, n, pt.scenario.run.processors_per_node);

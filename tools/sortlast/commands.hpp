@@ -13,6 +13,8 @@ namespace sortlast::cli {
 // `sortlast check` found an expectation that does not hold: it has printed the lines; main exits 1
 // with nothing more.
 struct CheckFailed {};
+// A child (tools/plot.py) failed and has printed its one line: main exits 1 with nothing more.
+struct ChildReported {};
 
 // Rejects values that are not 2^s (binary swap needs them), at parse time, so misuse exits 2.
 CLI::Validator power_of_two();

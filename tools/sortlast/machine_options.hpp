@@ -2,6 +2,7 @@
 // Options every simulating command shares: overrides of the scenario's machine, cache, jobs.
 #include "sim/model/platform.hpp"
 #include "tools/run/scenario_run.hpp"
+#include "tools/study/scenario.hpp"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -10,6 +11,16 @@
 #include <vector>
 
 namespace sortlast::cli {
+
+// --volume and --transfer-function: the scenario's scene on your own data or another preset.
+inline void add_scene_options(CLI::App* cmd, app::SceneOverrides& o) {
+  cmd->add_option("--volume", o.volume,
+                  "the volume instead of the scenario's: a phantom name, a .nrrd/.nhdr, .mha/.mhd "
+                  "or .nii/.nii.gz file, or a DICOM series' directory");
+  cmd->add_option(
+      "--transfer-function", o.transfer_function,
+      "a transfer-function preset instead of the scenario's (sortlast list names them)");
+}
 
 inline void add_machine_options(CLI::App* cmd, app::RunOverrides& o) {
   const std::vector<std::string> models = sim::network_model_names();

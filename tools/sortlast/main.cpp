@@ -44,6 +44,8 @@ int run(int argc, char** argv) {
     return 2;
   } catch (const sortlast::cli::CheckFailed&) {
     return 1;
+  } catch (const sortlast::cli::ChildReported&) {
+    return 1;
   } catch (const sortlast::app::Interrupted& e) {
     fmt::print(stderr, "sortlast: {}\n", e.what());
     return e.exit_code();

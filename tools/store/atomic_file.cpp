@@ -41,8 +41,22 @@ private:
 };
 } // namespace
 
+namespace {
+// A device, pipe or socket there (/dev/null, /dev/stdout, a FIFO): renaming over it would put a
+// file in its place, so it is written in place instead (or refused, where only a path will do).
+bool special_file(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  return !ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) &&
+         !std::filesystem::is_directory(st);
+}
+} // namespace
+
 void write_atomically_via_path(const std::string& path,
                                const std::function<void(const std::string&)>& write_to) {
+  if (special_file(path))
+    throw std::runtime_error(
+        fmt::format("{}: not a regular file (a device or pipe): expected a file to write", path));
   const auto parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
   const std::string tmp = temporary_for(path);
@@ -58,6 +72,14 @@ void write_atomically_via_path(const std::string& path,
 }
 
 void write_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  if (special_file(path)) { // nothing to replace atomically: the bytes go to the device
+    std::ofstream out(path, std::ios::binary);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));
+    write(out);
+    out.flush();
+    if (!out) throw std::runtime_error(fmt::format("{}: write failed", path));
+    return;
+  }
   write_atomically_via_path(path, [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(fmt::format("{}: cannot write", path));

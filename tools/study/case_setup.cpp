@@ -34,7 +34,7 @@ void apply_network_values(const Scenario& sc, const RunOverrides& ov, MachineSpe
   m.datasheet_bandwidth_Bps = m.platform.bandwidth_Bps;
   m.datasheet_latency_s = m.platform.latency_s;
   const std::string asked = !ov.network_values.empty() ? ov.network_values : sc.run.network_values;
-  const bool whatif = !ov.platform.empty();
+  const bool whatif = !ov.platform.empty() || ov.platform_whatif;
   m.network_values = asked == "auto" ? (whatif ? "datasheet" : "fitted") : asked;
   const std::string datasheet = fmt::format("datasheet, {}", m.platform.file);
   m.bandwidth_source = m.latency_source = datasheet;
@@ -56,9 +56,11 @@ void apply_network_values(const Scenario& sc, const RunOverrides& ov, MachineSpe
         m.calibration.file, fit->platform, megabytes(fit->bandwidth_Bps),
         microseconds(fit->latency_s), m.platform.name, megabytes(m.platform.bandwidth_Bps),
         microseconds(m.platform.latency_s),
-        asked == "auto" ? " so that platforms compare like with like (--network-values fitted "
-                          "to use it)"
-                        : ""));
+        asked != "auto"      ? ""
+        : ov.platform_whatif ? " so that the sweep's platforms compare like with like "
+                               "(run.network_values = \"fitted\" to use it)"
+                             : " so that platforms compare like with like (--network-values "
+                               "fitted to use it)"));
   }
   const std::string fitted_on = !m.calibration.platform.empty() ? m.calibration.platform
                                 : fit                           ? fit->platform
@@ -108,7 +110,8 @@ std::string machine_line(const MachineSpec& m) {
       value(megabytes(p.bandwidth_Bps), m.bandwidth_source, megabytes(m.datasheet_bandwidth_Bps)),
       value(microseconds(p.latency_s), m.latency_source, microseconds(m.datasheet_latency_s)),
       m.calibration.file, host, m.model, protocol,
-      m.noise ? fmt::format("on ({} seeds)", m.seeds) : std::string("off"));
+      m.noise ? fmt::format("on ({} seed{})", m.seeds, m.seeds == 1 ? "" : "s")
+              : std::string("off"));
 }
 
 MachineSpec resolve_machine(const Scenario& sc, const RunOverrides& ov) {

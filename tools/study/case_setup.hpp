@@ -41,6 +41,7 @@ struct RunOverrides {
   // run.network_values; "fitted" (the calibration's fitted network, on the platform it was
   // fitted on) or "datasheet" (the platform file's). See network_values_rule in case_setup.cpp.
   std::string network_values;
+  bool platform_whatif = false; // a sweep over platforms: a what-if, like --platform
   // A sweep point's machine values (sweep_file.hpp; forked cases only, never passed to a
   // `sortlast case` process): keys of the platform file's tables, and cost constants by name.
   // They win over the calibration's network override.

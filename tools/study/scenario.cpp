@@ -13,6 +13,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 namespace sortlast::app {
@@ -499,6 +500,56 @@ void apply_transfer_function_preset(SceneSpec& scene, const std::string& name) {
   scene.tf_preset = name;
   scene.transfer_function = preset.points();
   scene.tf_units = preset.units();
+}
+
+void apply_scene_overrides(Scenario& sc, const SceneOverrides& o) {
+  SceneSpec& s = sc.scene;
+  if (!o.volume.empty()) {
+    const auto& phantoms = phantom_names();
+    const std::filesystem::path p(o.volume);
+    const std::string name = p.filename().string();
+    auto ends = [&](const std::string& sfx) {
+      return name.size() > sfx.size() &&
+             name.compare(name.size() - sfx.size(), sfx.size(), sfx) == 0;
+    };
+    std::string kind;
+    if (std::find(phantoms.begin(), phantoms.end(), o.volume) != phantoms.end())
+      kind = o.volume;
+    else if (std::filesystem::is_directory(p))
+      kind = "dicom";
+    else if (ends(".nrrd") || ends(".nhdr"))
+      kind = "nrrd";
+    else if (ends(".mha") || ends(".mhd"))
+      kind = "metaimage";
+    else if (ends(".nii") || ends(".nii.gz"))
+      kind = "nifti";
+    if (kind.empty()) {
+      const std::string nearest = nearest_name(o.volume, phantoms);
+      throw std::invalid_argument(fmt::format(
+          "--volume {}: expected a phantom ({}), a .nrrd/.nhdr, .mha/.mhd or .nii/.nii.gz file, "
+          "or a DICOM series' directory (a raw volume needs a scenario's [scene.raw]){}",
+          o.volume, fmt::join(phantoms, ", "),
+          nearest.empty() ? "" : fmt::format(": did you mean {}?", nearest)));
+    }
+    const bool phantom = volume_file_kind(kind) == nullptr;
+    if (!phantom && !std::filesystem::exists(p))
+      throw std::invalid_argument(fmt::format("--volume {}: no such file", o.volume));
+    s.volume = kind;
+    s.size = phantom ? phantom_default_dims(kind) : std::array<int, 3>{0, 0, 0};
+    s.volume_file =
+        phantom ? std::string() : std::filesystem::absolute(p).lexically_normal().string();
+    s.raw = RawSpec{};
+    s.rescale.reset(); // the scenario's was for its own file
+    s.value_max = 0.0f;
+  }
+  if (!o.transfer_function.empty()) {
+    try {
+      apply_transfer_function_preset(s, o.transfer_function);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          fmt::format("--transfer-function {}: {}", o.transfer_function, e.what()));
+    }
+  }
 }
 
 std::string source_tree_path(const std::string& relative) {

@@ -100,6 +100,15 @@ std::string frame_refusal(const SceneSpec& scene, int n);
 // throws std::invalid_argument for an unknown name.
 void apply_transfer_function_preset(SceneSpec& scene, const std::string& name);
 
+// --volume and --transfer-function: the scenario's scene on another volume or preset.
+struct SceneOverrides {
+  std::string volume;            // a phantom name, a .nrrd/.nhdr, .mha/.mhd, .nii/.nii.gz file
+                                 // or a DICOM series' directory (empty: the scenario's)
+  std::string transfer_function; // a preset name (empty: the scenario's)
+};
+// Throws std::invalid_argument "--volume FILE: what was expected" (or --transfer-function's).
+void apply_scene_overrides(Scenario& scenario, const SceneOverrides& overrides);
+
 // `patch` replaces keys of the file before it is read (a sweep point's values, e.g.
 // {run = {n = [64]}}); `platform_patch` is applied to the platform file when the platform is
 // checked (sim::load_platform). Patched values are validated like the file's own.

@@ -33,7 +33,16 @@ namespace {
 constexpr const char* kCacheMagic = "SORTLAST-SUBIMAGES 2";
 const RenderSettings kSettings{}; // defaults; step comes from the scene
 
+// A volume file that is not there, and how to get a real one.
+std::runtime_error missing_volume(const std::string& file) {
+  return std::runtime_error(
+      fmt::format("{}: cannot open volume file (no such file): tools/get-ct.sh makes a real head "
+                  "CT, data/cranium-ct.nrrd, and --volume FILE runs any scenario on it",
+                  file));
+}
+
 std::string file_content_hash(const std::string& file) {
+  if (!std::filesystem::exists(file)) throw missing_volume(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) // worded as the volume readers word it (voxel_decode.hpp)
     throw std::runtime_error(
@@ -82,6 +91,9 @@ bool SceneRenderer::from_file() const {
 
 const Volume& SceneRenderer::volume() {
   if (!volume_) {
+    // a shipped scenario whose data is not here: say how to get it (the readers' message first)
+    const std::string& file = scene_.volume == "raw" ? scene_.raw.file : scene_.volume_file;
+    if (from_file() && !std::filesystem::exists(file)) throw missing_volume(file);
     if (scene_.volume == "raw")
       volume_ = std::make_unique<Volume>(load_raw(scene_.raw));
     else if (scene_.volume == "nrrd")

@@ -1,6 +1,7 @@
 // `sortlast render SCENARIO.toml`: render one view of a scenario's scene for n processors,
 // composite the subimages with the serial reference, and report the scene's sparsity.
 #include "tools/sortlast/commands.hpp"
+#include "tools/sortlast/machine_options.hpp"
 #include "tools/store/code_version.hpp"
 
 #include "compositing/reference.hpp"
@@ -23,11 +24,13 @@ struct RenderOptions {
   std::string png, json;
   bool no_cache = false;
   std::string cache_dir = app::default_cache_directory(); // as every command (README)
+  app::SceneOverrides scene;
 };
 
 void run_render(const RenderOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  const app::Scenario sc = app::load_scenario(o.scenario);
+  app::Scenario sc = app::load_scenario(o.scenario);
+  app::apply_scene_overrides(sc, o.scene);
   const int n = o.n > 0 ? o.n : sc.run.n.front();
   if (const std::string refusal = app::frame_refusal(sc.scene, n); !refusal.empty())
     throw CLI::ValidationError("--n", refusal);
@@ -90,6 +93,7 @@ void register_render(CLI::App& app) {
   CLI::App* cmd =
       app.add_subcommand("render", "Render one view of a scenario's scene and report its sparsity");
   cmd->add_option("scenario", opts->scenario, "scenario file (TOML)")->required();
+  add_scene_options(cmd, opts->scene);
   cmd->add_option("--n", opts->n, "processors (overrides the scenario)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--view", opts->view, "view index in the sweep")->check(view_index());

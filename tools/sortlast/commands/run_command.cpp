@@ -12,6 +12,7 @@ namespace {
 struct RunCommandOptions {
   std::string scenario, out;
   app::RunOptions run;
+  app::SceneOverrides scene;
 };
 
 void print_summary(const app::ScenarioResults& results) {
@@ -32,16 +33,21 @@ void register_run(CLI::App& app) {
   cmd->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
   cmd->add_option("--out", o->out,
                   "results file (default: the scenario's [output] json, else none)");
+  add_scene_options(cmd, o->scene);
   add_run_options(cmd, o->run);
   cmd->callback([o] {
-    const app::Scenario sc = app::load_scenario(o->scenario);
+    app::Scenario sc = app::load_scenario(o->scenario);
+    app::apply_scene_overrides(sc, o->scene);
     const app::ScenarioResults results = app::run_scenario(sc, o->run);
     const std::string out = !o->out.empty() ? o->out : sc.run.output;
     if (!out.empty())
       app::write_atomically(out, [&](std::ostream& os) { os << to_json(results).dump(2) << '\n'; });
     print_machine(results.machine);
     print_summary(results);
-    fmt::print("wall {:.1f} s{}\n", results.wall_s, out.empty() ? "" : ", results in " + out);
+    fmt::print("wall {:.1f} s, {}\n", results.wall_s,
+               out.empty() ? "no results file written (--out FILE, or [output] json in the "
+                             "scenario)"
+                           : "results in " + out);
   });
 }
 

@@ -4,6 +4,7 @@
 
 #include "tools/run/process_pool.hpp"
 #include "tools/run/sweep_run.hpp"
+#include "tools/run/sweep_summary.hpp"
 
 #include <algorithm>
 #include <fmt/format.h>
@@ -13,6 +14,7 @@ namespace sortlast::cli {
 namespace {
 struct SweepCommandOptions {
   std::string sweep, out, shard, replay;
+  bool summary = false;
   app::SweepOptions run;
 };
 
@@ -66,6 +68,8 @@ void register_sweep(CLI::App& app) {
   cmd->add_option("--cache-dir", o->run.cache.directory, "subimage and work-trace cache")
       ->capture_default_str();
   cmd->add_flag("--quiet", o->run.quiet, "no progress on stderr");
+  cmd->add_flag("--summary", o->summary,
+                "then print the results as `sortlast summarize` does (the points in the file)");
   cmd->add_option("--replay", o->replay,
                   "engine: activities (SimGrid activities, no actor; the default) or actors (the "
                   "reference)")
@@ -90,6 +94,7 @@ void register_sweep(CLI::App& app) {
                s.points_resumed ? fmt::format(", {} kept from before", s.points_resumed) : "",
                s.cases_run, s.wall_s, s.replay_wall_s,
                s.cases_run ? 1e3 * s.replay_wall_s / double(s.cases_run) : 0.0, run.out);
+    if (o->summary) fmt::print("\n{}", app::format_summary(app::summarize_sweep(run.out)));
   });
 }
 

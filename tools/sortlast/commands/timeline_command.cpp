@@ -3,6 +3,7 @@
 // with tools/plot.py, --chrome-trace writes them for Perfetto's UI and chrome://tracing.
 #include "tools/sortlast/commands.hpp"
 #include "tools/sortlast/machine_options.hpp"
+#include "tools/sortlast/python_plot.hpp"
 
 #include "tools/run/case_runner.hpp"
 #include "tools/store/atomic_file.hpp"
@@ -21,6 +22,7 @@ struct TimelineOptions {
   app::CaseSpec spec;
   app::RunOverrides overrides;
   app::CacheOptions cache;
+  app::SceneOverrides scene;
 };
 
 nlohmann::json timeline_json(const app::Scenario& sc, const TimelineOptions& o,
@@ -69,7 +71,7 @@ void register_timeline(CLI::App& app) {
   cmd->add_option("--n", o->spec.n, "processors (default 32, as the study's figure)")
       ->check(CLI::Range(1, 4096));
   cmd->add_option("--view", o->spec.view, "view index in the sweep")->check(view_index());
-  cmd->add_option("--json", o->json, "write the intervals as JSON (default: timeline.json)");
+  cmd->add_option("--json", o->json, "write the intervals as JSON (default: not written)");
   cmd->add_option("--png", o->png, "also draw them (tools/plot.py timeline, python3-matplotlib)");
   cmd->add_option("--chrome-trace", o->chrome,
                   "also write the Trace Event Format (JSON) for Perfetto's UI or chrome://tracing: "
@@ -78,12 +80,13 @@ void register_timeline(CLI::App& app) {
                   "also write SimGrid's Paje trace of the actors' states (for Vite or Paje)");
   cmd->add_option("--cache-dir", o->cache.directory, "subimage and work-trace cache")
       ->capture_default_str();
+  add_scene_options(cmd, o->scene);
   add_machine_options(cmd, o->overrides);
   o->spec.method = "BS";
   o->spec.n = 32;
-  o->json = "timeline.json";
   cmd->callback([o] {
-    const app::Scenario sc = app::load_scenario(o->scenario);
+    app::Scenario sc = app::load_scenario(o->scenario);
+    app::apply_scene_overrides(sc, o->scene);
     if (const std::string refusal = app::frame_refusal(sc.scene, o->spec.n); !refusal.empty())
       throw CLI::ValidationError("--n", refusal);
     if (o->spec.view >= sc.scene.sweep.views)
@@ -95,7 +98,13 @@ void register_timeline(CLI::App& app) {
     const app::SimulatedCase run =
         app::simulate_prepared(sc, machine, prepared, renderer, o->cache);
     const nlohmann::json j = timeline_json(sc, *o, run);
-    app::write_atomically(o->json, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
+    // no file that was not asked for: --png alone draws from a temporary one beside the figure
+    const std::string json =
+        !o->json.empty() ? o->json
+        : o->png.empty() ? std::string()
+                         : std::filesystem::path(o->png).replace_extension(".tmp.json").string();
+    if (!json.empty())
+      app::write_atomically(json, [&](std::ostream& os) { os << j.dump(1) << '\n'; });
     if (!o->chrome.empty()) {
       nlohmann::json about = j;
       about.erase("processors");
@@ -106,17 +115,20 @@ void register_timeline(CLI::App& app) {
                             about);
       app::write_atomically(o->chrome, [&](std::ostream& os) { os << trace.dump() << '\n'; });
     }
+    print_machine(machine);
     // the breakdown the intervals add up to, for the reader
-    fmt::print("{} n = {} view {}: T_all {:.2f} ms; intervals in {}\n", o->spec.method, o->spec.n,
-               o->spec.view, j["t_all_ms"].get<double>(), o->json);
+    fmt::print("{} n = {} view {}: T_all {:.2f} ms; {}\n", o->spec.method, o->spec.n, o->spec.view,
+               j["t_all_ms"].get<double>(),
+               o->json.empty() ? "intervals not written (--json FILE writes them)"
+                               : "intervals in " + o->json);
     if (!o->png.empty()) {
-      const std::string python =
-          std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-      const std::string command =
-          fmt::format("'{}' '{}' timeline '{}' --png '{}'", python,
-                      app::source_tree_path("tools/plot.py"), o->json, o->png);
-      if (std::system(command.c_str()) != 0)
-        throw std::runtime_error(fmt::format("{}: drawing failed ({})", o->png, command));
+      struct Remove { // the temporary intervals, also when drawing fails
+        std::string file;
+        ~Remove() {
+          if (!file.empty()) std::filesystem::remove(file);
+        }
+      } remove{o->json.empty() ? json : std::string()};
+      run_plot({"timeline", json, "--png", o->png});
     }
   });
 }
