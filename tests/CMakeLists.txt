@@ -264,6 +264,18 @@ if(TARGET sortlast-mpi)
 endif()
 
 if(TARGET sortlast-mpi)
+  # against a real Slurm: a throw-away one-node cluster on this machine (as root, free ports, a
+  # temporary folder), a 4-shard sweep array and its merge (also with one task cancelled
+  # mid-run and resubmitted), and sortlast-mpi at 2 ranks under srun --mpi=pmix; skipped (77)
+  # where the daemons cannot start (tests/support/check_slurm.sh)
+  add_test(NAME slurm.array_and_mpi
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/support/check_slurm.sh $<TARGET_FILE:sortlast>
+                   $<TARGET_FILE:sortlast-mpi> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+  set_tests_properties(slurm.array_and_mpi PROPERTIES LABELS slurm SKIP_RETURN_CODE 77
+                       TIMEOUT 300)
+endif()
+
+if(TARGET sortlast-mpi)
   # a prediction checked against a real run, end to end at 2 ranks on the CI scenario: the host
   # calibration, both ping-pongs, the prediction, one measured run and the table
   # (tools/validate-mpi.sh, docs/validation.md)

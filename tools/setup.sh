@@ -23,6 +23,8 @@ packages=(
   libnifti2-dev           # NIfTI-1/2 volumes (kernels/scene/io/nifti_io.cpp)
   python3-pydicom         # a real CT series (its test files) and the DICOM test's oracle
   libopenmpi-dev openmpi-bin  # Open MPI: build/sortlast-mpi and its tests (mpirun)
+  slurm-wlm munge         # the slurm test: a one-node Slurm on this machine (tools/slurm/local-cluster.sh)
+  libpmix-dev             # libpmix.so for Slurm's PMIx plugin: srun --mpi=pmix starts Open MPI ranks
   libbenchmark-dev        # Google Benchmark (build/sortlast-bench)
   python3-matplotlib      # plots
   python3-jsonschema      # tests/support/check_chrome_trace.py: the Trace Event Format schema

@@ -5,7 +5,7 @@
 #      files changed since the previous commit; it fails fast, before the long passes,
 #   3. configures and builds the `release` preset (CMakePresets.json: a unity build, 45 % less
 #      compile time on 2 cores) into build/ and runs every CTest test (labels: unit, scenario,
-#      heavy, mpi, realdata),
+#      heavy, mpi, realdata, slurm: a throw-away one-node Slurm on this machine),
 #   4. builds the `asan-fuzz` preset (clang, AddressSanitizer + UBSan at -O1, the libFuzzer
 #      targets; no benchmarks, no MPI backend: their tests are not in this pass) into
 #      build-asan/, and runs the `unit` tests and every fuzz target for a fixed budget (label
