@@ -179,6 +179,11 @@ set_tests_properties(scenario.check_schedules PROPERTIES LABELS scenario)
 
 # `sortlast timeline --chrome-trace` against the Trace Event Format's schema and the timeline it
 # draws (skipped without python3-jsonschema).
+# progress lines on a terminal only (script(1) gives the test one)
+add_test(NAME cli.progress_tty
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/support/check_progress_tty.sh $<TARGET_FILE:sortlast>
+                 ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml ${CMAKE_CURRENT_BINARY_DIR}/progress-tty)
+set_tests_properties(cli.progress_tty PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 # Debian's python3 first: tools/setup.sh installs the modules these checks import there
 # (python3-jsonschema, python3-pydicom), not into a python that comes earlier on PATH.
 if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)

@@ -31,6 +31,7 @@ target_link_libraries(sortlast_store PUBLIC sortlast_compositing fmt::fmt PRIVAT
 
 add_library(sortlast_study STATIC
   study/case_setup.cpp study/case_result.cpp
+  study/progress_line.cpp
   study/chrome_trace.cpp
   study/reference_table.cpp
   study/expectations.cpp

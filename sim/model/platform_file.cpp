@@ -188,7 +188,9 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
                     "smpi_lat_factor", "bandwidth_range_Bps", "latency_range_s", "bounds_source"});
   PlatformSpec s;
   s.file = file;
-  s.name = (*pt)["name"].value_or(std::filesystem::path(file).stem().string());
+  // strings are typed like the numbers: `name = 5` is refused, not read as the file's stem
+  s.name =
+      p.get<std::string>("name", "a string").value_or(std::filesystem::path(file).stem().string());
   if (root.get("topology")) s.topology = read_topology(top);
   if (s.topology.star()) {
     s.max_nodes = count(p, "max_nodes");
@@ -208,13 +210,13 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   }
   s.cores_per_node = count(p, "cores_per_node");
   s.host_speed_flops = p.positive("host_speed_flops");
-  s.calibration = (*pt)["calibration"].value_or(std::string());
+  s.calibration = p.get<std::string>("calibration", "a calibration file name").value_or("");
   if (!s.calibration.empty())
     s.calibration =
         (std::filesystem::path(file).parent_path() / s.calibration).lexically_normal().string();
   s.bandwidth_Bps = n.positive("bandwidth_Bps");
   s.latency_s = n.positive("latency_s");
-  s.backbone = (*nt)["backbone"].value_or(std::string("FATPIPE"));
+  s.backbone = n.get<std::string>("backbone", "FATPIPE or SHARED").value_or("FATPIPE");
   if (s.backbone != "FATPIPE" && s.backbone != "SHARED")
     n.fail(n.node("backbone"), "backbone",
            fmt::format("'{}', expected FATPIPE or SHARED", s.backbone));
@@ -225,9 +227,9 @@ PlatformSpec load_platform(const std::string& name_or_path, const std::string& p
   s.loopback_latency_s = n.positive("loopback_latency_s");
   s.bandwidth_range_Bps = range(n, "bandwidth_range_Bps");
   s.latency_range_s = range(n, "latency_range_s");
-  s.network_bounds_source = (*nt)["bounds_source"].value_or(std::string());
-  s.smpi_bw_factor = (*nt)["smpi_bw_factor"].value_or(std::string());
-  s.smpi_lat_factor = (*nt)["smpi_lat_factor"].value_or(std::string());
+  s.network_bounds_source = n.get<std::string>("bounds_source", "a string").value_or("");
+  s.smpi_bw_factor = n.get<std::string>("smpi_bw_factor", "\"size:factor;...\"").value_or("");
+  s.smpi_lat_factor = n.get<std::string>("smpi_lat_factor", "\"size:factor;...\"").value_or("");
   if (root.get("noise")) s.noise = read_noise(top);
   if (root.get("mpi")) s.mpi = read_protocol(top);
   return s;

@@ -174,6 +174,7 @@ foreach(c
     "latency_nan|latency_nan.plat.toml:10: network.latency_s: expected a positive number"
     "bandwidth_inf|bandwidth_inf.plat.toml:9: network.bandwidth_Bps: expected a positive number"
     "unknown_key|unknown_key.plat.toml:13: network.jumbo_frames: unknown key"
+    "name_wrong_type|name_wrong_type.plat.toml:2: platform.name: expected a string"
     "unknown_table|unknown_table.plat.toml:14: switch: unknown key"
     "no_network|no_network.plat.toml: needs tables [platform] and [network]"
     "truncated|truncated.plat.toml:"

@@ -1,5 +1,7 @@
 #include "tools/study/scene.hpp"
 
+#include "tools/study/progress_line.hpp"
+
 #include "scene/io/volume_io.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "tools/store/checked_file.hpp"
@@ -94,6 +96,10 @@ const Volume& SceneRenderer::volume() {
     // a shipped scenario whose data is not here: say how to get it (the readers' message first)
     const std::string& file = scene_.volume == "raw" ? scene_.raw.file : scene_.volume_file;
     if (from_file() && !std::filesystem::exists(file)) throw missing_volume(file);
+    const ProgressLine line(from_file()
+                                ? fmt::format("reading volume {}", file)
+                                : fmt::format("building phantom {} ({} x {} x {})", scene_.volume,
+                                              scene_.size[0], scene_.size[1], scene_.size[2]));
     if (scene_.volume == "raw")
       volume_ = std::make_unique<Volume>(load_raw(scene_.raw));
     else if (scene_.volume == "nrrd")
@@ -244,7 +250,10 @@ RenderedView SceneRenderer::render(const CompositingTree& tree, int view) {
     caster_ =
         std::make_unique<SegmentedRayCaster>(volume(), transfer_function(), render_settings());
   const auto t1 = clock::now();
-  out.subimages = caster_->render(out.camera, kd, &out.stats);
+  {
+    const ProgressLine line(fmt::format("rendering view {} at n = {}", view, n));
+    out.subimages = caster_->render(out.camera, kd, &out.stats);
+  }
   out.volume_wall_s = std::chrono::duration<double>(t1 - t0).count();
   out.render_wall_s = std::chrono::duration<double>(clock::now() - t1).count();
   if (cache_.enabled)
