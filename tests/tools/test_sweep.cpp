@@ -125,6 +125,18 @@ TEST_CASE("sweep grid: cross product in the order written, ranges, tied keys, po
   CHECK(zip.points[2].scenario.scene.sweep.views == 3);
 }
 
+TEST_CASE("sweep: a list as a point's n or method runs that list at the point", "[sweep]") {
+  const TempDir dir("sweep-lists");
+  // n = [[2, 4], [8]]: the first point runs n = 2 and 4, the second n = 8 (once refused as
+  // "run.n: expected a list of processor counts")
+  const auto sw = load_sweep(dir.write(
+      "l.toml", sweep_text("[grid]\nn = [[2, 4], [8]]\nmethod = [[\"BS\", \"BSLC\"]]\n")));
+  REQUIRE(sw.points.size() == 2);
+  CHECK(sw.points[0].scenario.run.n == std::vector<int>{2, 4});
+  CHECK(sw.points[1].scenario.run.n == std::vector<int>{8});
+  CHECK(sw.points[0].scenario.run.methods == std::vector<std::string>{"BS", "BSLC"});
+}
+
 TEST_CASE("bad sweep files fail before anything runs, naming file, line and key", "[sweep]") {
   const TempDir dir("sweep-bad");
   auto bad = [&](const std::string& body) {

@@ -88,6 +88,8 @@ void insert_value(toml::table& t, const std::string& key, const nlohmann::json& 
           inner.push_back(e.get<std::int64_t>());
         else if (e.is_number())
           inner.push_back(e.get<double>());
+        else if (e.is_string())
+          inner.push_back(e.get<std::string>());
         else
           inner.push_back(e.dump());
       a.push_back(std::move(inner));
@@ -95,7 +97,9 @@ void insert_value(toml::table& t, const std::string& key, const nlohmann::json& 
     return a;
   };
   toml::array one = node(v);
-  if (as_list)
+  if (as_list && v.is_array()) // n = [[8, 16], [32]]: a point's own list (the first runs 8 and 16)
+    t.insert_or_assign(key, std::move(*one.get(0)->as_array()));
+  else if (as_list)
     t.insert_or_assign(key, std::move(one));
   else if (!one.empty())
     t.insert_or_assign(key, *one.get(0));

@@ -4,6 +4,7 @@
 
 #include "tools/store/atomic_file.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace sortlast::cli {
@@ -16,12 +17,15 @@ struct RunCommandOptions {
 };
 
 void print_summary(const app::ScenarioResults& results) {
-  fmt::print("{:<8} {:>5} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}   {}\n", "method", "n", "T_cpy",
+  std::size_t w = 8; // the longest method name (bswap-interleaved-MBR-zlib)
+  for (const app::CaseResult& c : results.cases)
+    w = std::max(w, c.method.size());
+  fmt::print("{:<{}} {:>5} {:>8} {:>8} {:>8} {:>8} {:>8} {:>9}   {}\n", "method", w, "n", "T_cpy",
              "T_syn", "T_com", "T_cal", "T_fin", "T_all", "(ms, mean over processors and views)");
   for (const app::CaseResult& c : results.cases) {
     const app::BreakdownMs& b = c.breakdown_ms;
-    fmt::print("{:<8} {:>5} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}\n", c.method, c.n,
-               b[0], b[1], b[2], b[3], b[4], b[5]);
+    fmt::print("{:<{}} {:>5} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f}\n", c.method, w,
+               c.n, b[0], b[1], b[2], b[3], b[4], b[5]);
   }
 }
 } // namespace
