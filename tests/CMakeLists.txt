@@ -216,6 +216,13 @@ if(Python3_Interpreter_FOUND)
                    ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_scene_overrides.py
                    $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/scene-overrides)
   set_tests_properties(cli.scene_overrides PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+  # sortlast plot crossover on one- and two-axis sweeps, its refusals, and summarize's CSV
+  add_test(NAME cli.plot_crossover
+           COMMAND ${CMAKE_COMMAND} -E env SORTLAST_CACHE_DIR=${CMAKE_CURRENT_BINARY_DIR}/plot-cache
+                   ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_plot_crossover.py
+                   $<TARGET_FILE:sortlast> ${PROJECT_SOURCE_DIR}/scenarios/ci-check-table2.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/plot-crossover)
+  set_tests_properties(cli.plot_crossover PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
   # A real CT series (python3-pydicom's test files) read by pydicom as the oracle.
   add_test(NAME cli.dicom_real_series
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/support/check_dicom_real_series.py
