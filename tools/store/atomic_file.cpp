@@ -89,4 +89,9 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
   });
 }
 
+RemovedAtExit::~RemovedAtExit() {
+  std::error_code ignored; // a destructor must not throw
+  if (!file_.empty()) std::filesystem::remove(file_, ignored);
+}
+
 } // namespace sortlast::app

@@ -4,6 +4,7 @@
 #include <functional>
 #include <iosfwd>
 #include <string>
+#include <utility>
 
 namespace sortlast::app {
 
@@ -13,5 +14,18 @@ void write_atomically(const std::string& path, const std::function<void(std::ost
 // For writers that need a path of their own (libpng): write_to(temporary_path), then rename.
 void write_atomically_via_path(const std::string& path,
                                const std::function<void(const std::string&)>& write_to);
+
+// A temporary file that goes when the scope ends, also on an exception ("" : none): the input
+// a command writes only for a child to read (a results file for tools/plot.py).
+class RemovedAtExit {
+public:
+  explicit RemovedAtExit(std::string file) : file_(std::move(file)) {}
+  ~RemovedAtExit();
+  RemovedAtExit(const RemovedAtExit&) = delete;
+  RemovedAtExit& operator=(const RemovedAtExit&) = delete;
+
+private:
+  std::string file_;
+};
 
 } // namespace sortlast::app

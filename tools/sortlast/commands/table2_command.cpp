@@ -31,12 +31,7 @@ void draw_figures(const nlohmann::json& results, const std::string& out, const s
       !out.empty() ? out : (std::filesystem::path(dir) / ".table2-results.tmp.json").string();
   if (out.empty())
     app::write_atomically(source, [&](std::ostream& os) { os << results.dump() << '\n'; });
-  struct Remove {
-    std::string file;
-    ~Remove() {
-      if (!file.empty()) std::filesystem::remove(file);
-    }
-  } remove{out.empty() ? source : std::string()};
+  const app::RemovedAtExit temporary(out.empty() ? source : std::string());
   for (const auto& [kind, name] : {std::pair{"table2", "table2.png"}, {"fig9", "fig9-table2.png"}})
     run_plot({kind, source, "--png", (std::filesystem::path(dir) / name).string()});
 }

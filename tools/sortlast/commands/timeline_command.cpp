@@ -122,12 +122,7 @@ void register_timeline(CLI::App& app) {
                o->json.empty() ? "intervals not written (--json FILE writes them)"
                                : "intervals in " + o->json);
     if (!o->png.empty()) {
-      struct Remove { // the temporary intervals, also when drawing fails
-        std::string file;
-        ~Remove() {
-          if (!file.empty()) std::filesystem::remove(file);
-        }
-      } remove{o->json.empty() ? json : std::string()};
+      const app::RemovedAtExit temporary(o->json.empty() ? json : std::string());
       run_plot({"timeline", json, "--png", o->png});
     }
   });
