@@ -118,6 +118,11 @@ def main():
     assert by_platform["myrinet2000"]["bandwidth_Bps"] == myrinet["network"]["bandwidth_Bps"]
     assert by_platform["10gbe"]["bandwidth_Bps"] == tengbe["network"]["bandwidth_Bps"]
     assert all(rec["machine"]["network_values"] == "datasheet" for rec in records), records
+    # a shard prints its own points' machines: point 1 (10gbe) is shard 2 of 2
+    r = run(sortlast, ["sweep", sweep, "--out", os.path.join(out, "shard.jsonl"), "--quiet",
+                       "--shard", "2/2"])
+    lines = [ln for ln in r.stdout.splitlines() if ln.startswith("machine: ")]
+    assert len(lines) == 1 and lines[0].startswith("machine: 10gbe "), lines
     print("machine lines: fitted on the own platform, datasheet under --platform and in a "
           "platform sweep, one warning each")
 

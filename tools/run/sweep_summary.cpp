@@ -89,12 +89,17 @@ std::string winner(const SweepSummaryRow& r, const std::vector<std::string>& pai
 // Where the winner changes between neighbouring values of one axis, the others fixed.
 void find_crossovers(SweepTable& t, const std::vector<std::string>& pair) {
   for (std::size_t a = 0; a < t.axes.size(); ++a) {
-    std::map<std::string, std::vector<const SweepSummaryRow*>> lines; // by the other values
+    // the lines along axis a, by the other values, in the order the points first give them
+    std::vector<std::pair<std::string, std::vector<const SweepSummaryRow*>>> lines;
+    std::map<std::string, std::size_t> line_of;
     for (const SweepSummaryRow& r : t.rows) {
       std::string others;
       for (std::size_t b = 0; b < t.axes.size(); ++b)
         if (b != a) others += fmt::format("{}={}, ", t.axes[b], r.axis_values[b]);
-      lines[others + fmt::format("n={}", r.n)].push_back(&r);
+      others += fmt::format("n={}", r.n);
+      const auto [it, added] = line_of.emplace(others, lines.size());
+      if (added) lines.emplace_back(others, std::vector<const SweepSummaryRow*>{});
+      lines[it->second].second.push_back(&r);
     }
     for (auto& [others, rows] : lines) {
       std::stable_sort(rows.begin(), rows.end(), [&](const auto* x, const auto* y) {

@@ -32,10 +32,12 @@ CLI::Validator shard_spec() {
 }
 // The sweep's machines, one line each (a swept value shows as "swept"), at most kShown of them,
 // and each distinct warning once.
-void print_sweep_machines(const app::SweepFile& sw) {
+// A shard prints its own points' machines (point i is shard i mod N + 1).
+void print_sweep_machines(const app::SweepFile& sw, int shard, int shards) {
   constexpr std::size_t kShown = 8;
   std::vector<std::string> lines, warnings;
   for (const app::SweepPoint& pt : sw.points) {
+    if (static_cast<int>(pt.index % static_cast<std::size_t>(shards)) != shard - 1) continue;
     const std::string line = app::machine_line(pt.machine);
     if (std::find(lines.begin(), lines.end(), line) == lines.end()) lines.push_back(line);
     for (const std::string& w : pt.machine.warnings)
@@ -86,7 +88,7 @@ void register_sweep(CLI::App& app) {
                   : std::filesystem::path(o->sweep).stem().string() +
                         (run.shards > 1 ? fmt::format("-{}of{}", run.shard, run.shards) : "") +
                         ".jsonl";
-    print_sweep_machines(sw);
+    print_sweep_machines(sw, o->run.shard, o->run.shards);
     const app::SweepSummary s = app::run_sweep(sw, run);
     fmt::print("{} points run{} ({} cases), wall {:.1f} s ({:.1f} s replaying: {:.2f} ms per "
                "case), results in {}\n",
