@@ -444,3 +444,6 @@ bad_case(cli.transfer_function_near_miss EXIT 1
 bad_case(scenario.volume_file_missing_hint EXIT 1
          TEXT "no-such-volume.nrrd: cannot open volume file (no such file): tools/get-ct.sh makes a real head CT"
          ARGS run @BAD@/volume/nrrd_missing.toml --out @OUT@/r.json)
+bad_case(cli.timeline_n_refused EXIT 1
+         TEXT "method BS, n = 12: binary swap needs n = 2^s processors (s >= 0), got n = 12; at n = 12 these schedules run: 23swap, directsend, tree, radixk4x3"
+         ARGS timeline ${s}/../../../scenarios/ci-check-table2.toml --n 12 --method BS)

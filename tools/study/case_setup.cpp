@@ -194,8 +194,8 @@ std::unique_ptr<Schedule> case_schedule(const Scenario& sc, SceneRenderer& rende
                                              return renderer.visibility(tree, spec.view);
                                            }});
   } catch (const std::invalid_argument& e) { // name the method and n the user wrote
-    throw std::invalid_argument(
-        fmt::format("method {}, n = {}: {}", spec.method, spec.n, e.what()));
+    throw std::invalid_argument(fmt::format("method {}, n = {}: {}{}", spec.method, spec.n,
+                                            e.what(), schedules_that_run(spec.n)));
   }
 }
 

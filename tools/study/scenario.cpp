@@ -18,6 +18,15 @@
 
 namespace sortlast::app {
 
+// "; at n = 48 these schedules run: 23swap, ..." for a message refusing n ("" when none does)
+std::string schedules_that_run(int n) {
+  const std::vector<std::string> names = schedules_for_n(n);
+  return names.empty() ? std::string()
+                       : fmt::format("; at n = {} these schedules run: {} (a method is "
+                                     "SCHEDULE-RECT-CODEC, e.g. {}-MBR-RLE)",
+                                     n, fmt::join(names, ", "), names.front());
+}
+
 namespace {
 
 [[noreturn]] void raise_scenario_error(const std::string& message) {
@@ -301,15 +310,6 @@ SceneSpec read_scene(const std::string& file, const toml::table& t) {
   read_scene_transfer_function(r, s);
   r.reject_unknown();
   return s;
-}
-
-// "; at n = 48 these schedules run: 23swap, ..." for a message refusing n ("" when none does)
-std::string schedules_that_run(int n) {
-  const std::vector<std::string> names = schedules_for_n(n);
-  return names.empty() ? std::string()
-                       : fmt::format("; at n = {} these schedules run: {} (a method is "
-                                     "SCHEDULE-RECT-CODEC, e.g. {}-MBR-RLE)",
-                                     n, fmt::join(names, ", "), names.front());
 }
 
 // [run] methods: every name known, and every one's schedule allowing every n.

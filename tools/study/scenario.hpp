@@ -96,6 +96,10 @@ struct Scenario {
 // (memory_estimate.hpp): checked for the file's n as it is read, and for an --n that overrides.
 std::string frame_refusal(const SceneSpec& scene, int n);
 
+// "; at n = 48 these schedules run: 23swap, directsend, tree, radixk8x6 (...)": what a message
+// refusing n adds ("" when no schedule runs n).
+std::string schedules_that_run(int n);
+
 // Sets the scene's transfer function to a named HU preset (its name, points and units);
 // throws std::invalid_argument for an unknown name.
 void apply_transfer_function_preset(SceneSpec& scene, const std::string& name);
