@@ -5,6 +5,7 @@
 #include "compositing/method.hpp"
 #include "compositing/near_names.hpp"
 #include "compositing/schedules/registry.hpp"
+#include "scene/io/volume_io.hpp"
 #include "scene/phantoms/phantoms.hpp"
 #include "sim/model/platform.hpp"
 #include "sim/model/toml_file.hpp"
@@ -507,26 +508,15 @@ void apply_scene_overrides(Scenario& sc, const SceneOverrides& o) {
   if (!o.volume.empty()) {
     const auto& phantoms = phantom_names();
     const std::filesystem::path p(o.volume);
-    const std::string name = p.filename().string();
-    auto ends = [&](const std::string& sfx) {
-      return name.size() > sfx.size() &&
-             name.compare(name.size() - sfx.size(), sfx.size(), sfx) == 0;
-    };
-    std::string kind;
-    if (std::find(phantoms.begin(), phantoms.end(), o.volume) != phantoms.end())
-      kind = o.volume;
-    else if (std::filesystem::is_directory(p))
-      kind = "dicom";
-    else if (ends(".nrrd") || ends(".nhdr"))
-      kind = "nrrd";
-    else if (ends(".mha") || ends(".mhd"))
-      kind = "metaimage";
-    else if (ends(".nii") || ends(".nii.gz"))
-      kind = "nifti";
+    // a phantom by name, else a file or a series by the loaders' own extension rule
+    const std::string kind = std::find(phantoms.begin(), phantoms.end(), o.volume) != phantoms.end()
+                                 ? o.volume
+                                 : volume_file_format(o.volume);
     if (kind.empty()) {
       const std::string nearest = nearest_name(o.volume, phantoms);
       throw std::invalid_argument(fmt::format(
-          "--volume {}: expected a phantom ({}), a .nrrd/.nhdr, .mha/.mhd or .nii/.nii.gz file, "
+          "--volume {}: expected a phantom ({}), a .nrrd/.nhdr, .mha/.mhd or .nii/.nii.gz/.hdr "
+          "file, "
           "or a DICOM series' directory (a raw volume needs a scenario's [scene.raw]){}",
           o.volume, fmt::join(phantoms, ", "),
           nearest.empty() ? "" : fmt::format(": did you mean {}?", nearest)));

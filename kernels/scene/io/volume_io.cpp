@@ -51,9 +51,9 @@ Volume load_raw(const RawSpec& spec) {
                                spec.spacing);
 }
 
-Volume load_volume_file(const std::string& file, float value_max) {
+std::string volume_file_format(const std::string& file) {
   std::error_code ec;
-  if (std::filesystem::is_directory(file, ec)) return load_dicom_series(file, value_max);
+  if (std::filesystem::is_directory(file, ec)) return "dicom";
   std::string name = std::filesystem::path(file).filename().string();
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return std::tolower(c); });
@@ -61,10 +61,18 @@ Volume load_volume_file(const std::string& file, float value_max) {
     return name.size() >= tail.size() &&
            name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  if (ends_with(".nrrd") || ends_with(".nhdr")) return load_nrrd(file, value_max);
-  if (ends_with(".mha") || ends_with(".mhd")) return load_metaimage(file, value_max);
-  if (ends_with(".nii") || ends_with(".nii.gz") || ends_with(".hdr"))
-    return load_nifti(file, value_max);
+  if (ends_with(".nrrd") || ends_with(".nhdr")) return "nrrd";
+  if (ends_with(".mha") || ends_with(".mhd")) return "metaimage";
+  if (ends_with(".nii") || ends_with(".nii.gz") || ends_with(".hdr")) return "nifti";
+  return "";
+}
+
+Volume load_volume_file(const std::string& file, float value_max) {
+  const std::string format = volume_file_format(file);
+  if (format == "dicom") return load_dicom_series(file, value_max);
+  if (format == "nrrd") return load_nrrd(file, value_max);
+  if (format == "metaimage") return load_metaimage(file, value_max);
+  if (format == "nifti") return load_nifti(file, value_max);
   throw std::runtime_error(fmt::format(
       "{}: unknown volume file extension (expected .nrrd, .nhdr, .mha, .mhd, .nii, .nii.gz, "
       ".hdr, or a DICOM series' directory)",

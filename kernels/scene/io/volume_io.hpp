@@ -38,7 +38,10 @@ Volume load_nifti(const std::string& file, float value_max = 0.0f);
 // from Pixel Spacing and the positions' step; Rescale Slope/Intercept compose with the stored
 // value map. Mixed series, sizes, orientations or rescales, and gaps, are refused (dicom_io.cpp).
 Volume load_dicom_series(const std::string& directory, float value_max = 0.0f);
-// By extension: .nrrd/.nhdr, .mha/.mhd, .nii/.nii.gz/.hdr; a directory is a DICOM series.
+// A volume file's format by its extension, in any case: "nrrd" (.nrrd/.nhdr), "metaimage"
+// (.mha/.mhd), "nifti" (.nii/.nii.gz/.hdr), "dicom" for a directory (a series); "" otherwise.
+std::string volume_file_format(const std::string& file);
+// By volume_file_format; throws std::runtime_error for an unknown extension.
 Volume load_volume_file(const std::string& file, float value_max = 0.0f);
 
 // Throws std::invalid_argument for names other than uint8/uint16/int16/float32, little/big.
